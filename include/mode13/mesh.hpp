@@ -1,0 +1,41 @@
+#pragma once
+// mode13/mesh.hpp — a mesh as the per-frame pipeline takes it (built by prepare.hpp).
+//
+// CONVENTIONS
+//   Object space is the OBJ file's own: right-handed, y up. A polygon's corners run
+//   counter-clockwise seen from its front (OBJ terms), so on the screen, row 0 at the top,
+//   a front face runs clockwise. Every polygon is convex and planar (the loader splits any
+//   that are not) with 3..kMaxPolygonCorners corners.
+//   positions       Vec3Pos, kPosBits fraction bits.
+//   Polygon.normal  unit face normal (Q12): the cross product of the first three corners,
+//                   normalised — the seed's formula.
+//   vertex_normals  one per position: the mean of the unit normals of the polygons that use
+//                   the position, renormalised. Empty when nothing is Gouraud-shaded.
+//   closed_convex   every edge is shared by exactly two polygons in opposite directions and
+//                   every position lies behind or on every face plane: back-face culling
+//                   alone is then exact, and no depth test is needed.
+#include <cstdint>
+#include <vector>
+
+#include "mode13/vec.hpp"
+
+namespace mode13 {
+
+inline constexpr int kMaxPolygonCorners = 64;
+
+struct Polygon {
+  uint32_t first = 0;  // index into Mesh::corners
+  uint32_t count = 0;  // 3..kMaxPolygonCorners
+  Vec3Q12 normal;
+};
+
+struct Mesh {
+  std::vector<Vec3Pos> positions;
+  std::vector<Vec3Q12> vertex_normals;
+  std::vector<uint32_t> corners;  // position indices, polygon after polygon
+  std::vector<Polygon> polygons;
+  int32_t radius = 0;  // farthest position from the object origin, kPosBits
+  bool closed_convex = false;
+};
+
+}  // namespace mode13

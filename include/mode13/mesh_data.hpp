@@ -1,0 +1,38 @@
+#pragma once
+// mode13/mesh_data.hpp — a mesh as loaded, in double precision (load time and tools only).
+//
+// CONVENTIONS
+//   Object space as in the OBJ file: right-handed, y up; each polygon's corners run
+//   counter-clockwise seen from its front. Corner indices are 0-based into positions.
+//   PolygonData.line is the 1-based source line of its `f` record (0 for built-in shapes),
+//   so that every later complaint about the polygon can name file:line.
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mode13 {
+
+using Vec3d = std::array<double, 3>;
+
+struct PolygonData {
+  std::vector<uint32_t> corners;
+  int line = 0;
+};
+
+struct MeshData {
+  std::string source;  // file name for messages, or "torus" etc. for built-in shapes
+  std::vector<Vec3d> positions;
+  std::vector<PolygonData> polygons;
+};
+
+// Bad input: the message reads "file:line: what was wrong, and what was expected"
+// (or "file: ..." when no line applies). The command line prints it and exits 1.
+struct LoadError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+using Warnings = std::vector<std::string>;
+
+}  // namespace mode13

@@ -1,0 +1,79 @@
+#pragma once
+// mode13/pipeline.hpp — one mesh, one frame: transform, light, clip, cull, fill (front end).
+//
+// CONVENTIONS
+//   Object transform  v_view = T(0, 0, -distance) * R v, R = rotation(pitch, yaw, roll).
+//   Projection        gluPerspective(60 deg, 4/3) into the 320x200 viewport:
+//                     x_s = 160 + f_x x / -z, y_s = 100 - f_y y / -z,
+//                     f_y = 100 / tan 30 deg, f_x = 1.2 f_y; near plane z = -0.05, clipped
+//                     in 3D before projection; the screen edges are clipped by the fill.
+//   Lighting          the light is carried into object space (the seed: "move the light
+//                     source into object space"): the inverse rotation R^T turns the light
+//                     vector instead of R turning every normal, which is the same dot
+//                     product n.(R^T l) = (R n).l with no normal rotated per frame.
+//                     shade = ambient + 15 max(0, n.l), rounded to nearest, clamped to 15;
+//                     Gouraud keeps kShadeBits of fraction per vertex.
+//   Point light       its position in view space; the seed's light vector per object:
+//                     normalise(light - object position), the same for every polygon.
+//   Sun               a direction in view space, towards the light.
+#include <cstdint>
+#include <vector>
+
+#include "mode13/frame.hpp"
+#include "mode13/mesh.hpp"
+#include "mode13/raster.hpp"
+#include "mode13/vec.hpp"
+
+namespace mode13 {
+
+// The near plane, z = -0.05, and the focal lengths in pixels, kPosBits fraction bits.
+inline constexpr int32_t kNearZ = 3277;            // round(0.05 * 65536)
+inline constexpr int64_t kFocalX = 13621402;       // round(1.2 * 100 / tan 30deg * 65536)
+inline constexpr int64_t kFocalY = 11351168;       // round(100 / tan 30deg * 65536)
+
+enum class LightKind { Point, Sun };
+
+struct Light {
+  LightKind kind = LightKind::Sun;
+  Vec3Pos position;     // Point: view space
+  Vec3Q12 direction;    // Sun: unit vector towards the light, view space
+};
+
+enum class DepthTest { Auto, On, Off };  // Auto: on unless the mesh is closed and convex
+
+struct DrawParams {
+  Angle pitch, yaw, roll;
+  int32_t distance = 3 * kPosOne;
+  Shading shading = Shading::Gouraud;
+  Light light;
+  int ambient = 3;  // 0..15
+  int ramp = 1;     // 0..15
+  DepthTest depth_test = DepthTest::Auto;
+};
+
+struct DrawStats {
+  int drawn = 0;         // polygons that reached the fill
+  int culled = 0;        // back faces (and faces seen exactly edge-on)
+  int clipped_away = 0;  // wholly behind the near plane
+};
+
+// Per-frame scratch space, kept between frames so that a frame allocates nothing.
+struct Workspace {
+  std::vector<Vec3Pos> view;            // view-space positions
+  std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
+  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits
+};
+
+bool uses_depth_test(const Mesh& mesh, const DrawParams& params);
+
+// Draws the mesh over what the frame holds. Clears nothing: a caller with a depth test
+// clears the depth buffer once per frame (render_frame does both).
+DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
+                    DepthBuffer& depth, Workspace& work);
+
+// Clears the frame to the background index (and the depth buffer when the mesh needs it),
+// then draws the mesh.
+DrawStats render_frame(const Mesh& mesh, const DrawParams& params, uint8_t background,
+                       Frame& frame, DepthBuffer& depth, Workspace& work);
+
+}  // namespace mode13

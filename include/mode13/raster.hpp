@@ -1,0 +1,59 @@
+#pragma once
+// mode13/raster.hpp — filling one convex polygon into the frame (the back end).
+//
+// CONVENTIONS
+//   ScreenVertex.x, .y   sub-pixel screen coordinates, kSubpixelBits fraction bits, y down,
+//                        pixel (i, j) centred at (i + 1/2, j + 1/2).
+//   ScreenVertex.shade   Gouraud shade with kShadeBits fraction bits, 0..15 (unused flat).
+//   ScreenVertex.depth   the depth key of frame.hpp (unused without a depth test).
+//   Winding              front faces run clockwise on the screen: signed_area2 > 0.
+//   Fill rule            a pixel is drawn when its centre lies inside the polygon; a centre
+//                        exactly on an edge is inside on a left or top edge and outside on a
+//                        right or bottom edge (top-left rule), so polygons that share an edge
+//                        neither leave a gap nor draw a pixel twice. Which pixels are drawn
+//                        is decided in exact integer arithmetic; the screen edges clip
+//                        exactly (a span or row outside the frame is cut, not moved).
+//   Interpolation        shade and depth run along each edge to the row's pixel centre and
+//                        then across the span, prestepped to the first pixel centre; shade
+//                        is rounded to nearest at each pixel. Interpolated values stay
+//                        within the range of the corners' values.
+#include <cstdint>
+
+#include "mode13/frame.hpp"
+
+namespace mode13 {
+
+inline constexpr int kSubpixelBits = 4;
+inline constexpr int32_t kSubpixelOne = int32_t{1} << kSubpixelBits;
+inline constexpr int kShadeBits = 16;
+inline constexpr int32_t kShadeOne = int32_t{1} << kShadeBits;
+
+// |x|, |y| below this keep every edge product of the fill inside 64 bits.
+inline constexpr int32_t kMaxScreenCoord = int32_t{1} << 30;
+
+enum class Shading { Flat, Gouraud };
+
+struct ScreenVertex {
+  int32_t x = 0, y = 0;
+  int32_t shade = 0;
+  int32_t depth = 0;
+};
+
+// Twice the signed area, in sub-pixel units squared: > 0 when clockwise on the screen.
+int64_t signed_area2(const ScreenVertex* v, int count);
+
+struct FillStyle {
+  Shading shading = Shading::Flat;
+  uint8_t base = 0;       // ramp * 16: the index of the ramp's shade 0
+  uint8_t flat_shade = 0; // 0..15, for Flat
+};
+
+// Fills a convex, clockwise polygon of 3..kMaxFillCorners corners. With depth != nullptr,
+// a pixel is drawn only where its depth key is greater than the buffer's, which it then
+// takes.
+void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+                 DepthBuffer* depth);
+
+inline constexpr int kMaxFillCorners = 80;
+
+}  // namespace mode13

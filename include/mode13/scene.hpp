@@ -1,0 +1,48 @@
+#pragma once
+// mode13/scene.hpp — the scene options of the command line (DESIGN.md), in the user's units
+// (degrees, doubles), and their conversion to the pipeline's DrawParams. Load time only.
+#include <optional>
+#include <string>
+
+#include "mode13/mesh.hpp"
+#include "mode13/mesh_data.hpp"
+#include "mode13/palette.hpp"
+#include "mode13/pipeline.hpp"
+
+namespace mode13 {
+
+// Degrees to a binary angle, rounded to nearest, wrapped to one turn.
+Angle angle_from_degrees(double degrees);
+
+// A length in units to kPosBits fixed point, rounded to nearest.
+int32_t pos_from_units(double units);
+
+struct SceneOptions {
+  std::string mesh_path;          // empty: the built-in `shape`
+  std::string shape = "torus";    // torus | sphere | cube
+  Shading shading = Shading::Gouraud;
+  double yaw = 0, pitch = 0, roll = 0;  // degrees
+  double distance = 3;
+  LightKind light_kind = LightKind::Sun;
+  Vec3d light = {-1, 1, 1};       // Point: position; Sun: direction towards the light
+  int ambient = 3;
+  int ramp = 1;
+  std::string palette_path;       // empty: the built-in palette
+  bool fit = true;
+};
+
+// The spin animation of DESIGN.md: frame i is at yaw + 0.7 i and pitch + 0.45 i degrees.
+inline constexpr double kSpinYawPerFrame = 0.7;
+inline constexpr double kSpinPitchPerFrame = 0.45;
+
+// Loads (or builds) and prepares the mesh the options name; warnings are appended.
+Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings);
+
+// The loaded palette, or the built-in one.
+Palette load_scene_palette(const SceneOptions& options);
+
+// DrawParams of spin frame `frame_index`. Throws std::invalid_argument for a zero sun
+// direction or a point light at the object's centre.
+DrawParams draw_params(const SceneOptions& options, int frame_index);
+
+}  // namespace mode13
