@@ -5,12 +5,14 @@
 //   Angle   unsigned 32-bit binary angle: 2^32 units per turn, so adding and subtracting
 //           wrap for free. Degrees become an Angle at the scene boundary
 //           (angle_from_degrees in scene.hpp); the pipeline never sees a degree.
-//   Table   kSineTable holds round(4096 * sin(2*pi*k / kSineEntries)) for one full turn,
-//           computed at compile time. Its size is declared here and nowhere else.
-//           sin() looks up the entry nearest to the angle; cos(a) = sin(a + quarter turn).
-//           Error bound against std::sin: the half-step of the angle (pi / kSineEntries
-//           of a radian, at most 0.79 Q12 units) plus the table's own rounding (0.5 units):
-//           |sin - 4096 sin(x)| <= 1.3 Q12 units. tests/test_angle.cpp holds it to that.
+//   Table   kSineTable holds round(2^20 sin(2 pi k / kSineEntries)) for one full turn and
+//           one entry more (k = kSineEntries, for interpolation), computed at compile time.
+//           Its size is declared here and nowhere else. A lookup interpolates linearly
+//           between the two entries around the angle; cos(a) = sin(a + quarter turn).
+//   Error   sin_fine: table rounding 2^-21, interpolation (2 pi / 4096)^2 / 8 = 2.9e-7 and
+//           the lookup's own rounding 2^-21: |error| <= 1.25e-6 (0.005 Q12 units). sin
+//           (Q12) adds its rounding: |error| <= 0.51 Q12 units against 4096 sin(x).
+//           tests/test_angle.cpp holds both bounds.
 #include <array>
 #include <cstdint>
 
@@ -18,8 +20,9 @@
 
 namespace mode13 {
 
-inline constexpr int kSineTableBits = 14;
+inline constexpr int kSineTableBits = 12;
 inline constexpr int kSineEntries = 1 << kSineTableBits;
+inline constexpr int kSineFineBits = 20;  // the table's fraction bits
 
 struct Angle {
   uint32_t raw = 0;
@@ -30,16 +33,24 @@ struct Angle {
   friend constexpr bool operator==(Angle, Angle) = default;
 };
 
-extern const std::array<int16_t, kSineEntries> kSineTable;
+extern const std::array<int32_t, kSineEntries + 1> kSineTable;
 
-// sin of a binary angle, Q12, from the entry nearest to it.
-inline Q12 sin(Angle a) {
-  constexpr int shift = 32 - kSineTableBits;
-  uint32_t index = ((a.raw >> (shift - 1)) + 1) >> 1;  // round to the nearest entry
-  return Q12::from_raw(kSineTable[index & (kSineEntries - 1)]);
+// sin of a binary angle with kSineFineBits fraction bits, interpolated between entries.
+inline int32_t sin_fine(Angle a) {
+  constexpr int kFracBits = 32 - kSineTableBits;
+  const uint32_t index = a.raw >> kFracBits;
+  const int64_t frac = a.raw & ((uint32_t{1} << kFracBits) - 1);
+  const int64_t lo = kSineTable[index], hi = kSineTable[index + 1];
+  return static_cast<int32_t>(lo + shift_round((hi - lo) * frac, kFracBits));
 }
 
 // cos(a) = sin(a + a quarter turn): the same table.
+inline int32_t cos_fine(Angle a) { return sin_fine(a + Angle::quarter_turn()); }
+
+// sin and cos in Q12, rounded from the fine values.
+inline Q12 sin(Angle a) {
+  return Q12::from_raw(static_cast<int32_t>(shift_round(sin_fine(a), kSineFineBits - kQ12Bits)));
+}
 inline Q12 cos(Angle a) { return sin(a + Angle::quarter_turn()); }
 
 }  // namespace mode13

@@ -49,16 +49,16 @@ constexpr int64_t floor_to_int(double v) {
 }
 
 // Entries rounded to nearest, ties up: the rule of fixed.hpp.
-constexpr std::array<int16_t, kSineEntries> make_sine_table() {
-  std::array<int16_t, kSineEntries> table{};
-  for (int k = 0; k < kSineEntries; ++k) {
-    table[k] = static_cast<int16_t>(floor_to_int(sin_of_entry(k) * kQ12One + 0.5));
+constexpr std::array<int32_t, kSineEntries + 1> make_sine_table() {
+  std::array<int32_t, kSineEntries + 1> table{};
+  for (int k = 0; k <= kSineEntries; ++k) {
+    table[k] = static_cast<int32_t>(floor_to_int(sin_of_entry(k % kSineEntries) * (1 << kSineFineBits) + 0.5));
   }
   return table;
 }
 
 }  // namespace
 
-constexpr std::array<int16_t, kSineEntries> kSineTable = make_sine_table();
+constexpr std::array<int32_t, kSineEntries + 1> kSineTable = make_sine_table();
 
 }  // namespace mode13

@@ -1,1 +1,85 @@
-// placeholder: being written
+#include "mode13/vec.hpp"
+
+#include <cassert>
+#include <algorithm>
+#include <cstdlib>
+
+namespace mode13 {
+namespace {
+
+// Products of two or three fine sines (kSineFineBits each), rounded once to Q12.
+constexpr int kFine = kSineFineBits;
+int32_t round2(int64_t product) { return static_cast<int32_t>(shift_round(product, 2 * kFine - kQ12Bits)); }
+int32_t round3(int64_t product) { return static_cast<int32_t>(shift_round(product, 3 * kFine - kQ12Bits)); }
+
+}  // namespace
+
+Mat3 rotation(Angle pitch, Angle yaw, Angle roll) {
+  const int64_t sa = sin_fine(pitch), ca = cos_fine(pitch);
+  const int64_t sb = sin_fine(yaw), cb = cos_fine(yaw);
+  const int64_t sg = sin_fine(roll), cg = cos_fine(roll);
+  // Rx(a) Ry(b) Rz(g), multiplied out. A sum of a two- and a three-factor product is taken
+  // at three factors' precision (< 2^61), so that each entry is rounded only once.
+  const int64_t one = int64_t{1} << kFine;
+  Mat3 m;
+  m.m[0][0] = Q12::from_raw(round2(cb * cg));
+  m.m[0][1] = Q12::from_raw(round2(-cb * sg));
+  m.m[0][2] = Q12::from_raw(round2(sb * one));
+  m.m[1][0] = Q12::from_raw(round3(ca * sg * one + sa * sb * cg));
+  m.m[1][1] = Q12::from_raw(round3(ca * cg * one - sa * sb * sg));
+  m.m[1][2] = Q12::from_raw(round2(-sa * cb));
+  m.m[2][0] = Q12::from_raw(round3(sa * sg * one - ca * sb * cg));
+  m.m[2][1] = Q12::from_raw(round3(sa * cg * one + ca * sb * sg));
+  m.m[2][2] = Q12::from_raw(round2(ca * cb));
+  return m;
+}
+
+Vec3Pos rotate(const Mat3& m, Vec3Pos v) {
+  auto row = [&](int r) {
+    int64_t sum = int64_t{m.m[r][0].raw()} * v.x + int64_t{m.m[r][1].raw()} * v.y +
+                  int64_t{m.m[r][2].raw()} * v.z;
+    return static_cast<int32_t>(shift_round(sum, kQ12Bits));
+  };
+  return {row(0), row(1), row(2)};
+}
+
+Vec3Q12 rotate(const Mat3& m, Vec3Q12 v) {
+  auto row = [&](int r) {
+    return Q12::from_raw(static_cast<int32_t>(shift_round(
+        int64_t{m.m[r][0].raw()} * v.x.raw() + int64_t{m.m[r][1].raw()} * v.y.raw() +
+            int64_t{m.m[r][2].raw()} * v.z.raw(),
+        kQ12Bits)));
+  };
+  return {row(0), row(1), row(2)};
+}
+
+Vec3Q12 rotate_inverse(const Mat3& m, Vec3Q12 v) {
+  auto column = [&](int c) {
+    return Q12::from_raw(static_cast<int32_t>(shift_round(
+        int64_t{m.m[0][c].raw()} * v.x.raw() + int64_t{m.m[1][c].raw()} * v.y.raw() +
+            int64_t{m.m[2][c].raw()} * v.z.raw(),
+        kQ12Bits)));
+  };
+  return {column(0), column(1), column(2)};
+}
+
+Vec3Q12 normalize_q12(int64_t x, int64_t y, int64_t z) {
+  assert(x != 0 || y != 0 || z != 0);
+  // Bring the largest component into [2^28, 2^29]: large enough that the floor of the
+  // integer square root costs at most 2^-28 of the length, small enough that the sum of
+  // squares (< 3 * 2^58) and the scaled numerators (< 2^42) stay inside 64 bits.
+  int64_t largest = std::max({std::llabs(x), std::llabs(y), std::llabs(z)});
+  while (largest >= (int64_t{1} << 29)) {
+    x /= 2; y /= 2; z /= 2; largest /= 2;
+  }
+  while (largest < (int64_t{1} << 28)) {
+    x *= 2; y *= 2; z *= 2; largest *= 2;
+  }
+  const int64_t length = isqrt(static_cast<uint64_t>(x * x + y * y + z * z));
+  auto unit = [&](int64_t c) {
+    return Q12::from_raw(static_cast<int32_t>(div_round(c * kQ12One, length)));
+  };
+  return {unit(x), unit(y), unit(z)};
+}
+
+}  // namespace mode13
