@@ -1,1 +1,310 @@
-// placeholder: being written
+// The convex fill: winding, the top-left rule against an independent point-in-polygon test,
+// watertightness (every pixel written exactly once), screen-edge clipping, interpolation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "mode13/raster.hpp"
+
+using namespace mode13;
+
+namespace {
+
+ScreenVertex at(double x_pixels, double y_pixels, int32_t shade = 0) {
+  ScreenVertex v;
+  v.x = static_cast<int32_t>(std::lround(x_pixels * kSubpixelOne));
+  v.y = static_cast<int32_t>(std::lround(y_pixels * kSubpixelOne));
+  v.shade = shade;
+  return v;
+}
+
+// An independent coverage test for one pixel centre, from edge functions in exact integers.
+// For a clockwise polygon (y down) the inside of each edge a->b has cross((b-a),(p-a)) > 0;
+// a centre exactly on an edge counts when the edge is a top edge (horizontal, the inside
+// below it: running towards +x) or a left edge (running upwards, towards -y).
+bool centre_inside(const std::vector<ScreenVertex>& v, int i, int j) {
+  const int64_t px = int64_t{i} * kSubpixelOne + kSubpixelOne / 2;
+  const int64_t py = int64_t{j} * kSubpixelOne + kSubpixelOne / 2;
+  const size_t n = v.size();
+  for (size_t k = 0; k < n; ++k) {
+    const ScreenVertex& a = v[k];
+    const ScreenVertex& b = v[(k + 1) % n];
+    const int64_t ex = int64_t{b.x} - a.x, ey = int64_t{b.y} - a.y;
+    if (ex == 0 && ey == 0) continue;  // a repeated corner is no edge
+    const int64_t e = ex * (py - a.y) - ey * (px - a.x);
+    if (e < 0) return false;
+    if (e == 0) {
+      const bool top = ey == 0 && ex > 0;
+      const bool left = ey < 0;
+      if (!(top || left)) return false;
+    }
+  }
+  return true;
+}
+
+// Fills one polygon into a fresh frame and returns which pixels it wrote.
+std::vector<int> coverage(const std::vector<ScreenVertex>& v) {
+  auto frame = std::make_unique<Frame>();
+  frame->clear(0);
+  fill_convex(v.data(), static_cast<int>(v.size()), {Shading::Flat, 16, 5}, *frame, nullptr);
+  std::vector<int> written(kFramePixels);
+  for (int p = 0; p < kFramePixels; ++p) written[p] = frame->pixels[p] != 0;
+  return written;
+}
+
+// A random convex polygon: corners at sorted random angles on a jittered ellipse,
+// clockwise on the screen (increasing angle with y down).
+std::vector<ScreenVertex> random_convex(std::mt19937& rng, double cx, double cy, double radius,
+                                        int corners) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<double> angles(corners);
+  for (double& a : angles) a = u(rng) * 6.283185307179586;
+  std::sort(angles.begin(), angles.end());
+  const double rx = radius * (0.3 + u(rng)), ry = radius * (0.3 + u(rng));
+  std::vector<ScreenVertex> v;
+  for (double a : angles) v.push_back(at(cx + rx * std::cos(a), cy + ry * std::sin(a)));
+  return v;
+}
+
+// Rounding the corners to the sub-pixel grid can bend a nearly straight run of them the
+// wrong way; such a polygon is no longer convex and the edge-function test no longer
+// describes it, so the generators' users skip it.
+bool convex_clockwise(const std::vector<ScreenVertex>& v) {
+  const size_t n = v.size();
+  for (size_t k = 0; k < n; ++k) {
+    const ScreenVertex &a = v[k], &b = v[(k + 1) % n], &c = v[(k + 2) % n];
+    const int64_t turn = (int64_t{b.x} - a.x) * (int64_t{c.y} - b.y) - (int64_t{b.y} - a.y) * (int64_t{c.x} - b.x);
+    if (turn < 0) return false;
+  }
+  return signed_area2(v.data(), static_cast<int>(n)) > 0;
+}
+
+}  // namespace
+
+TEST(Raster, ClockwiseOnScreenHasPositiveArea) {
+  std::vector<ScreenVertex> cw = {at(0, 0), at(10, 0), at(10, 10), at(0, 10)};
+  EXPECT_GT(signed_area2(cw.data(), 4), 0);
+  std::reverse(cw.begin(), cw.end());
+  EXPECT_LT(signed_area2(cw.data(), 4), 0);
+  std::vector<ScreenVertex> flat = {at(0, 0), at(5, 5), at(10, 10)};
+  EXPECT_EQ(signed_area2(flat.data(), 3), 0);
+  // twice the area, in sub-pixel units squared
+  std::reverse(cw.begin(), cw.end());
+  EXPECT_EQ(signed_area2(cw.data(), 4), 2 * 100 * kSubpixelOne * kSubpixelOne);
+}
+
+TEST(Raster, CentresOnLeftAndTopEdgesAreInsideRightAndBottomOutside) {
+  // Edges exactly through pixel centres: x = 2.5 and 6.5, y = 3.5 and 7.5.
+  const auto written = coverage({at(2.5, 3.5), at(6.5, 3.5), at(6.5, 7.5), at(2.5, 7.5)});
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 12; ++i) {
+      const bool expected = i >= 2 && i < 6 && j >= 3 && j < 7;
+      EXPECT_EQ(written[j * kFrameWidth + i], expected) << i << "," << j;
+    }
+}
+
+TEST(Raster, CoverageEqualsTheEdgeFunctionTest) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> pos(-40, 360);
+  std::uniform_int_distribution<int> corners(3, 9);
+  int polygons = 0;
+  for (int t = 0; t < 600; ++t) {
+    // Mostly small polygons, some huge ones crossing every screen edge.
+    const double radius = t % 10 == 0 ? 400 : 2 + 30.0 * (t % 7);
+    auto v = random_convex(rng, pos(rng), pos(rng) * 0.6, radius, corners(rng));
+    if (!convex_clockwise(v)) continue;
+    ++polygons;
+    const auto written = coverage(v);
+    for (int j = 0; j < kFrameHeight; ++j)
+      for (int i = 0; i < kFrameWidth; ++i)
+        ASSERT_EQ(written[j * kFrameWidth + i], centre_inside(v, i, j))
+            << "polygon " << t << " pixel " << i << "," << j;
+  }
+  EXPECT_GT(polygons, 500);
+}
+
+TEST(Raster, SnappedCornersOnCentresFollowTheRule) {
+  // Corners on the pixel-centre lattice and on its half-steps make every tie happen.
+  std::mt19937 rng(77);
+  std::uniform_int_distribution<int> c(0, 80);
+  for (int t = 0; t < 3000; ++t) {
+    std::vector<ScreenVertex> v = {at(c(rng) + 0.5, c(rng) + 0.5), at(c(rng) + 0.5, c(rng) + 0.5),
+                                   at(c(rng), c(rng) + 0.5)};
+    if (signed_area2(v.data(), 3) <= 0) std::swap(v[1], v[2]);
+    if (signed_area2(v.data(), 3) <= 0) continue;
+    const auto written = coverage(v);
+    for (int j = 0; j < 90; ++j)
+      for (int i = 0; i < 90; ++i)
+        ASSERT_EQ(written[j * kFrameWidth + i], centre_inside(v, i, j)) << t << ": " << i << "," << j;
+  }
+}
+
+namespace {
+// Adds one polygon's writes to `count`.
+void accumulate(const std::vector<ScreenVertex>& v, std::vector<int>& count) {
+  const auto written = coverage(v);
+  for (int p = 0; p < kFramePixels; ++p) count[p] += written[p];
+}
+}  // namespace
+
+TEST(Raster, AFanSharingEdgesCoversItsOutlineExactlyOnce) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    // A convex outline of 24 corners around a centre off the pixel lattice; the fan splits
+    // it into 24 triangles (and, every other trial, into 8 triangles and 4 quads... the
+    // pieces share the centre and the outline corners exactly).
+    const double cx = 160 + 40 * jitter(rng), cy = 100 + 30 * jitter(rng);
+    std::vector<ScreenVertex> outline;
+    for (int k = 0; k < 24; ++k) {
+      const double a = 6.283185307179586 * (k + 0.3 * jitter(rng)) / 24;
+      outline.push_back(at(cx + 120 * std::cos(a), cy + 80 * std::sin(a)));
+    }
+    const ScreenVertex centre = at(cx + jitter(rng), cy + jitter(rng));
+    std::vector<int> count(kFramePixels, 0);
+    const int step = trial % 2 == 0 ? 1 : 3;  // triangles, or quads (centre + 3 outline corners)
+    for (int k = 0; k < 24; k += step) {
+      std::vector<ScreenVertex> piece = {centre};
+      for (int s = 0; s <= step; ++s) piece.push_back(outline[(k + s) % 24]);
+      accumulate(piece, count);
+    }
+    const auto whole = coverage(outline);
+    int inside = 0;
+    for (int p = 0; p < kFramePixels; ++p) {
+      ASSERT_EQ(count[p], whole[p]) << "trial " << trial << " pixel " << p % kFrameWidth << ","
+                                    << p / kFrameWidth;
+      inside += whole[p];
+    }
+    EXPECT_GT(inside, 20000);
+  }
+}
+
+TEST(Raster, AGridOfJitteredQuadsCoversItsRectangleExactlyOnce) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> jitter(-2.0, 2.0);
+  constexpr int kCols = 12, kRows = 9;
+  // Grid corners; the border ones stay on the rectangle (and partly off the screen).
+  std::vector<ScreenVertex> corner((kCols + 1) * (kRows + 1));
+  for (int r = 0; r <= kRows; ++r)
+    for (int c = 0; c <= kCols; ++c) {
+      double x = -17.3 + c * 29.7, y = -9.1 + r * 24.1;
+      if (c > 0 && c < kCols) x += jitter(rng);
+      if (r > 0 && r < kRows) y += jitter(rng);
+      corner[r * (kCols + 1) + c] = at(x, y);
+    }
+  std::vector<int> count(kFramePixels, 0);
+  for (int r = 0; r < kRows; ++r)
+    for (int c = 0; c < kCols; ++c) {
+      auto idx = [&](int rr, int cc) { return corner[rr * (kCols + 1) + cc]; };
+      // Alternate quads and pairs of triangles (both diagonals), clockwise on screen.
+      if ((r + c) % 3 == 0) {
+        accumulate({idx(r, c), idx(r, c + 1), idx(r + 1, c + 1), idx(r + 1, c)}, count);
+      } else if ((r + c) % 3 == 1) {
+        accumulate({idx(r, c), idx(r, c + 1), idx(r + 1, c + 1)}, count);
+        accumulate({idx(r, c), idx(r + 1, c + 1), idx(r + 1, c)}, count);
+      } else {
+        accumulate({idx(r, c), idx(r, c + 1), idx(r + 1, c)}, count);
+        accumulate({idx(r, c + 1), idx(r + 1, c + 1), idx(r + 1, c)}, count);
+      }
+    }
+  const auto whole = coverage({corner[0], corner[kCols], corner[(kRows + 1) * (kCols + 1) - 1],
+                               corner[kRows * (kCols + 1)]});
+  for (int p = 0; p < kFramePixels; ++p)
+    ASSERT_EQ(count[p], whole[p]) << "pixel " << p % kFrameWidth << "," << p / kFrameWidth;
+}
+
+TEST(Raster, PolygonsBeyondEveryScreenEdgeAreCutExactly) {
+  // Each of these crosses one edge of the frame (or all four); coverage must equal the
+  // point-in-polygon test inside the frame and nothing may be written outside it (the
+  // frame has no outside: an out-of-range write would corrupt a neighbouring row instead,
+  // which the exact comparison catches).
+  const std::vector<std::vector<ScreenVertex>> cases = {
+      {at(-50.2, 20.3), at(40.7, 30.1), at(-10.4, 90.6)},            // left
+      {at(300.3, 20.1), at(380.9, 60.2), at(290.6, 110.4)},          // right
+      {at(100.1, -60.2), at(180.7, -5.3), at(120.2, 40.8)},          // top
+      {at(100.4, 170.2), at(190.1, 230.6), at(80.3, 260.7)},         // bottom
+      {at(-500, -400), at(900, -300), at(800, 700), at(-600, 600)},  // all four
+  };
+  for (size_t c = 0; c < cases.size(); ++c) {
+    const auto& v = cases[c];
+    ASSERT_GT(signed_area2(v.data(), static_cast<int>(v.size())), 0) << c;
+    const auto written = coverage(v);
+    for (int j = 0; j < kFrameHeight; ++j)
+      for (int i = 0; i < kFrameWidth; ++i)
+        ASSERT_EQ(written[j * kFrameWidth + i], centre_inside(v, i, j)) << c << ": " << i << "," << j;
+  }
+}
+
+TEST(Raster, GouraudFollowsALinearShadeAndStaysInRange) {
+  // A triangle whose corner shades come from one plane s(x, y) = 1 + x/40 + y/50: every
+  // drawn pixel must show round(s) at its centre, give or take the last bit.
+  auto plane = [](double x, double y) { return 1.0 + x / 40.0 + y / 50.0; };
+  std::vector<ScreenVertex> v = {at(10.3, 5.7), at(300.2, 60.1), at(40.8, 190.4)};
+  for (auto& c : v) {
+    const double x = c.x / double(kSubpixelOne), y = c.y / double(kSubpixelOne);
+    c.shade = static_cast<int32_t>(std::lround(plane(x, y) * kShadeOne));
+  }
+  auto frame = std::make_unique<Frame>();
+  frame->clear(0);
+  fill_convex(v.data(), 3, {Shading::Gouraud, 32, 0}, *frame, nullptr);
+  int drawn = 0, exact = 0;
+  for (int j = 0; j < kFrameHeight; ++j)
+    for (int i = 0; i < kFrameWidth; ++i) {
+      const uint8_t p = frame->at(i, j);
+      if (!centre_inside(v, i, j)) {
+        ASSERT_EQ(p, 0);
+        continue;
+      }
+      ASSERT_GE(p, 32);
+      ASSERT_LT(p, 48);
+      const double s = plane(i + 0.5, j + 0.5);
+      const int shade = p - 32;
+      ASSERT_LE(std::abs(shade - s), 0.5 + 0.01) << i << "," << j;
+      ++drawn;
+      exact += shade == static_cast<int>(std::floor(s + 0.5));
+    }
+  EXPECT_GT(drawn, 10000);
+  EXPECT_GE(exact, drawn * 999 / 1000);
+}
+
+TEST(Raster, GouraudAtTheTopShadeNeverSpillsIntoTheNextRamp) {
+  std::mt19937 rng(4);
+  std::uniform_int_distribution<int32_t> s(0, kMaxShade * kShadeOne);
+  for (int t = 0; t < 300; ++t) {
+    auto v = random_convex(rng, 160, 100, t % 3 == 0 ? 1.5 : 60, 3 + t % 5);
+    if (!convex_clockwise(v)) continue;
+    for (auto& c : v) c.shade = t % 2 ? kMaxShade * kShadeOne : s(rng);
+    auto frame = std::make_unique<Frame>();
+    frame->clear(0);
+    fill_convex(v.data(), static_cast<int>(v.size()), {Shading::Gouraud, 16, 0}, *frame, nullptr);
+    for (uint8_t p : frame->pixels) ASSERT_TRUE(p == 0 || (p >= 16 && p < 32)) << int(p);
+  }
+}
+
+TEST(Raster, TheDepthTestKeepsTheNearerPolygonWhateverTheOrder) {
+  std::vector<ScreenVertex> near = {at(50, 40), at(200, 40), at(200, 150), at(50, 150)};
+  std::vector<ScreenVertex> far = {at(120, 20), at(280, 20), at(280, 180), at(120, 180)};
+  for (auto& c : near) c.depth = 5000000;
+  for (auto& c : far) c.depth = 1000000;
+  for (int order = 0; order < 2; ++order) {
+    auto frame = std::make_unique<Frame>();
+    auto depth = std::make_unique<DepthBuffer>();
+    frame->clear(0);
+    depth->clear();
+    if (order == 0) {
+      fill_convex(near.data(), 4, {Shading::Flat, 16, 1}, *frame, depth.get());
+      fill_convex(far.data(), 4, {Shading::Flat, 32, 1}, *frame, depth.get());
+    } else {
+      fill_convex(far.data(), 4, {Shading::Flat, 32, 1}, *frame, depth.get());
+      fill_convex(near.data(), 4, {Shading::Flat, 16, 1}, *frame, depth.get());
+    }
+    EXPECT_EQ(frame->at(150, 100), 17) << order;  // both cover it: the near one shows
+    EXPECT_EQ(frame->at(250, 100), 33) << order;  // only the far one
+    EXPECT_EQ(frame->at(60, 100), 17) << order;   // only the near one
+    EXPECT_EQ(depth->depth[100 * kFrameWidth + 150], 5000000);
+  }
+}

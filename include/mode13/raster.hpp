@@ -28,8 +28,9 @@ inline constexpr int32_t kSubpixelOne = int32_t{1} << kSubpixelBits;
 inline constexpr int kShadeBits = 16;
 inline constexpr int32_t kShadeOne = int32_t{1} << kShadeBits;
 
-// |x|, |y| below this keep every edge product of the fill inside 64 bits.
-inline constexpr int32_t kMaxScreenCoord = int32_t{1} << 30;
+// |x|, |y| below this (sub-pixel units; 16384 pixels) keep every product of the fill's
+// edge and span setup inside 64 bits. The pipeline's guard-band clip keeps to it.
+inline constexpr int32_t kMaxScreenCoord = int32_t{1} << 18;
 
 enum class Shading { Flat, Gouraud };
 

@@ -1,1 +1,206 @@
-// placeholder: being written
+// The convex polygon filler: two edge chains walked down from the top corner, one span per
+// pixel row between them. Coverage is exact (rational edge stepping); shade and depth are
+// stepped in fixed point.
+#include "mode13/raster.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+#include "mode13/fixed.hpp"
+
+namespace mode13 {
+namespace {
+
+constexpr int64_t kHalf = kSubpixelOne / 2;       // a pixel centre's offset, sub-pixel units
+constexpr int kXFracBits = 16;                    // x of an edge for interpolation: Q16 pixels
+constexpr int64_t kXOne = int64_t{1} << kXFracBits;
+
+// The first pixel row (or column) whose centre is at or below (right of) the sub-pixel
+// coordinate c: ceil((c - 1/2 px) / 1 px). Used for rows and columns alike, so that a
+// centre exactly on an edge falls to the top and left (the top-left rule).
+constexpr int64_t first_centre_at_or_after(int64_t c) { return div_ceil(c - kHalf, kSubpixelOne); }
+
+// One edge from its upper corner a to its lower corner b, stepped one pixel row at a time.
+//   Coverage: column = ceil(num / den), num = (Xa - 1/2)(dY) + (Yc - Ya) dX, den = 16 dY,
+//   carried as the column and rem = column * den - num (0 <= rem < den), so each row costs
+//   an add and a compare, with no rounding at all.
+//   Interpolation: x in Q16 pixels, shade, depth, each stepped by a truncated increment.
+struct EdgeWalker {
+  int32_t column = 0;
+  int64_t rem = 0, den = 1;
+  int32_t column_step = 0;
+  int64_t rem_step = 0;
+  int64_t x = 0, x_step = 0;
+  int64_t shade = 0, shade_step = 0;
+  int64_t depth = 0, depth_step = 0;
+
+  // Starts the walker at pixel row `row` (which may lie above the edge's first row when the
+  // top of the polygon is above the frame).
+  void start(const ScreenVertex& a, const ScreenVertex& b, int row) {
+    const int64_t dx = int64_t{b.x} - a.x, dy = int64_t{b.y} - a.y;
+    assert(dy > 0);
+    const int64_t y_offset = row * int64_t{kSubpixelOne} + kHalf - a.y;
+    den = kSubpixelOne * dy;
+    const int64_t num = (a.x - kHalf) * dy + y_offset * dx;
+    column = static_cast<int32_t>(div_ceil(num, den));
+    rem = column * den - num;
+    const int64_t num_step = kSubpixelOne * dx;
+    column_step = static_cast<int32_t>(div_floor(num_step, den));
+    rem_step = num_step - column_step * den;
+
+    constexpr int kToX = kXFracBits - kSubpixelBits;
+    x = (int64_t{a.x} << kToX) + ((y_offset * dx) << kToX) / dy;
+    x_step = ((kSubpixelOne * dx) << kToX) / dy;
+    shade = a.shade + y_offset * (int64_t{b.shade} - a.shade) / dy;
+    shade_step = kSubpixelOne * (int64_t{b.shade} - a.shade) / dy;
+    depth = a.depth + y_offset * (int64_t{b.depth} - a.depth) / dy;
+    depth_step = kSubpixelOne * (int64_t{b.depth} - a.depth) / dy;
+  }
+
+  void step() {
+    column += column_step;
+    rem -= rem_step;
+    if (rem < 0) {
+      rem += den;
+      ++column;
+    }
+    x += x_step;
+    shade += shade_step;
+    depth += depth_step;
+  }
+};
+
+// One side of the polygon: the corners from the top one to the bottom one, walking the
+// corner list forwards (the right side of a clockwise polygon) or backwards (the left).
+struct Chain {
+  Chain(const ScreenVertex* corners, int n, int step, int top, int last)
+      : v(corners), count(n), direction(step), corner(top), bottom(last) {}
+
+  const ScreenVertex* v;
+  int count;
+  int direction;  // +1 or -1
+  int corner;     // upper corner of the current edge
+  int bottom;
+  int end_row = 0;  // first row the current edge does not cover
+  EdgeWalker edge;
+
+  int next(int i) const { return (i + direction + count) % count; }
+
+  // Moves to the edge that covers `row` and starts it there. False when the chain has no
+  // such edge (only possible for a polygon made slightly non-convex by rounding).
+  bool seek(int row) {
+    for (int guard = 0; guard < count; ++guard) {
+      const ScreenVertex& a = v[corner];
+      const ScreenVertex& b = v[next(corner)];
+      end_row = static_cast<int>(first_centre_at_or_after(b.y));
+      if (end_row > row && b.y > a.y) {
+        edge.start(a, b, row);
+        return true;
+      }
+      if (next(corner) == bottom) return false;
+      corner = next(corner);
+    }
+    return false;
+  }
+};
+
+// Interpolation across one span: the value at the first drawn pixel centre and the step
+// per pixel. Spans narrower than a pixel use the pixel width instead, so the step never
+// exceeds the difference of the ends and no value leaves their range.
+struct SpanValue {
+  int32_t start, step;
+};
+
+SpanValue span_value(int64_t left, int64_t right, int64_t width, int64_t prestep) {
+  const int64_t step = ((right - left) << kXFracBits) / std::max(width, kXOne);
+  return {static_cast<int32_t>(left + step * prestep / kXOne), static_cast<int32_t>(step)};
+}
+
+template <Shading kShading, bool kDepthTest>
+void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
+               DepthBuffer* depth) {
+  for (; row < row_end; ++row) {
+    if (row >= left.end_row && !left.seek(row)) return;
+    if (row >= right.end_row && !right.seek(row)) return;
+    const EdgeWalker& l = left.edge;
+    const EdgeWalker& r = right.edge;
+    const int x_begin = std::max<int32_t>(l.column, 0);
+    const int x_end = std::min<int32_t>(r.column, kFrameWidth);
+    if (x_begin < x_end) {
+      // Distance from the left edge to the first pixel centre drawn, Q16 pixels. The
+      // stepped x may sit a hair off the exact edge: never prestep backwards.
+      const int64_t prestep =
+          std::max<int64_t>(0, (int64_t{x_begin} << kXFracBits) + kXOne / 2 - l.x);
+      const int64_t width = r.x - l.x;
+      uint8_t* pixels = frame.row(row);
+      SpanValue shade{}, z{};
+      if constexpr (kShading == Shading::Gouraud)
+        shade = span_value(l.shade, r.shade, width, prestep);
+      if constexpr (kDepthTest) z = span_value(l.depth, r.depth, width, prestep);
+      int32_t* zrow = kDepthTest ? depth->row(row) : nullptr;
+      const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
+      int32_t s = shade.start, d = z.start;
+      for (int x = x_begin; x < x_end; ++x) {
+        if constexpr (kDepthTest) {
+          const bool hidden = d <= zrow[x];
+          if (!hidden) zrow[x] = d;
+          d += z.step;
+          if (hidden) {
+            if constexpr (kShading == Shading::Gouraud) s += shade.step;
+            continue;
+          }
+        }
+        if constexpr (kShading == Shading::Gouraud) {
+          assert(s >= -kShadeOne / 2 && s < kMaxShade * kShadeOne + kShadeOne / 2);
+          pixels[x] = static_cast<uint8_t>(style.base + ((s + kShadeOne / 2) >> kShadeBits));
+          s += shade.step;
+        } else {
+          pixels[x] = flat;
+        }
+      }
+    }
+    left.edge.step();
+    right.edge.step();
+  }
+}
+
+}  // namespace
+
+int64_t signed_area2(const ScreenVertex* v, int count) {
+  int64_t sum = 0;
+  for (int i = 0, j = count - 1; i < count; j = i++)
+    sum += int64_t{v[j].x} * v[i].y - int64_t{v[i].x} * v[j].y;
+  return sum;
+}
+
+void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+                 DepthBuffer* depth) {
+  assert(count >= 3 && count <= kMaxFillCorners);
+  int top = 0, bottom = 0;
+  for (int i = 1; i < count; ++i) {
+    assert(v[i].x > -kMaxScreenCoord && v[i].x < kMaxScreenCoord);
+    assert(v[i].y > -kMaxScreenCoord && v[i].y < kMaxScreenCoord);
+    if (v[i].y < v[top].y) top = i;
+    if (v[i].y > v[bottom].y) bottom = i;
+  }
+  const int row_begin =
+      static_cast<int>(std::max<int64_t>(first_centre_at_or_after(v[top].y), 0));
+  const int row_end =
+      static_cast<int>(std::min<int64_t>(first_centre_at_or_after(v[bottom].y), kFrameHeight));
+  if (row_begin >= row_end) return;
+
+  Chain left{v, count, -1, top, bottom};
+  Chain right{v, count, +1, top, bottom};
+  if (!left.seek(row_begin) || !right.seek(row_begin)) return;
+
+  const bool gouraud = style.shading == Shading::Gouraud;
+  if (depth != nullptr) {
+    if (gouraud) fill_rows<Shading::Gouraud, true>(left, right, row_begin, row_end, style, frame, depth);
+    else fill_rows<Shading::Flat, true>(left, right, row_begin, row_end, style, frame, depth);
+  } else {
+    if (gouraud) fill_rows<Shading::Gouraud, false>(left, right, row_begin, row_end, style, frame, depth);
+    else fill_rows<Shading::Flat, false>(left, right, row_begin, row_end, style, frame, depth);
+  }
+}
+
+}  // namespace mode13
