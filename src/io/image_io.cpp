@@ -1,1 +1,153 @@
-// placeholder: being written
+// image_io.cpp — frames to PNG (libpng) and raw index files, always through a temporary
+// file and a rename.
+#include "mode13/image_io.hpp"
+
+#include <fcntl.h>
+#include <png.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <csetjmp>
+#include <cstdio>
+#include <cstring>
+#include <new>
+#include <vector>
+
+namespace mode13 {
+namespace {
+
+[[noreturn]] void fail_write(const std::string& path, const std::string& reason) {
+  throw IoError(path + ": cannot write: " + reason);
+}
+
+// ---- PNG encoding into memory ----------------------------------------------------------
+// libpng reports errors by longjmp (its documented mechanism); throwing a C++ exception
+// through libpng's C frames is not safe. So the encoder below keeps only trivially
+// destructible locals between setjmp and any libpng call, and the output goes into memory
+// first: the file is written only once the whole PNG exists.
+
+struct PngState {
+  std::string* out;
+  char message[200];  // libpng's error text, if any
+};
+
+void png_error_fn(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngState*>(png_get_error_ptr(png));
+  std::snprintf(state->message, sizeof state->message, "%s", message ? message : "libpng error");
+  png_longjmp(png, 1);
+}
+
+void png_warning_fn(png_structp, png_const_charp) {}
+
+void png_write_fn(png_structp png, png_bytep data, png_size_t length) {
+  auto* state = static_cast<PngState*>(png_get_io_ptr(png));
+  bool ok = true;
+  try {
+    state->out->append(reinterpret_cast<const char*>(data), length);
+  } catch (const std::bad_alloc&) {
+    ok = false;  // no exception may cross libpng; report through png_error instead
+  }
+  if (!ok) png_error(png, "out of memory");
+}
+
+void png_flush_fn(png_structp) {}
+
+// Encodes 8-bit RGB rows as a PNG into state.out; false (with state.message) on failure.
+bool encode_png(PngState& state, const uint8_t* rgb, int width, int height) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, png_error_fn,
+                                            png_warning_fn);
+  if (png == nullptr) {
+    std::snprintf(state.message, sizeof state.message, "cannot create PNG writer");
+    return false;
+  }
+  png_infop info = png_create_info_struct(png);
+  if (info == nullptr) {
+    png_destroy_write_struct(&png, nullptr);
+    std::snprintf(state.message, sizeof state.message, "cannot create PNG info");
+    return false;
+  }
+  // png and info are not modified after setjmp, so they keep their values after longjmp.
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, &state, png_write_fn, png_flush_fn);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
+               8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  const size_t stride = static_cast<size_t>(width) * 3;
+  for (int y = 0; y < height; ++y) {
+    // libpng's row pointer is non-const but it does not write through it.
+    png_write_row(png, const_cast<png_bytep>(rgb + static_cast<size_t>(y) * stride));
+  }
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const Frame& frame, const Palette& palette) {
+  std::vector<uint8_t> rgb(static_cast<size_t>(kFramePixels) * 3);
+  for (int i = 0; i < kFramePixels; ++i) {
+    const Rgb c = palette.colors[frame.pixels[i]];
+    rgb[3 * i + 0] = c.r;
+    rgb[3 * i + 1] = c.g;
+    rgb[3 * i + 2] = c.b;
+  }
+  write_png_rgb(path, rgb.data(), kFrameWidth, kFrameHeight);
+}
+
+void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int height) {
+  if (rgb == nullptr || width <= 0 || height <= 0) {
+    fail_write(path, "bad image " + std::to_string(width) + "x" + std::to_string(height) +
+                         (rgb == nullptr ? " (no pixels)" : ""));
+  }
+  std::string bytes;
+  PngState state{&bytes, {}};
+  if (!encode_png(state, rgb, width, height)) fail_write(path, state.message);
+  write_file_atomically(path, bytes);
+}
+
+void write_indices(const std::string& path, const Frame& frame) {
+  write_file_atomically(path, std::string(frame.pixels.begin(), frame.pixels.end()));
+}
+
+// The temporary is PATH.tmp-PID-N, created with O_EXCL and mode 0666 (less the umask, as
+// for any new file); it is written, fsync'ed, closed and renamed over PATH. On any failure
+// it is removed and IoError names PATH.
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+  static std::atomic<unsigned> counter{0};
+  std::string temp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    temp = path + ".tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
+    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) fail_write(path, std::strerror(errno));
+  }
+  if (fd < 0) fail_write(path, "no free temporary name");
+  const char* data = bytes.data();
+  size_t left = bytes.size();
+  int error = 0;
+  while (left > 0 && error == 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      error = errno;
+    } else {
+      data += n;
+      left -= static_cast<size_t>(n);
+    }
+  }
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error == 0 && std::rename(temp.c_str(), path.c_str()) != 0) error = errno;
+  if (error != 0) {
+    std::remove(temp.c_str());
+    fail_write(path, std::strerror(error));
+  }
+}
+
+}  // namespace mode13
