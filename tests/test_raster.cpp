@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <random>
 #include <vector>
@@ -23,9 +24,10 @@ ScreenVertex at(double x_pixels, double y_pixels, int32_t shade = 0) {
 }
 
 // An independent coverage test for one pixel centre, from edge functions in exact integers.
-// For a clockwise polygon (y down) the inside of each edge a->b has cross((b-a),(p-a)) > 0;
-// a centre exactly on an edge counts when the edge is a top edge (horizontal, the inside
-// below it: running towards +x) or a left edge (running upwards, towards -y).
+// For a front face (clockwise in the y-down frame, counter-clockwise to the eye) the inside
+// of each edge a->b has cross((b-a),(p-a)) < 0; a centre exactly on an edge counts when the
+// edge is a top edge (horizontal with the inside below it: running towards -x) or a left
+// edge (the inside to its right: running down, towards +y).
 bool centre_inside(const std::vector<ScreenVertex>& v, int i, int j) {
   const int64_t px = int64_t{i} * kSubpixelOne + kSubpixelOne / 2;
   const int64_t py = int64_t{j} * kSubpixelOne + kSubpixelOne / 2;
@@ -36,10 +38,10 @@ bool centre_inside(const std::vector<ScreenVertex>& v, int i, int j) {
     const int64_t ex = int64_t{b.x} - a.x, ey = int64_t{b.y} - a.y;
     if (ex == 0 && ey == 0) continue;  // a repeated corner is no edge
     const int64_t e = ex * (py - a.y) - ey * (px - a.x);
-    if (e < 0) return false;
+    if (e > 0) return false;
     if (e == 0) {
-      const bool top = ey == 0 && ex > 0;
-      const bool left = ey < 0;
+      const bool top = ey == 0 && ex < 0;
+      const bool left = ey > 0;
       if (!(top || left)) return false;
     }
   }
@@ -56,14 +58,14 @@ std::vector<int> coverage(const std::vector<ScreenVertex>& v) {
   return written;
 }
 
-// A random convex polygon: corners at sorted random angles on a jittered ellipse,
-// clockwise on the screen (increasing angle with y down).
+// A random convex front face: corners at random angles on an ellipse, in decreasing
+// order of angle (with y down that is counter-clockwise to the eye).
 std::vector<ScreenVertex> random_convex(std::mt19937& rng, double cx, double cy, double radius,
                                         int corners) {
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<double> angles(corners);
   for (double& a : angles) a = u(rng) * 6.283185307179586;
-  std::sort(angles.begin(), angles.end());
+  std::sort(angles.begin(), angles.end(), std::greater<>());
   const double rx = radius * (0.3 + u(rng)), ry = radius * (0.3 + u(rng));
   std::vector<ScreenVertex> v;
   for (double a : angles) v.push_back(at(cx + rx * std::cos(a), cy + ry * std::sin(a)));
@@ -78,15 +80,16 @@ bool convex_clockwise(const std::vector<ScreenVertex>& v) {
   for (size_t k = 0; k < n; ++k) {
     const ScreenVertex &a = v[k], &b = v[(k + 1) % n], &c = v[(k + 2) % n];
     const int64_t turn = (int64_t{b.x} - a.x) * (int64_t{c.y} - b.y) - (int64_t{b.y} - a.y) * (int64_t{c.x} - b.x);
-    if (turn < 0) return false;
+    if (turn > 0) return false;
   }
   return signed_area2(v.data(), static_cast<int>(n)) > 0;
 }
 
 }  // namespace
 
-TEST(Raster, ClockwiseOnScreenHasPositiveArea) {
-  std::vector<ScreenVertex> cw = {at(0, 0), at(10, 0), at(10, 10), at(0, 10)};
+TEST(Raster, FrontFacesHavePositiveArea) {
+  // top-left, bottom-left, bottom-right, top-right: counter-clockwise to the eye
+  std::vector<ScreenVertex> cw = {at(0, 0), at(0, 10), at(10, 10), at(10, 0)};
   EXPECT_GT(signed_area2(cw.data(), 4), 0);
   std::reverse(cw.begin(), cw.end());
   EXPECT_LT(signed_area2(cw.data(), 4), 0);
@@ -99,7 +102,7 @@ TEST(Raster, ClockwiseOnScreenHasPositiveArea) {
 
 TEST(Raster, CentresOnLeftAndTopEdgesAreInsideRightAndBottomOutside) {
   // Edges exactly through pixel centres: x = 2.5 and 6.5, y = 3.5 and 7.5.
-  const auto written = coverage({at(2.5, 3.5), at(6.5, 3.5), at(6.5, 7.5), at(2.5, 7.5)});
+  const auto written = coverage({at(2.5, 3.5), at(2.5, 7.5), at(6.5, 7.5), at(6.5, 3.5)});
   for (int j = 0; j < 12; ++j)
     for (int i = 0; i < 12; ++i) {
       const bool expected = i >= 2 && i < 6 && j >= 3 && j < 7;
@@ -134,7 +137,7 @@ TEST(Raster, SnappedCornersOnCentresFollowTheRule) {
   for (int t = 0; t < 3000; ++t) {
     std::vector<ScreenVertex> v = {at(c(rng) + 0.5, c(rng) + 0.5), at(c(rng) + 0.5, c(rng) + 0.5),
                                    at(c(rng), c(rng) + 0.5)};
-    if (signed_area2(v.data(), 3) <= 0) std::swap(v[1], v[2]);
+    if (signed_area2(v.data(), 3) <= 0) std::swap(v[1], v[2]);  // make it a front face
     if (signed_area2(v.data(), 3) <= 0) continue;
     const auto written = coverage(v);
     for (int j = 0; j < 90; ++j)
@@ -161,7 +164,7 @@ TEST(Raster, AFanSharingEdgesCoversItsOutlineExactlyOnce) {
     const double cx = 160 + 40 * jitter(rng), cy = 100 + 30 * jitter(rng);
     std::vector<ScreenVertex> outline;
     for (int k = 0; k < 24; ++k) {
-      const double a = 6.283185307179586 * (k + 0.3 * jitter(rng)) / 24;
+      const double a = -6.283185307179586 * (k + 0.3 * jitter(rng)) / 24;  // front-facing order
       outline.push_back(at(cx + 120 * std::cos(a), cy + 80 * std::sin(a)));
     }
     const ScreenVertex centre = at(cx + jitter(rng), cy + jitter(rng));
@@ -200,19 +203,19 @@ TEST(Raster, AGridOfJitteredQuadsCoversItsRectangleExactlyOnce) {
   for (int r = 0; r < kRows; ++r)
     for (int c = 0; c < kCols; ++c) {
       auto idx = [&](int rr, int cc) { return corner[rr * (kCols + 1) + cc]; };
-      // Alternate quads and pairs of triangles (both diagonals), clockwise on screen.
+      // Alternate quads and pairs of triangles (both diagonals), all front faces.
       if ((r + c) % 3 == 0) {
-        accumulate({idx(r, c), idx(r, c + 1), idx(r + 1, c + 1), idx(r + 1, c)}, count);
+        accumulate({idx(r, c), idx(r + 1, c), idx(r + 1, c + 1), idx(r, c + 1)}, count);
       } else if ((r + c) % 3 == 1) {
-        accumulate({idx(r, c), idx(r, c + 1), idx(r + 1, c + 1)}, count);
-        accumulate({idx(r, c), idx(r + 1, c + 1), idx(r + 1, c)}, count);
+        accumulate({idx(r, c), idx(r + 1, c + 1), idx(r, c + 1)}, count);
+        accumulate({idx(r, c), idx(r + 1, c), idx(r + 1, c + 1)}, count);
       } else {
-        accumulate({idx(r, c), idx(r, c + 1), idx(r + 1, c)}, count);
-        accumulate({idx(r, c + 1), idx(r + 1, c + 1), idx(r + 1, c)}, count);
+        accumulate({idx(r, c), idx(r + 1, c), idx(r, c + 1)}, count);
+        accumulate({idx(r, c + 1), idx(r + 1, c), idx(r + 1, c + 1)}, count);
       }
     }
-  const auto whole = coverage({corner[0], corner[kCols], corner[(kRows + 1) * (kCols + 1) - 1],
-                               corner[kRows * (kCols + 1)]});
+  const auto whole = coverage({corner[0], corner[kRows * (kCols + 1)],
+                               corner[(kRows + 1) * (kCols + 1) - 1], corner[kCols]});
   for (int p = 0; p < kFramePixels; ++p)
     ASSERT_EQ(count[p], whole[p]) << "pixel " << p % kFrameWidth << "," << p / kFrameWidth;
 }
@@ -223,11 +226,11 @@ TEST(Raster, PolygonsBeyondEveryScreenEdgeAreCutExactly) {
   // frame has no outside: an out-of-range write would corrupt a neighbouring row instead,
   // which the exact comparison catches).
   const std::vector<std::vector<ScreenVertex>> cases = {
-      {at(-50.2, 20.3), at(40.7, 30.1), at(-10.4, 90.6)},            // left
-      {at(300.3, 20.1), at(380.9, 60.2), at(290.6, 110.4)},          // right
-      {at(100.1, -60.2), at(180.7, -5.3), at(120.2, 40.8)},          // top
-      {at(100.4, 170.2), at(190.1, 230.6), at(80.3, 260.7)},         // bottom
-      {at(-500, -400), at(900, -300), at(800, 700), at(-600, 600)},  // all four
+      {at(-50.2, 20.3), at(-10.4, 90.6), at(40.7, 30.1)},            // left
+      {at(300.3, 20.1), at(290.6, 110.4), at(380.9, 60.2)},          // right
+      {at(100.1, -60.2), at(120.2, 40.8), at(180.7, -5.3)},          // top
+      {at(100.4, 170.2), at(80.3, 260.7), at(190.1, 230.6)},         // bottom
+      {at(-500, -400), at(-600, 600), at(800, 700), at(900, -300)},  // all four
   };
   for (size_t c = 0; c < cases.size(); ++c) {
     const auto& v = cases[c];
@@ -243,7 +246,7 @@ TEST(Raster, GouraudFollowsALinearShadeAndStaysInRange) {
   // A triangle whose corner shades come from one plane s(x, y) = 1 + x/40 + y/50: every
   // drawn pixel must show round(s) at its centre, give or take the last bit.
   auto plane = [](double x, double y) { return 1.0 + x / 40.0 + y / 50.0; };
-  std::vector<ScreenVertex> v = {at(10.3, 5.7), at(300.2, 60.1), at(40.8, 190.4)};
+  std::vector<ScreenVertex> v = {at(10.3, 5.7), at(40.8, 190.4), at(300.2, 60.1)};
   for (auto& c : v) {
     const double x = c.x / double(kSubpixelOne), y = c.y / double(kSubpixelOne);
     c.shade = static_cast<int32_t>(std::lround(plane(x, y) * kShadeOne));
@@ -286,8 +289,8 @@ TEST(Raster, GouraudAtTheTopShadeNeverSpillsIntoTheNextRamp) {
 }
 
 TEST(Raster, TheDepthTestKeepsTheNearerPolygonWhateverTheOrder) {
-  std::vector<ScreenVertex> near = {at(50, 40), at(200, 40), at(200, 150), at(50, 150)};
-  std::vector<ScreenVertex> far = {at(120, 20), at(280, 20), at(280, 180), at(120, 180)};
+  std::vector<ScreenVertex> near = {at(50, 40), at(50, 150), at(200, 150), at(200, 40)};
+  std::vector<ScreenVertex> far = {at(120, 20), at(120, 180), at(280, 180), at(280, 20)};
   for (auto& c : near) c.depth = 5000000;
   for (auto& c : far) c.depth = 1000000;
   for (int order = 0; order < 2; ++order) {

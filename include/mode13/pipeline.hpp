@@ -6,7 +6,11 @@
 //   Projection        gluPerspective(60 deg, 4/3) into the 320x200 viewport:
 //                     x_s = 160 + f_x x / -z, y_s = 100 - f_y y / -z,
 //                     f_y = 100 / tan 30 deg, f_x = 1.2 f_y; near plane z = -0.05, clipped
-//                     in 3D before projection; the screen edges are clipped by the fill.
+//                     in 3D before projection. The screen edges are clipped exactly by the
+//                     fill; a polygon reaching beyond a guard band of kGuardPixels around
+//                     the screen centre is first clipped in 3D against the band's planes
+//                     too, which keeps the fill's numbers small (a convex polygon stays
+//                     convex under both clips).
 //   Lighting          the light is carried into object space (the seed: "move the light
 //                     source into object space"): the inverse rotation R^T turns the light
 //                     vector instead of R turning every normal, which is the same dot
@@ -30,6 +34,7 @@ namespace mode13 {
 inline constexpr int32_t kNearZ = 3277;            // round(0.05 * 65536)
 inline constexpr int64_t kFocalX = 13621402;       // round(1.2 * 100 / tan 30deg * 65536)
 inline constexpr int64_t kFocalY = 11351168;       // round(100 / tan 30deg * 65536)
+inline constexpr int64_t kGuardPixels = 8192;
 
 enum class LightKind { Point, Sun };
 
@@ -62,6 +67,7 @@ struct Workspace {
   std::vector<Vec3Pos> view;            // view-space positions
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
   std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits
+  std::vector<uint8_t> outside;         // clip planes each position is outside of
 };
 
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params);

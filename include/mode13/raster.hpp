@@ -6,7 +6,12 @@
 //                        pixel (i, j) centred at (i + 1/2, j + 1/2).
 //   ScreenVertex.shade   Gouraud shade with kShadeBits fraction bits, 0..15 (unused flat).
 //   ScreenVertex.depth   the depth key of frame.hpp (unused without a depth test).
-//   Winding              front faces run clockwise on the screen: signed_area2 > 0.
+//   Winding              a front face runs clockwise in the screen's frame (x right, y
+//                        down): the seed's convention. That frame is the mirror image of
+//                        the y-up plane, so a person watching the display, who sees the face
+//                        from the front, sees its corners run counter-clockwise, as in the
+//                        OBJ file; no indices are reversed. signed_area2 > 0 for a front
+//                        face.
 //   Fill rule            a pixel is drawn when its centre lies inside the polygon; a centre
 //                        exactly on an edge is inside on a left or top edge and outside on a
 //                        right or bottom edge (top-left rule), so polygons that share an edge
@@ -40,7 +45,8 @@ struct ScreenVertex {
   int32_t depth = 0;
 };
 
-// Twice the signed area, in sub-pixel units squared: > 0 when clockwise on the screen.
+// Twice the signed area, in sub-pixel units squared, sum of x_i y_(i-1) - x_(i-1) y_i:
+// > 0 when clockwise in the screen's frame (a front face).
 int64_t signed_area2(const ScreenVertex* v, int count);
 
 struct FillStyle {
@@ -49,7 +55,7 @@ struct FillStyle {
   uint8_t flat_shade = 0; // 0..15, for Flat
 };
 
-// Fills a convex, clockwise polygon of 3..kMaxFillCorners corners. With depth != nullptr,
+// Fills a convex front-facing polygon of 3..kMaxFillCorners corners. With depth != nullptr,
 // a pixel is drawn only where its depth key is greater than the buffer's, which it then
 // takes.
 void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,

@@ -71,7 +71,7 @@ struct EdgeWalker {
 };
 
 // One side of the polygon: the corners from the top one to the bottom one, walking the
-// corner list forwards (the right side of a clockwise polygon) or backwards (the left).
+// corner list forwards (the left side of a front face) or backwards (the right side).
 struct Chain {
   Chain(const ScreenVertex* corners, int n, int step, int top, int last)
       : v(corners), count(n), direction(step), corner(top), bottom(last) {}
@@ -169,7 +169,7 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
 int64_t signed_area2(const ScreenVertex* v, int count) {
   int64_t sum = 0;
   for (int i = 0, j = count - 1; i < count; j = i++)
-    sum += int64_t{v[j].x} * v[i].y - int64_t{v[i].x} * v[j].y;
+    sum += int64_t{v[i].x} * v[j].y - int64_t{v[j].x} * v[i].y;
   return sum;
 }
 
@@ -189,8 +189,9 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
       static_cast<int>(std::min<int64_t>(first_centre_at_or_after(v[bottom].y), kFrameHeight));
   if (row_begin >= row_end) return;
 
-  Chain left{v, count, -1, top, bottom};
-  Chain right{v, count, +1, top, bottom};
+  // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
+  Chain left{v, count, +1, top, bottom};
+  Chain right{v, count, -1, top, bottom};
   if (!left.seek(row_begin) || !right.seek(row_begin)) return;
 
   const bool gouraud = style.shading == Shading::Gouraud;
