@@ -1,1 +1,25 @@
-int main() { return 0; }
+// mode13: one executable, one subcommand per job. Exit status 0 on success, 1 for bad input
+// (the message names file:line), 2 for bad usage.
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mode13::app;
+  CLI::App app{"mode13 — an integer-only, DOS-style 3D demo engine (320x200, 256 colours)"};
+  app.set_version_flag("--version", "mode13 0.1");
+  app.require_subcommand(1);
+  Command render = add_render_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  for (CLI::App* command : app.get_subcommands()) {
+    if (command->get_name() == "render") return render();
+  }
+  return kExitUsage;
+}

@@ -1,1 +1,65 @@
-// placeholder: being written
+#include "mode13/scene.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "mode13/obj.hpp"
+#include "mode13/prepare.hpp"
+#include "mode13/shapes.hpp"
+
+namespace mode13 {
+
+Angle angle_from_degrees(double degrees) {
+  const double turns = degrees / 360.0;
+  const double fraction = turns - std::floor(turns);  // [0, 1)
+  return Angle{static_cast<uint32_t>(static_cast<uint64_t>(std::llround(fraction * 4294967296.0)))};
+}
+
+int32_t pos_from_units(double units) {
+  if (!(std::abs(units) < static_cast<double>(kMaxCoord) / kPosOne))
+    throw std::invalid_argument("length " + std::to_string(units) + " is beyond the limit of ±" +
+                                std::to_string(kMaxCoord / kPosOne) + " units");
+  return static_cast<int32_t>(std::lround(units * kPosOne));
+}
+
+Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
+  MeshData data;
+  if (options.mesh_path.empty()) {
+    data = builtin_shape(options.shape);  // built-in shapes keep their stated size
+  } else {
+    data = load_obj(options.mesh_path, warnings);
+    if (options.fit) fit_unit(data);
+  }
+  return prepare_mesh(data, {.vertex_normals = options.shading == Shading::Gouraud});
+}
+
+Palette load_scene_palette(const SceneOptions& options) {
+  return options.palette_path.empty() ? default_palette() : load_palette(options.palette_path);
+}
+
+DrawParams draw_params(const SceneOptions& options, int frame_index) {
+  DrawParams p;
+  p.yaw = angle_from_degrees(options.yaw + kSpinYawPerFrame * frame_index);
+  p.pitch = angle_from_degrees(options.pitch + kSpinPitchPerFrame * frame_index);
+  p.roll = angle_from_degrees(options.roll);
+  p.distance = pos_from_units(options.distance);
+  p.shading = options.shading;
+  p.ambient = options.ambient;
+  p.ramp = options.ramp;
+  p.light.kind = options.light_kind;
+  const auto [x, y, z] = options.light;
+  if (options.light_kind == LightKind::Sun) {
+    const double length = std::sqrt(x * x + y * y + z * z);
+    if (!(length > 0) || !std::isfinite(length))
+      throw std::invalid_argument("the sun's direction must be a non-zero finite vector");
+    auto unit = [&](double c) { return Q12::from_raw(static_cast<int32_t>(std::lround(c / length * kQ12One))); };
+    p.light.direction = {unit(x), unit(y), unit(z)};
+  } else {
+    p.light.position = {pos_from_units(x), pos_from_units(y), pos_from_units(z)};
+    if (p.light.position == Vec3Pos{0, 0, -p.distance})
+      throw std::invalid_argument("the point light sits at the object's centre");
+  }
+  return p;
+}
+
+}  // namespace mode13
