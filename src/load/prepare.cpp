@@ -1,1 +1,229 @@
-// placeholder: being written
+// prepare.cpp — fit_unit and prepare_mesh (prepare.hpp): from double to the pipeline's
+// fixed point, once, at load time.
+//
+// Rounding: fixed.hpp's one rule, to nearest with ties toward +infinity (floor(x + 1/2)),
+// for positions (kPosBits) and normals (Q12) alike.
+#include "mode13/prepare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <unordered_map>
+
+#include "mode13/fixed.hpp"
+
+namespace mode13 {
+namespace {
+
+// Far more than any mesh this engine draws at 320x200, and small enough that corner
+// indices, counts and per-frame buffers stay comfortably inside 32 bits and memory.
+constexpr size_t kMaxPositions = 1'000'000;
+constexpr size_t kMaxPolygons = 1'000'000;
+
+// The closed-convex test allows a position up to this far (x the mesh radius) in front of
+// a face plane. Not 1e-9: an OBJ file written with %.9g (write_obj, assets/sphere.obj)
+// moves each coordinate by up to 5e-10, which the lever of a thin face magnifies to 1.1e-9
+// for the built-in sphere. 1e-6 of the radius is 1/15 of a Q16 step for a fitted mesh, so a
+// dent that shallow cannot show; culling alone still draws it right.
+constexpr double kConvexTolerance = 1e-6;
+
+// The first three corners are treated as collinear — their cross product no longer gives
+// the plane's direction — when |e1 x e2| < this x |e1| |e2| (an angle under ~1e-6 rad).
+constexpr double kCollinearSine = 1e-6;
+
+Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
+
+// x rounded to nearest, ties toward +infinity (fixed.hpp), exact for every double.
+double round_half_up(double x) {
+  double r = std::floor(x);
+  return x - r >= 0.5 ? r + 1 : r;
+}
+
+Vec3Q12 to_q12(const Vec3d& unit) {
+  auto q = [](double v) {
+    return Q12::from_raw(static_cast<int32_t>(round_half_up(v * kQ12One)));
+  };
+  return {q(unit[0]), q(unit[1]), q(unit[2])};
+}
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// The unit face normal: the seed's formula, n = (p1 - p2) x (p1 - p3) = (p2 - p1) x (p3 - p1),
+// which for corners counter-clockwise about the front (right-handed) points out of the
+// front. When the first three corners are (nearly) collinear it fixes no direction — a
+// convex polygon may start with a straight-on corner — and the Newell normal, which uses
+// every corner and is what clean_polygons judged the polygon by, is taken instead; likewise
+// in the (impossible for a convex polygon) case that the two disagree in sign.
+Vec3d face_normal(const MeshData& data, const PolygonData& poly) {
+  const auto& c = poly.corners;
+  const Vec3d& p1 = data.positions[c[0]];
+  const Vec3d e1 = sub(data.positions[c[1]], p1);
+  const Vec3d e2 = sub(data.positions[c[2]], p1);
+  Vec3d n = cross(e1, e2);
+  Vec3d newell{};
+  for (size_t i = 0; i < c.size(); ++i) {
+    const Vec3d a = sub(data.positions[c[i]], p1);
+    const Vec3d b = sub(data.positions[c[(i + 1) % c.size()]], p1);
+    const Vec3d x = cross(a, b);
+    for (int k = 0; k < 3; ++k) newell[k] += x[k];
+  }
+  double len = length(n);
+  if (len < kCollinearSine * length(e1) * length(e2) || dot(n, newell) <= 0) {
+    n = newell;
+    len = length(n);
+  }
+  if (!(len > 0)) {
+    throw LoadError(data.source + ":" + std::to_string(poly.line) +
+                    ": zero-area polygon (expected clean_polygons to have dropped it)");
+  }
+  return {n[0] / len, n[1] / len, n[2] / len};
+}
+
+uint64_t edge_key(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
+
+// Every edge shared by exactly two polygons in opposite directions, and every position on
+// or behind every face plane (within kConvexTolerance x radius).
+bool is_closed_convex(const MeshData& data, const std::vector<Vec3d>& normals) {
+  std::unordered_map<uint64_t, int> directed;
+  for (const PolygonData& p : data.polygons) {
+    const size_t n = p.corners.size();
+    for (size_t i = 0; i < n; ++i) ++directed[edge_key(p.corners[i], p.corners[(i + 1) % n])];
+  }
+  for (const auto& [key, count] : directed) {
+    if (count != 1) return false;
+    auto twin = directed.find(edge_key(static_cast<uint32_t>(key), static_cast<uint32_t>(key >> 32)));
+    if (twin == directed.end() || twin->second != 1) return false;
+  }
+  // The plane test costs positions x polygons. Beyond kMaxConvexTests the mesh is reported
+  // as not closed-convex: the pipeline then uses its depth test, which is exact for any
+  // mesh, only slower.
+  constexpr double kMaxConvexTests = 1e9;
+  if (static_cast<double>(data.positions.size()) * static_cast<double>(data.polygons.size()) >
+      kMaxConvexTests) {
+    return false;
+  }
+  double radius = 0;
+  for (const Vec3d& p : data.positions) radius = std::max(radius, length(p));
+  const double tolerance = kConvexTolerance * radius;
+  for (size_t k = 0; k < data.polygons.size(); ++k) {
+    const Vec3d& origin = data.positions[data.polygons[k].corners[0]];
+    for (const Vec3d& p : data.positions) {
+      if (dot(sub(p, origin), normals[k]) > tolerance) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void fit_unit(MeshData& mesh) {
+  if (mesh.positions.empty()) return;
+  Vec3d lo = mesh.positions[0], hi = lo;
+  for (const Vec3d& p : mesh.positions) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  }
+  const Vec3d centre{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+  double radius = 0;
+  for (const Vec3d& p : mesh.positions) radius = std::max(radius, length(sub(p, centre)));
+  if (length(centre) <= 1e-9 && std::abs(radius - 1) <= 1e-9) return;  // already fitted
+  // A mesh of one point cannot be scaled to radius 1; it is only centred.
+  const double scale = radius > 0 ? 1 / radius : 1;
+  for (Vec3d& p : mesh.positions) {
+    for (int k = 0; k < 3; ++k) p[k] = (p[k] - centre[k]) * scale;
+  }
+}
+
+Mesh prepare_mesh(const MeshData& data, PrepareOptions options) {
+  if (data.positions.size() > kMaxPositions || data.polygons.size() > kMaxPolygons) {
+    throw LoadError(data.source + ": " + std::to_string(data.positions.size()) +
+                    " vertices and " + std::to_string(data.polygons.size()) +
+                    " polygons (expected at most " + std::to_string(kMaxPositions) +
+                    " of each)");
+  }
+  Mesh mesh;
+  mesh.positions.reserve(data.positions.size());
+  constexpr double kLimit = static_cast<double>(kMaxCoord) / kPosOne;  // 16384 units
+  uint64_t farthest2 = 0;
+  for (const Vec3d& p : data.positions) {
+    int32_t q[3];
+    for (int k = 0; k < 3; ++k) {
+      if (!(std::abs(p[k]) < kLimit)) {
+        throw LoadError(data.source + ": coordinate " + format_number(p[k]) +
+                        " beyond the limit ±16384 of the fixed-point format");
+      }
+      q[k] = static_cast<int32_t>(round_half_up(p[k] * kPosOne));
+    }
+    mesh.positions.push_back({q[0], q[1], q[2]});
+    // |q| <= 2^30 each, so the sum of squares is below 2^62.
+    const uint64_t d2 = static_cast<uint64_t>(int64_t{q[0]} * q[0]) +
+                        static_cast<uint64_t>(int64_t{q[1]} * q[1]) +
+                        static_cast<uint64_t>(int64_t{q[2]} * q[2]);
+    farthest2 = std::max(farthest2, d2);
+  }
+  // Rounded up, so that the radius bounds every position.
+  uint64_t r = isqrt(farthest2);
+  if (r * r < farthest2) ++r;
+  mesh.radius = static_cast<int32_t>(r);  // <= sqrt(3) 2^30 < 2^31
+
+  std::vector<Vec3d> normals;
+  normals.reserve(data.polygons.size());
+  mesh.polygons.reserve(data.polygons.size());
+  for (const PolygonData& poly : data.polygons) {
+    const std::string at = data.source + ":" + std::to_string(poly.line) + ": ";
+    if (poly.corners.size() < 3 || poly.corners.size() > static_cast<size_t>(kMaxPolygonCorners)) {
+      throw LoadError(at + "polygon with " + std::to_string(poly.corners.size()) +
+                      " corners (expected 3.." + std::to_string(kMaxPolygonCorners) +
+                      "; clean_polygons splits larger ones)");
+    }
+    for (uint32_t c : poly.corners) {
+      if (c >= data.positions.size()) {
+        throw LoadError(at + "corner index " + std::to_string(c) + " out of range (expected below " +
+                        std::to_string(data.positions.size()) + ")");
+      }
+    }
+    normals.push_back(face_normal(data, poly));
+    Polygon out;
+    out.first = static_cast<uint32_t>(mesh.corners.size());
+    out.count = static_cast<uint32_t>(poly.corners.size());
+    out.normal = to_q12(normals.back());
+    mesh.corners.insert(mesh.corners.end(), poly.corners.begin(), poly.corners.end());
+    mesh.polygons.push_back(out);
+  }
+
+  if (options.vertex_normals) {
+    std::vector<Vec3d> sum(data.positions.size(), Vec3d{0, 0, 0});
+    for (size_t k = 0; k < data.polygons.size(); ++k) {
+      for (uint32_t c : data.polygons[k].corners) {
+        for (int i = 0; i < 3; ++i) sum[c][i] += normals[k][i];
+      }
+    }
+    mesh.vertex_normals.reserve(sum.size());
+    for (const Vec3d& s : sum) {
+      const double len = length(s);
+      // A position no polygon uses is never drawn, and normals that cancel (faces meeting
+      // back to back) have no mean direction: either gets +z, any unit vector would do.
+      if (len < 1e-9) {
+        mesh.vertex_normals.push_back(to_q12({0, 0, 1}));
+      } else {
+        mesh.vertex_normals.push_back(to_q12({s[0] / len, s[1] / len, s[2] / len}));
+      }
+    }
+  }
+  mesh.closed_convex = !data.polygons.empty() && is_closed_convex(data, normals);
+  return mesh;
+}
+
+}  // namespace mode13
