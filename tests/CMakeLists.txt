@@ -15,7 +15,7 @@ mode13_test(test_core test_fixed.cpp test_angle.cpp test_vec.cpp test_raster.cpp
             test_pipeline.cpp)
 mode13_test(test_load test_obj.cpp test_prepare.cpp test_shapes.cpp)
 mode13_test(test_palette_io test_palette.cpp test_image_io.cpp)
-mode13_test(test_cli test_cli.cpp test_golden.cpp)
+mode13_test(test_cli cli_runner.cpp test_cli.cpp test_golden.cpp)
 add_dependencies(test_cli mode13)
 
 # Accuracy against Mesa's fixed-function renderer through OSMesa. Links OSMesa only, never
