@@ -25,6 +25,7 @@ target_include_directories(mode13_core PUBLIC include)
 # Loading: OBJ files, built-in shapes, fitting, normals, palettes, scene options.
 # Floating point is allowed here.
 add_library(mode13_load STATIC
+  src/load/files.cpp
   src/load/obj.cpp
   src/load/clean.cpp
   src/load/shapes.cpp

@@ -9,6 +9,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "mode13/files.hpp"
 #include "mode13/obj.hpp"
 #include "mode13/prepare.hpp"
 #include "mode13/shapes.hpp"
@@ -599,7 +600,7 @@ TEST(ObjWrite, FailureNamesThePathAndLeavesNoTemporaryFile) {
   try {
     write_obj(make_cube(), missing_dir);
     FAIL() << "no error";
-  } catch (const LoadError& e) {
+  } catch (const IoError& e) {
     EXPECT_TRUE(contains(e.what(), missing_dir + ": cannot write")) << e.what();
   }
   // A directory in the way: the rename fails after the temporary file was written.
@@ -608,7 +609,7 @@ TEST(ObjWrite, FailureNamesThePathAndLeavesNoTemporaryFile) {
   try {
     write_obj(make_cube(), folder);
     FAIL() << "no error";
-  } catch (const LoadError& e) {
+  } catch (const IoError& e) {
     EXPECT_TRUE(contains(e.what(), folder + ": cannot write")) << e.what();
   }
   EXPECT_EQ(dir.entries(), 1u);  // only folder.obj itself

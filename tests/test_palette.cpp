@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mode13/frame.hpp"
+#include "mode13/files.hpp"
 #include "mode13/palette.hpp"
 
 namespace mode13 {
@@ -346,8 +347,8 @@ TEST(PaletteFiles, WriteFailureThrowsAndLeavesNothing) {
   TempDir dir;
   const std::string target = dir.path() + "/sub";
   std::filesystem::create_directory(target);
-  EXPECT_THROW(write_palette(default_palette(), target), LoadError);  // a directory
-  EXPECT_THROW(write_palette(default_palette(), "/nonexistent-dir/p.gpl"), LoadError);
+  EXPECT_THROW(write_palette(default_palette(), target), IoError);  // a directory
+  EXPECT_THROW(write_palette(default_palette(), "/nonexistent-dir/p.gpl"), IoError);
   int entries = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
   EXPECT_EQ(entries, 1);  // just "sub"

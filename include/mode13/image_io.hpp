@@ -5,14 +5,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "mode13/files.hpp"  // IoError, write_file_atomically
 #include "mode13/frame.hpp"
 #include "mode13/palette.hpp"
 
 namespace mode13 {
-
-struct IoError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // 320x200 8-bit RGB PNG: the frame expanded through the palette (libpng).
 void write_png(const std::string& path, const Frame& frame, const Palette& palette);
@@ -22,8 +19,5 @@ void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int h
 
 // The raw 64000-byte index frame.
 void write_indices(const std::string& path, const Frame& frame);
-
-// Writes `bytes` to `path` through a temporary file and a rename.
-void write_file_atomically(const std::string& path, const std::string& bytes);
 
 }  // namespace mode13

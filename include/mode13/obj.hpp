@@ -23,7 +23,7 @@ MeshData load_obj(const std::string& path, Warnings& warnings);
 void clean_polygons(MeshData& mesh, Warnings& warnings);
 
 // Writes `v` and `f` records with %.9g coordinates, atomically (temporary file + rename);
-// each line of `comment`, if any, first as a `# ` line. LoadError naming `path` on failure.
+// each line of `comment`, if any, first as a `# ` line. IoError naming `path` on failure.
 void write_obj(const MeshData& mesh, const std::string& path, std::string_view comment = {});
 
 }  // namespace mode13

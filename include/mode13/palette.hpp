@@ -36,7 +36,7 @@ Palette load_palette(const std::string& path);
 
 std::string format_gpl(const Palette& palette);
 std::string format_jasc(const Palette& palette);
-// Writes .gpl or, for a name ending in .pal, JASC-PAL; atomically.
+// Writes .gpl or, for a name ending in .pal, JASC-PAL; atomically (IoError on failure).
 void write_palette(const Palette& palette, const std::string& path);
 
 }  // namespace mode13

@@ -8,6 +8,8 @@
 // Not supported: `\` line continuation.
 #include "mode13/obj.hpp"
 
+#include "mode13/files.hpp"
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -202,57 +204,32 @@ MeshData parse_obj(std::string_view text, const std::string& name, Warnings& war
 }
 
 MeshData load_obj(const std::string& path, Warnings& warnings) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw LoadError(path + ": cannot read: it is a directory (expected an OBJ file)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path + ": cannot read: " + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw LoadError(path + ": cannot read: " + std::strerror(errno));
-  return parse_obj(buffer.str(), path, warnings);
+  return parse_obj(read_file(path), path, warnings);
 }
 
 void write_obj(const MeshData& mesh, const std::string& path, std::string_view comment) {
-  namespace fs = std::filesystem;
-  // The temporary file sits next to the target so that the rename stays on one file system.
-  static int counter = 0;
-  const std::string temp =
-      path + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  auto fail = [&](const std::string& why) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw LoadError(path + ": cannot write: " + why);
-  };
-  std::FILE* out = std::fopen(temp.c_str(), "wb");
-  if (out == nullptr) throw LoadError(path + ": cannot write: " + std::strerror(errno));
+  std::string text;
+  char line[128];
   size_t start = 0;
   while (!comment.empty() && start <= comment.size()) {
-    size_t eol = comment.find('\n', start);
-    std::string_view row =
-        comment.substr(start, eol == std::string_view::npos ? eol : eol - start);
-    std::fprintf(out, "# %.*s\n", static_cast<int>(row.size()), row.data());
+    const size_t eol = comment.find('\n', start);
+    text += "# ";
+    text += comment.substr(start, eol == std::string_view::npos ? eol : eol - start);
+    text += '\n';
     if (eol == std::string_view::npos) break;
     start = eol + 1;
   }
   // + 0.0 turns -0 into 0, which reads the same and looks less odd.
   for (const Vec3d& p : mesh.positions) {
-    std::fprintf(out, "v %.9g %.9g %.9g\n", p[0] + 0.0, p[1] + 0.0, p[2] + 0.0);
+    std::snprintf(line, sizeof line, "v %.9g %.9g %.9g\n", p[0] + 0.0, p[1] + 0.0, p[2] + 0.0);
+    text += line;
   }
   for (const PolygonData& poly : mesh.polygons) {
-    std::fputc('f', out);
-    for (uint32_t c : poly.corners) std::fprintf(out, " %lu", static_cast<unsigned long>(c) + 1);
-    std::fputc('\n', out);
+    text += 'f';
+    for (uint32_t c : poly.corners) text += ' ' + std::to_string(uint64_t{c} + 1);
+    text += '\n';
   }
-  const bool write_failed = std::ferror(out) != 0;
-  const int write_errno = errno;
-  if (std::fclose(out) != 0 || write_failed) {
-    fail(std::strerror(write_failed ? write_errno : errno));
-  }
-  std::error_code ec;
-  fs::rename(temp, path, ec);
-  if (ec) fail(ec.message());
+  write_file_atomically(path, text);
 }
 
 }  // namespace mode13

@@ -2,6 +2,8 @@
 // Load time only: floating point is allowed here.
 #include "mode13/palette.hpp"
 
+#include "mode13/files.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -214,45 +216,6 @@ Palette parse_jasc(const std::vector<std::string_view>& lines, const std::string
 
 // ---- Writing -------------------------------------------------------------------------
 
-[[noreturn]] void fail_write(const std::string& path, const std::string& reason) {
-  throw LoadError(path + ": cannot write: " + reason);
-}
-
-// Writes bytes to path through a temporary file beside it and a rename, so that a failure
-// leaves neither a half-written target nor the temporary. (image_io.cpp has the same
-// helper for frames; mode13_load sits below mode13_io and cannot call it.)
-void write_atomically(const std::string& path, const std::string& bytes) {
-  static std::atomic<unsigned> counter{0};
-  std::string temp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    temp = path + ".tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
-    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST) fail_write(path, std::strerror(errno));
-  }
-  if (fd < 0) fail_write(path, "no free temporary name");
-  const char* data = bytes.data();
-  size_t left = bytes.size();
-  int error = 0;
-  while (left > 0 && error == 0) {
-    const ssize_t n = ::write(fd, data, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      error = errno;
-    } else {
-      data += n;
-      left -= static_cast<size_t>(n);
-    }
-  }
-  if (error == 0 && ::fsync(fd) != 0) error = errno;
-  if (::close(fd) != 0 && error == 0) error = errno;
-  if (error == 0 && std::rename(temp.c_str(), path.c_str()) != 0) error = errno;
-  if (error != 0) {
-    std::remove(temp.c_str());
-    fail_write(path, std::strerror(error));
-  }
-}
-
 std::string ramp_label(const Palette& palette, int ramp) {
   const std::string& name = palette.ramp_names[ramp];
   return name.empty() ? default_ramp_name(ramp) : name;
@@ -287,28 +250,7 @@ Palette parse_palette(std::string_view text, const std::string& name) {
                     "' (expected \"GIMP Palette\" or \"JASC-PAL\")");
 }
 
-Palette load_palette(const std::string& path) {
-  const auto cannot_read = [&](int error) -> LoadError {
-    return LoadError(path + ": cannot read: " + std::strerror(error));
-  };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw cannot_read(errno);
-  std::string text;
-  char buffer[16384];
-  for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {  // a directory opens but fails here with EISDIR
-      const int error = errno;
-      ::close(fd);
-      throw cannot_read(error);
-    }
-    if (n == 0) break;
-    text.append(buffer, static_cast<size_t>(n));
-  }
-  ::close(fd);
-  return parse_palette(text, path);
-}
+Palette load_palette(const std::string& path) { return parse_palette(read_file(path), path); }
 
 std::string format_gpl(const Palette& palette) {
   std::string out = "GIMP Palette\nName: mode13\nColumns: 16\n#\n";
@@ -336,7 +278,7 @@ std::string format_jasc(const Palette& palette) {
 
 void write_palette(const Palette& palette, const std::string& path) {
   const bool jasc = path.size() >= 4 && path.compare(path.size() - 4, 4, ".pal") == 0;
-  write_atomically(path, jasc ? format_jasc(palette) : format_gpl(palette));
+  write_file_atomically(path, jasc ? format_jasc(palette) : format_gpl(palette));
 }
 
 }  // namespace mode13
