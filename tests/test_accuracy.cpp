@@ -9,8 +9,11 @@
 //                      mean, 99th percentile, maximum, and the fraction within 1 shade.
 // Limits, for every case: mismatch <= 1 %, mean error <= 0.35, >= 99 % within 1 shade.
 // mode13 rounds every shade to nearest, so a mean of about 0.25 is the floor. Flat is
-// compared as it is; Gouraud, which is not unique on polygons of more than three corners,
-// is compared on triangulated meshes and against the envelope of GL's fans (see below).
+// compared as it is. Gouraud is compared literally (one GL_POLYGON per polygon, Mesa's own
+// interpolation) on the meshes of small polygons — the built-in torus and sphere, and the
+// generated tests/data/goldberg.obj (pentagons and hexagons) and trefoil_knot.obj
+// (non-convex) — and, on the meshes of a few large polygons, where Gouraud across a
+// polygon is not unique, triangulated and against the envelope of GL's fans (see below).
 // Build: cmake --build build --target test_accuracy; the figures are printed and recorded.
 #include <gtest/gtest.h>
 
@@ -260,17 +263,29 @@ TEST(MesaHarness, ScreenLinearKeepsCoverageAndLighting) {
 // mode13 against Mesa.
 //
 // Flat shading is defined per polygon, so both renderers must agree pixel for pixel (but
-// for rounding). Gouraud across a polygon of more than three corners is not: mode13
-// interpolates along the edges and across each span (DESIGN.md), GL fans the polygon from
-// its first corner and interpolates across each triangle, and on a large polygon whose
-// corners differ by several shades the two part by more than a shade (a quad with corner
-// shades 15, 5, 0, 5 is 6.25 at its centre by spans, 7.5 or 5 by either diagonal). So
-// Gouraud is checked two ways, each against the limits:
-//   triangulated  both renderers draw the same mesh cut into fans of triangles, on which
-//                 Gouraud is unique (up to GL's perspective-correct interpolation);
-//   envelope      on the mesh as it is, the error is the distance from mode13's shade to
-//                 the range of GL's shades over every choice of fan corner.
-// The plain comparison of the untriangulated mesh is printed as well, for the record.
+// for rounding), and are compared as they are. Gouraud across a polygon of more than three
+// corners is not unique: mode13 interpolates along the edges and across each span
+// (DESIGN.md), GL fans the polygon from its first corner and interpolates each triangle
+// perspective-correctly, and on a large polygon whose corners differ by several shades the
+// two part by more than a shade (a quad with corner shades 15, 5, 0, 5 is 6.25 at its
+// centre by spans, 7.5 or 5 by either diagonal). Which Gouraud check applies where:
+//   literal       meshes of small polygons, as real models have (torus, sphere, goldberg,
+//                 trefoil_knot): the mesh as it is, one GL_POLYGON per polygon, GL_SMOOTH,
+//                 Mesa's own perspective-correct interpolation — asserted against the
+//                 limits, since across a small polygon every interpolation agrees to well
+//                 under a shade;
+//   triangulated  meshes of large polygons (cube, l_prism, dodecahedron, hex_prism), where
+//   + envelope    the literal figures differ by design and are printed "(info)" only: both
+//                 renderers draw the mesh cut into fans of triangles, on which Gouraud is
+//                 unique, GL made screen-linear (MesaScene::screen_linear); and the mesh as
+//                 it is, the error being the distance from mode13's shade to the range of
+//                 GL's shades over every choice of fan corner.
+// Near-plane scenes (the camera 0.02 off the surface, so that the near plane z = -0.05
+// cuts polygons in view; both renderers clip in 3D) assert flat only. Their literal
+// Gouraud is printed "(info)": a polygon a few hundredths from the camera spans a large
+// range of depth, across which mode13's screen-linear Gouraud (DESIGN.md) and Mesa's
+// perspective-correct one part by design, and the triangulated and envelope checks cannot
+// run there (screen_linear needs every corner in front of the near plane).
 
 struct Scene {
   Pose pose;
@@ -411,7 +426,9 @@ struct Mode13 {
   }
 };
 
-MesaScene mesa_scene(const MeshData& mesh, bool gouraud, const Scene& s) {
+// Mesa's scene: screen_linear for the triangulated and envelope checks, not for the
+// literal one (Mesa's own pipeline, GL_POLYGON as it is).
+MesaScene mesa_scene(const MeshData& mesh, bool gouraud, const Scene& s, bool screen_linear) {
   MesaScene scene;
   scene.mesh = &mesh;
   scene.gouraud = gouraud;
@@ -421,51 +438,134 @@ MesaScene mesa_scene(const MeshData& mesh, bool gouraud, const Scene& s) {
   scene.distance = s.pose.distance;
   scene.sun = s.sun;
   scene.ambient = s.ambient;
-  scene.screen_linear = gouraud;
+  scene.screen_linear = screen_linear;
   return scene;
 }
 
-void compare_mesh(const std::string& name, const MeshData& data) {
+// The pose that puts the camera at the object-space point `eye`, looking at the object's
+// origin (which the transform of DESIGN.md always puts on the view axis), after turning the
+// object by `roll`: distance |eye|, and yaw and pitch that carry eye (rolled) onto +z.
+Pose camera_at(const Vec3d& eye, double roll) {
+  Pose pose;
+  pose.roll = roll;
+  const Vec3d e = rotate(pose, eye);  // Rz(roll) only
+  pose.distance = std::sqrt(dot(e, e));
+  pose.yaw = std::atan2(-e[0], e[2]) / kRadiansPerDegree;  // x after the yaw: 0
+  const double z = std::hypot(e[0], e[2]);                  // z after the yaw
+  pose.pitch = std::atan2(e[1], z) / kRadiansPerDegree;     // y after the pitch: 0
+  const Vec3d check = rotate(pose, eye);
+  EXPECT_NEAR(check[0], 0, 1e-9);
+  EXPECT_NEAR(check[1], 0, 1e-9);
+  EXPECT_NEAR(check[2], pose.distance, 1e-9);
+  return pose;
+}
+
+// How many polygons the near plane z = -0.05 cuts within the frame: > 0 when the scene's
+// near-plane cut is in view (not only beside or behind the camera). The cut of a convex
+// polygon is the segment between the two points where its edges cross the plane; it lies
+// in the plane, so its projection is the segment between their projections, here clipped
+// to the frame (Liang-Barsky).
+int near_plane_cuts_in_view(const MeshData& mesh, const Pose& pose) {
+  constexpr double kNear = -0.05;
+  const double fy = 100.0 / std::tan(30.0 * kRadiansPerDegree), fx = 1.2 * fy;
+  int cuts = 0;
+  for (const PolygonData& polygon : mesh.polygons) {
+    const size_t n = polygon.corners.size();
+    std::vector<std::array<double, 2>> crossing;
+    for (size_t k = 0; k < n; ++k) {
+      Vec3d a = rotate(pose, mesh.positions[polygon.corners[k]]);
+      Vec3d b = rotate(pose, mesh.positions[polygon.corners[(k + 1) % n]]);
+      a[2] -= pose.distance;
+      b[2] -= pose.distance;
+      if ((a[2] <= kNear) == (b[2] <= kNear)) continue;
+      const double t = (kNear - a[2]) / (b[2] - a[2]);
+      crossing.push_back({160.0 + fx * (a[0] + t * (b[0] - a[0])) / -kNear,
+                          100.0 - fy * (a[1] + t * (b[1] - a[1])) / -kNear});
+    }
+    if (crossing.size() != 2) continue;
+    const double dx = crossing[1][0] - crossing[0][0], dy = crossing[1][1] - crossing[0][1];
+    double enter = 0, leave = 1;
+    const double p[4] = {-dx, dx, -dy, dy};
+    const double q[4] = {crossing[0][0], kFrameWidth - crossing[0][0], crossing[0][1],
+                         kFrameHeight - crossing[0][1]};
+    for (int i = 0; i < 4 && enter <= leave; ++i) {
+      if (p[i] == 0) {
+        if (q[i] < 0) leave = -1;
+      } else if (p[i] < 0) {
+        enter = std::max(enter, q[i] / p[i]);
+      } else {
+        leave = std::min(leave, q[i] / p[i]);
+      }
+    }
+    if (enter <= leave) ++cuts;
+  }
+  return cuts;
+}
+
+enum class Faces {
+  Small,  // Gouraud compared literally
+  Large,  // Gouraud compared triangulated and against the fan envelope; literal for the record
+};
+
+void compare_mesh(const std::string& name, const MeshData& data, Faces faces,
+                  const std::vector<Scene>& near_scenes = {}) {
   const MeshData triangles = triangulated(data);
   const bool has_ngons = triangles.polygons.size() != data.polygons.size();
   const Mesh flat_mesh = prepare_mesh(data, {.vertex_normals = false});
   const Mesh gouraud_mesh = prepare_mesh(data, {.vertex_normals = true});
   const Mesh gouraud_triangles = prepare_mesh(triangles, {.vertex_normals = true});
   Mode13 mode13;
+
+  auto flat = [&](const std::string& label, const Scene& s) {
+    SCOPED_TRACE(label);
+    const Comparison c = compare(mode13.render(flat_mesh, false, s),
+                                 reference_of(render_with_mesa(mesa_scene(data, false, s, false))));
+    report(label, s, c);
+    expect_within_limits(c);
+  };
+  auto literal_gouraud = [&](const std::string& label, const Scene& s, bool asserted) {
+    const std::string shown = label + (asserted ? "" : " (info)");
+    SCOPED_TRACE(shown);
+    const Comparison c = compare(mode13.render(gouraud_mesh, true, s),
+                                 reference_of(render_with_mesa(mesa_scene(data, true, s, false))));
+    report(shown, s, c);
+    if (asserted) expect_within_limits(c);
+  };
+
   for (int index = 0; index < static_cast<int>(std::size(kScenes)); ++index) {
     const Scene& s = kScenes[index];
     const std::string tag = " #" + std::to_string(index);
-    {
-      const std::string label = name + " flat" + tag;
-      SCOPED_TRACE(label);
-      const Comparison c = compare(mode13.render(flat_mesh, false, s),
-                                   reference_of(render_with_mesa(mesa_scene(data, false, s))));
-      report(label, s, c);
-      expect_within_limits(c);
-    }
+    flat(name + " flat" + tag, s);
+    if (faces == Faces::Small || has_ngons)
+      literal_gouraud(name + " gouraud, GL_POLYGON" + tag, s, faces == Faces::Small);
+    if (faces == Faces::Small) continue;
     {
       const std::string label = name + " gouraud, triangulated" + tag;
       SCOPED_TRACE(label);
       const Comparison c =
           compare(mode13.render(gouraud_triangles, true, s),
-                  reference_of(render_with_mesa(mesa_scene(triangles, true, s))));
+                  reference_of(render_with_mesa(mesa_scene(triangles, true, s, true))));
       report(label, s, c);
       expect_within_limits(c);
     }
     {
-      const Frame& frame = mode13.render(gouraud_mesh, true, s);
-      if (has_ngons) {
-        MesaScene scene = mesa_scene(data, true, s);
-        scene.screen_linear = false;
-        const Comparison plain = compare(frame, reference_of(render_with_mesa(scene)));
-        report(name + " gouraud, GL_POLYGON (info)" + tag, s, plain);
-      }
       const std::string label = name + " gouraud, fan envelope" + tag;
       SCOPED_TRACE(label);
-      const Comparison c = compare(frame, envelope(mesa_scene(data, true, s)));
+      const Comparison c = compare(mode13.render(gouraud_mesh, true, s),
+                                   envelope(mesa_scene(data, true, s, true)));
       report(label, s, c);
       expect_within_limits(c);
     }
+  }
+  for (int index = 0; index < static_cast<int>(near_scenes.size()); ++index) {
+    const Scene& s = near_scenes[index];
+    const std::string tag = " near #" + std::to_string(index);
+    // The near plane must cut the mesh in view, or the scene tests nothing new.
+    const int cuts = near_plane_cuts_in_view(data, s.pose);
+    std::cout << name << tag << ": " << cuts << " polygons cut by the near plane in view\n";
+    EXPECT_GT(cuts, 0) << name << tag;
+    flat(name + " flat" + tag, s);
+    literal_gouraud(name + " gouraud, GL_POLYGON" + tag, s, false);
   }
 }
 
@@ -492,17 +592,44 @@ MeshData fitted_obj(const std::string& file) {
   return data;
 }
 
-TEST(AccuracyAgainstMesa, Torus) { compare_mesh("torus", builtin_shape("torus")); }
-TEST(AccuracyAgainstMesa, Sphere) { compare_mesh("sphere", builtin_shape("sphere")); }
-TEST(AccuracyAgainstMesa, Cube) { compare_mesh("cube", builtin_shape("cube")); }
+// Near-plane scenes put the camera 0.02 off the surface (less than the near distance 0.05),
+// looking at the mesh's centre at a grazing angle, so that the near plane cuts the surface
+// in view. A closed convex mesh has no such view: the camera would look through its near
+// face, clipped away, at its inside, culled.
+TEST(AccuracyAgainstMesa, Torus) {
+  // Above the top of the tube (z = 0.4 at radius 1), twice, and under its inner slope.
+  const MeshData torus = builtin_shape("torus");
+  compare_mesh("torus", torus, Faces::Small,
+               {{camera_at({1.0, 0.0, 0.42}, 0), {-1, 1, 1}, 3},
+                {camera_at({0.9, 0.5, 0.42}, 30), {0.3, -0.5, 1}, 0},
+                {camera_at({0.0, -0.8, -0.37}, -50), {1, 0.2, 0.4}, 2}});
+}
+TEST(AccuracyAgainstMesa, Sphere) {
+  compare_mesh("sphere", builtin_shape("sphere"), Faces::Small);
+}
+TEST(AccuracyAgainstMesa, GoldbergPentagonsAndHexagons) {
+  compare_mesh("goldberg", fitted_obj("goldberg.obj"), Faces::Small);
+}
+TEST(AccuracyAgainstMesa, NonConvexTrefoilKnot) {
+  // 0.02 (fitted units) off the tube at t = 0.3 (above it), 1.9 (outside) and 4.0 (below),
+  // computed with tools/make_test_meshes.py's curve.
+  const MeshData knot = fitted_obj("trefoil_knot.obj");
+  compare_mesh("trefoil_knot", knot, Faces::Small,
+               {{camera_at({0.4294, -0.0389, -0.0794}, 0), {-1, 1, 1}, 3},
+                {camera_at({-0.1562, 0.5726, 0.1136}, 75), {0.3, -0.5, 1}, 0},
+                {camera_at({0.3442, -0.0342, 0.0191}, -40), {1, 0.2, 0.4}, 2}});
+}
+TEST(AccuracyAgainstMesa, Cube) { compare_mesh("cube", builtin_shape("cube"), Faces::Large); }
 TEST(AccuracyAgainstMesa, NonConvexLPrism) {
-  compare_mesh("l_prism", fitted_obj("l_prism.obj"));
+  // In the notch, above its floor, off the floor's centre towards its first corner.
+  compare_mesh("l_prism", fitted_obj("l_prism.obj"), Faces::Large,
+               {{camera_at({0.4667, 0.0200, -0.1333}, 75), {0.3, -0.5, 1}, 0}});
 }
 TEST(AccuracyAgainstMesa, Dodecahedron) {
-  compare_mesh("dodecahedron", fitted_obj("dodecahedron.obj"));
+  compare_mesh("dodecahedron", fitted_obj("dodecahedron.obj"), Faces::Large);
 }
 TEST(AccuracyAgainstMesa, HexagonalPrism) {
-  compare_mesh("hex_prism", fitted_obj("hex_prism.obj"));
+  compare_mesh("hex_prism", fitted_obj("hex_prism.obj"), Faces::Large);
 }
 
 }  // namespace
