@@ -35,16 +35,24 @@ struct Angle {
 
 extern const std::array<int32_t, kSineEntries + 1> kSineTable;
 
-// sin of a binary angle with kSineFineBits fraction bits, interpolated between entries.
-inline int32_t sin_fine(Angle a) {
-  constexpr int kFracBits = 32 - kSineTableBits;
-  const uint32_t index = a.raw >> kFracBits;
-  const int64_t frac = a.raw & ((uint32_t{1} << kFracBits) - 1);
-  const int64_t lo = kSineTable[index], hi = kSineTable[index + 1];
-  return static_cast<int32_t>(lo + shift_round((hi - lo) * frac, kFracBits));
+// sin of a binary angle with kSineFineBits fraction bits, interpolated between entries of
+// the table read at 2^table_bits entries per turn (1..kSineTableBits: a stride of
+// 2^(kSineTableBits - table_bits) through kSineTable, for Quality::sine_bits).
+inline int32_t sin_fine(Angle a, int table_bits) {
+  const int frac_bits = 32 - table_bits;
+  const int stride_bits = kSineTableBits - table_bits;
+  const uint32_t index = a.raw >> frac_bits;
+  const int64_t frac = a.raw & ((uint32_t{1} << frac_bits) - 1);
+  const int64_t lo = kSineTable[index << stride_bits];
+  const int64_t hi = kSineTable[(index + 1) << stride_bits];
+  return static_cast<int32_t>(lo + shift_round((hi - lo) * frac, frac_bits));
 }
+inline int32_t sin_fine(Angle a) { return sin_fine(a, kSineTableBits); }
 
 // cos(a) = sin(a + a quarter turn): the same table.
+inline int32_t cos_fine(Angle a, int table_bits) {
+  return sin_fine(a + Angle::quarter_turn(), table_bits);
+}
 inline int32_t cos_fine(Angle a) { return sin_fine(a + Angle::quarter_turn()); }
 
 // sin and cos in Q12, rounded from the fine values.

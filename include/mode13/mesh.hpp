@@ -6,7 +6,7 @@
 //   counter-clockwise seen from its front (OBJ terms), so on the screen, row 0 at the top,
 //   a front face runs clockwise. Every polygon is convex and planar (the loader splits any
 //   that are not) with 3..kMaxPolygonCorners corners.
-//   positions       Vec3Pos, kPosBits fraction bits.
+//   positions       Vec3Pos, pos_bits fraction bits (kPosBits unless prepared otherwise).
 //   Polygon.normal  unit face normal (Q12): the cross product of the first three corners,
 //                   normalised — the seed's formula.
 //   vertex_normals  one per position: the mean of the unit normals of the polygons that use
@@ -34,7 +34,8 @@ struct Mesh {
   std::vector<Vec3Q12> vertex_normals;
   std::vector<uint32_t> corners;  // position indices, polygon after polygon
   std::vector<Polygon> polygons;
-  int32_t radius = 0;  // farthest position from the object origin, kPosBits
+  int32_t radius = 0;  // farthest position from the object origin, pos_bits
+  int pos_bits = kPosBits;  // fraction bits of positions and radius (quality.hpp: 8..16)
   bool closed_convex = false;
 };
 

@@ -20,18 +20,26 @@
 //   Point light       its position in view space; the seed's light vector per object:
 //                     normalise(light - object position), the same for every polygon.
 //   Sun               a direction in view space, towards the light.
+//   Quality           DrawParams::quality (quality.hpp) changes formats and rules at run
+//                     time: sub-pixel and Gouraud bits, the sine table's stride, where a point
+//                     light's vector is taken, whether normals are turned, dithering. The
+//                     mesh's positions carry Mesh::pos_bits; the near plane is converted to
+//                     them, and the light and the object's distance (kPosBits) as well.
 #include <cstdint>
 #include <vector>
 
 #include "mode13/frame.hpp"
 #include "mode13/mesh.hpp"
+#include "mode13/quality.hpp"
 #include "mode13/raster.hpp"
 #include "mode13/vec.hpp"
 
 namespace mode13 {
 
-// The near plane, z = -0.05, and the focal lengths in pixels, kPosBits fraction bits.
+// The near plane, z = -0.05 (kPosBits; near_plane_z gives it in other position formats),
+// and the focal lengths in pixels with kFocalBits fraction bits.
 inline constexpr int32_t kNearZ = 3277;            // round(0.05 * 65536)
+inline constexpr int kFocalBits = 16;
 inline constexpr int64_t kFocalX = 13621402;       // round(1.2 * 100 / tan 30deg * 65536)
 inline constexpr int64_t kFocalY = 11351168;       // round(100 / tan 30deg * 65536)
 inline constexpr int64_t kGuardPixels = 8192;
@@ -47,6 +55,7 @@ struct Light {
 enum class DepthTest { Auto, On, Off };  // Auto: on unless the mesh is closed and convex
 
 struct DrawParams {
+  Quality quality;
   Angle pitch, yaw, roll;
   int32_t distance = 3 * kPosOne;
   Shading shading = Shading::Gouraud;
@@ -72,7 +81,20 @@ struct Workspace {
 
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params);
 
-// Draws the mesh over what the frame holds. Clears nothing: a caller with a depth test
+// The near plane z = -0.05 in a position format of pos_bits (kMinPosBits..kMaxPosBits).
+int32_t near_plane_z(int pos_bits);
+
+// The normal the pipeline dots with the light (Quality::normal_mode): n itself when the
+// light is carried into object space, else R n, rescaled to length 4096 if asked.
+Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode);
+
+// The scene's one range limit: mesh.radius + |distance| <= kMaxCoord (16384 units). Then
+// every view-space component is below kMaxCoord (1 + 2^-10) < 2^31, which is what the
+// ranges of pipeline.cpp assume. draw_mesh asserts it; load_scene_mesh enforces it with a
+// LoadError. (Positions are bounded by the same kMaxCoord per component at load.)
+bool scene_in_range(const Mesh& mesh, const DrawParams& params);
+
+// Draws the mesh over what the frame holds (scene_in_range(mesh, params) must hold). Clears nothing: a caller with a depth test
 // clears the depth buffer once per frame (render_frame does both).
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work);

@@ -15,6 +15,7 @@ void fit_unit(MeshData& mesh);
 
 struct PrepareOptions {
   bool vertex_normals = true;  // false when nothing will be Gouraud-shaded
+  int pos_bits = kPosBits;     // position fraction bits, kMinPosBits..kMaxPosBits (quality.hpp)
 };
 
 // Converts to fixed point; face normals from the first three corners (the seed's formula),

@@ -34,8 +34,10 @@ inline constexpr int kShadeBits = 16;
 inline constexpr int32_t kShadeOne = int32_t{1} << kShadeBits;
 
 // |x|, |y| below this (sub-pixel units; 16384 pixels) keep every product of the fill's
-// edge and span setup inside 64 bits. The pipeline's guard-band clip keeps to it.
+// edge and span setup inside 64 bits. The pipeline's guard-band clip keeps to it. With
+// other sub-pixel bits (FillStyle) the bound is the same in pixels: kMaxScreenPixels.
 inline constexpr int32_t kMaxScreenCoord = int32_t{1} << 18;
+inline constexpr int32_t kMaxScreenPixels = kMaxScreenCoord >> kSubpixelBits;
 
 enum class Shading { Flat, Gouraud };
 
@@ -49,10 +51,19 @@ struct ScreenVertex {
 // > 0 when clockwise in the screen's frame (a front face).
 int64_t signed_area2(const ScreenVertex* v, int count);
 
+// The run-time quality settings of the fill (quality.hpp) ride along with the style; the
+// defaults are the engine's own formats.
 struct FillStyle {
   Shading shading = Shading::Flat;
   uint8_t base = 0;       // ramp * 16: the index of the ramp's shade 0
   uint8_t flat_shade = 0; // 0..15, for Flat
+  int subpixel_bits = kSubpixelBits;  // of ScreenVertex.x, .y: 2..8
+  int shade_bits = kShadeBits;        // of ScreenVertex.shade and flat_value: 4..16
+  // Ordered 4x4 Bayer dithering (quality.hpp): a pixel takes floor(shade + threshold), the
+  // threshold (2 k + 1) / 32 for the Bayer entry k of the pixel; Flat then dithers
+  // flat_value (0..15 with shade_bits of fraction) instead of drawing flat_shade.
+  bool dither = false;
+  int32_t flat_value = 0;
 };
 
 // Fills a convex front-facing polygon of 3..kMaxFillCorners corners. With depth != nullptr,

@@ -17,6 +17,10 @@ Angle angle_from_degrees(double degrees);
 // A length in units to kPosBits fixed point, rounded to nearest.
 int32_t pos_from_units(double units);
 
+// "X,Y,Z": three finite numbers separated by commas (the --light and --sun values). False,
+// with `out` unspecified, for anything else.
+bool parse_vec3(const std::string& text, Vec3d& out);
+
 struct SceneOptions {
   std::string mesh_path;          // empty: the built-in `shape`
   std::string shape = "torus";    // torus | sphere | cube
@@ -36,6 +40,8 @@ inline constexpr double kSpinYawPerFrame = 0.7;
 inline constexpr double kSpinPitchPerFrame = 0.45;
 
 // Loads (or builds) and prepares the mesh the options name; warnings are appended.
+// LoadError when the mesh, at options.distance, is beyond the pipeline's range
+// (scene_in_range: radius + distance at most 16384 units).
 Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings);
 
 // The loaded palette, or the built-in one.

@@ -44,7 +44,8 @@ struct Mat3 {
 
 // R = Rx(pitch) * Ry(yaw) * Rz(roll), right-hand rule about each axis (glRotate's order in
 // DESIGN.md). Each entry is one product of table sines and cosines rounded once.
-Mat3 rotation(Angle pitch, Angle yaw, Angle roll);
+// sine_bits reads the sine table at that many bits of entries per turn (Quality).
+Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits = kSineTableBits);
 
 // M v for a position (Q12 x Q16 products in 64 bits, rounded to Q16).
 Vec3Pos rotate(const Mat3& m, Vec3Pos v);
@@ -52,6 +53,8 @@ Vec3Pos rotate(const Mat3& m, Vec3Pos v);
 Vec3Q12 rotate(const Mat3& m, Vec3Q12 v);
 // M^T v: the inverse rotation, which carries a view-space direction into object space.
 Vec3Q12 rotate_inverse(const Mat3& m, Vec3Q12 v);
+// M^T v for a position (a view-space point relative to the object's origin).
+Vec3Pos rotate_inverse(const Mat3& m, Vec3Pos v);
 
 // v scaled to length 4096 (Q12), rounded per component. v must not be zero. Any integer
 // vector with |components| < 2^31 is accepted (its squares are summed in 64 bits).

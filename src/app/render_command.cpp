@@ -11,15 +11,6 @@
 namespace mode13::app {
 namespace {
 
-// "X,Y,Z" with finite numbers.
-bool parse_vec3(const std::string& text, Vec3d& out) {
-  std::istringstream in(text);
-  char comma1 = 0, comma2 = 0;
-  in >> out[0] >> comma1 >> out[1] >> comma2 >> out[2];
-  if (!in || comma1 != ',' || comma2 != ',' || !(in >> std::ws).eof()) return false;
-  return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
-}
-
 const CLI::Validator kVec3{[](std::string& text) {
                              Vec3d ignored;
                              return parse_vec3(text, ignored)

@@ -1,11 +1,17 @@
 // The front end: rotate and translate the positions, light, clip, project, cull, and hand
 // each visible polygon to the fill.
 //
-// Ranges (why nothing overflows): view-space components are below kMaxCoord = 2^30 (Q16,
-// 16384 units), enforced where meshes and scenes are built. Rotation sums three Q12 x Q16
-// products (< 2^44 each) in 64 bits. Clip-plane distances are below 2^60, and the clip
-// interpolation multiplies them by a coordinate difference (< 2^31) in 128 bits. After the
-// clips every projected coordinate lies within the guard band, well below kMaxScreenCoord.
+// Ranges (why nothing overflows). scene_in_range: mesh radius + |distance| <= kMaxCoord =
+// 2^30 (Q16, 16384 units), enforced where scenes are built. A rotation-matrix row has
+// length 4096 (1 + 2^-11) at most (entries within 0.51 of exact), so a rotated position
+// is below 2^30 (1 + 2^-11) in every component and, translated, below 2^30 (1 + 2^-10) <
+// 2^31: int32 holds view space. Rotation sums three Q12 x Q16 products (< 2^43 each) in 64
+// bits. Clip-plane distances are below kGuardScale 2^31 + kFocalX 2^31 < 2^61, and the clip
+// interpolation multiplies them by a coordinate difference (< 2^32) in 128 bits. Only
+// positions inside every plane are projected, and the clips leave every corner inside
+// (crossings are rounded, so within a unit), hence within the guard band: |x|, |y| below
+// (8192 + 160) 16 + 1 < kMaxScreenCoord sub-pixels, and the depth key is in
+// [kDepthNear kNearZ / 2^31, kDepthNear] = [819, 2^29], never 0.
 #include "mode13/pipeline.hpp"
 
 #include <algorithm>
@@ -26,14 +32,33 @@ enum ClipPlane : uint8_t {
   kClipBottom = 1 << 4,
 };
 constexpr int kClipPlanes = 5;
+// Each clip adds at most one corner to a convex polygon.
+static_assert(kMaxPolygonCorners + kClipPlanes <= kMaxFillCorners);
+static_assert((kGuardPixels + kFrameWidth / 2) * kSubpixelOne + 1 < kMaxScreenCoord);
 
-// The guard band's half-width, in the units of focal * coordinate (Q16 pixels * Q16).
-constexpr int64_t kGuardScale = kGuardPixels << kPosBits;
+// The guard band's half-width, in the units of focal * coordinate (kFocalBits pixels x
+// position units: the guard planes do not depend on the position format).
+constexpr int64_t kGuardScale = kGuardPixels << kFocalBits;
 
-int64_t plane_distance(int plane, Vec3Pos p) {
+// The quality settings as the front end uses them (quality.hpp), fixed for one frame.
+struct Camera {
+  int32_t near_z = kNearZ;  // the near plane, the mesh's pos_bits
+  int subpixel_bits = kSubpixelBits;
+};
+
+// The near plane's z with 30 fraction bits: round(0.05 2^30); every format is rounded from it.
+constexpr int64_t kNearZFine = 53687091;
+constexpr int kNearZFineBits = 30;
+static_assert(shift_round(kNearZFine, kNearZFineBits - kPosBits) == kNearZ);
+
+static_assert(Quality{}.subpixel_bits == kSubpixelBits && Quality{}.shade_bits == kShadeBits &&
+              Quality{}.sine_bits == kSineTableBits);
+static_assert(kMaxSubpixelBits <= kFocalBits && kMaxPosBits <= kPosBits);
+
+int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera) {
   const int64_t depth = -int64_t{p.z};  // > 0 in front of the camera
   switch (plane) {
-    case kClipNear: return depth - kNearZ;
+    case kClipNear: return depth - camera.near_z;
     case kClipLeft: return kFocalX * p.x + kGuardScale * depth;
     case kClipRight: return kGuardScale * depth - kFocalX * p.x;
     case kClipTop: return kGuardScale * depth - kFocalY * p.y;
@@ -41,37 +66,44 @@ int64_t plane_distance(int plane, Vec3Pos p) {
   }
 }
 
-uint8_t outside_planes(Vec3Pos p) {
+uint8_t outside_planes(Vec3Pos p, const Camera& camera) {
   uint8_t code = 0;
   for (int i = 0; i < kClipPlanes; ++i)
-    if (plane_distance(1 << i, p) < 0) code |= static_cast<uint8_t>(1 << i);
+    if (plane_distance(1 << i, p, camera) < 0) code |= static_cast<uint8_t>(1 << i);
   return code;
 }
 
-// Screen position (sub-pixel) and depth key of a point in front of the near plane.
-ScreenVertex project(Vec3Pos p) {
+// Screen position (sub-pixel) and depth key of a point in front of the near plane. x/z is
+// the same number in any position format, so only the sub-pixel bits enter.
+ScreenVertex project(Vec3Pos p, const Camera& camera) {
   const int64_t depth = -int64_t{p.z};
-  assert(depth >= kNearZ);
-  const int64_t per_subpixel = depth << (kPosBits - kSubpixelBits);
+  assert(depth >= camera.near_z);
+  const int sub = camera.subpixel_bits;
+  const int64_t per_subpixel = depth << (kFocalBits - sub);
   ScreenVertex s;
-  s.x = static_cast<int32_t>(kFrameWidth / 2 * kSubpixelOne + div_round(kFocalX * p.x, per_subpixel));
-  s.y = static_cast<int32_t>(kFrameHeight / 2 * kSubpixelOne - div_round(kFocalY * p.y, per_subpixel));
-  s.depth = static_cast<int32_t>(int64_t{kDepthNear} * kNearZ / depth);
+  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round(kFocalX * p.x, per_subpixel));
+  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round(kFocalY * p.y, per_subpixel));
+  s.depth = static_cast<int32_t>(int64_t{kDepthNear} * camera.near_z / depth);
   return s;
 }
 
 // shade = ambient + 15 max(0, n.l), from n.l in Q24: rounded to a whole shade (flat) or to
-// kShadeBits of fraction (Gouraud), clamped to 15 either way.
+// shade_bits of fraction (Gouraud, and flat when dithered), clamped to 15 either way.
 int flat_shade(int64_t n_dot_l, int ambient) {
   const int64_t lit = shift_round(kMaxShade * std::max<int64_t>(n_dot_l, 0), 2 * kQ12Bits);
   return static_cast<int>(std::min<int64_t>(ambient + lit, kMaxShade));
 }
 
-int32_t gouraud_shade(int64_t n_dot_l, int ambient) {
+int32_t gouraud_shade(int64_t n_dot_l, int ambient, int shade_bits) {
   const int64_t lit =
-      shift_round(kMaxShade * std::max<int64_t>(n_dot_l, 0), 2 * kQ12Bits - kShadeBits);
+      shift_round(kMaxShade * std::max<int64_t>(n_dot_l, 0), 2 * kQ12Bits - shade_bits);
   return static_cast<int32_t>(
-      std::min<int64_t>((int64_t{ambient} << kShadeBits) + lit, int64_t{kMaxShade} << kShadeBits));
+      std::min<int64_t>((int64_t{ambient} << shade_bits) + lit, int64_t{kMaxShade} << shade_bits));
+}
+
+// A length of kPosBits in the mesh's pos_bits, rounded to nearest.
+int64_t to_pos_bits(int64_t v, int pos_bits) {
+  return pos_bits == kPosBits ? v : shift_round(v, kPosBits - pos_bits);
 }
 
 // The light vector in object space, unit length: the seed's "move the light source into
@@ -85,6 +117,55 @@ Vec3Q12 object_light(const Light& light, const Mat3& r, Vec3Pos object_position)
   }
   const Vec3Q12 turned = rotate_inverse(r, view);
   return normalize_q12(turned.x.raw(), turned.y.raw(), turned.z.raw());
+}
+
+// The light as the shading sees it (Quality::light_mode and normal_mode): in object space,
+// where the normals are as loaded, or in view space, where they are turned by R.
+struct Lighting {
+  Vec3Q12 uniform;           // the one light vector: a sun, or a point light per object
+  bool per_polygon = false;  // a point light taken at each polygon's centroid
+  bool per_vertex = false;   // a point light taken at each position (Gouraud)
+  int64_t point[3] = {};     // the point light in the normals' space, the mesh's pos_bits
+};
+
+Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_position,
+                       const Quality& quality, int pos_bits, bool gouraud) {
+  const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
+  Lighting out;
+  if (object_space) {
+    out.uniform = object_light(light, r, object_position);
+  } else if (light.kind == LightKind::Sun) {
+    out.uniform = light.direction;
+  } else {
+    out.uniform = normalize_q12(int64_t{light.position.x} - object_position.x,
+                                int64_t{light.position.y} - object_position.y,
+                                int64_t{light.position.z} - object_position.z);
+  }
+  if (light.kind != LightKind::Point || quality.light_mode == LightMode::PerObject) return out;
+  out.per_vertex = gouraud && quality.light_mode == LightMode::PerVertex;
+  out.per_polygon = !out.per_vertex;
+  // Relative to the object's origin, in the mesh's format; turned into object space by R^T.
+  const int64_t d[3] = {to_pos_bits(int64_t{light.position.x} - object_position.x, pos_bits),
+                        to_pos_bits(int64_t{light.position.y} - object_position.y, pos_bits),
+                        to_pos_bits(int64_t{light.position.z} - object_position.z, pos_bits)};
+  if (object_space) {
+    for (int c = 0; c < 3; ++c)
+      out.point[c] = shift_round(r.m[0][c].raw() * d[0] + r.m[1][c].raw() * d[1] +
+                                     r.m[2][c].raw() * d[2], kQ12Bits);
+  } else {
+    out.point[0] = d[0];
+    out.point[1] = d[1];
+    out.point[2] = d[2] - to_pos_bits(-int64_t{object_position.z}, pos_bits);
+  }
+  return out;
+}
+
+// The unit vector from p (the normals' space, the mesh's pos_bits) towards the point light;
+// the per-object vector should p be the light itself.
+Vec3Q12 light_from(const Lighting& lighting, int64_t x, int64_t y, int64_t z) {
+  const int64_t dx = lighting.point[0] - x, dy = lighting.point[1] - y, dz = lighting.point[2] - z;
+  if (dx == 0 && dy == 0 && dz == 0) return lighting.uniform;
+  return normalize_q12(dx, dy, dz);
 }
 
 struct ClipVertex {
@@ -104,12 +185,13 @@ int32_t lerp(int32_t a, int32_t b, Int128 num, Int128 den) {
 // Sutherland-Hodgman against one plane. The crossing point of an edge is always computed
 // from its inside corner towards its outside one, so two polygons that share the edge get
 // the very same point and stay watertight.
-int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out) {
+int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out,
+                 const Camera& camera) {
   int n = 0;
   for (int i = 0; i < count; ++i) {
     const ClipVertex& a = in[i];
     const ClipVertex& b = in[(i + 1) % count];
-    const int64_t da = plane_distance(plane, a.p), db = plane_distance(plane, b.p);
+    const int64_t da = plane_distance(plane, a.p, camera), db = plane_distance(plane, b.p, camera);
     if (da >= 0) out[n++] = a;
     if ((da >= 0) != (db >= 0)) {
       const ClipVertex& inside = da >= 0 ? a : b;
@@ -119,7 +201,7 @@ int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out) {
       ClipVertex c;
       c.p.x = lerp(inside.p.x, outside.p.x, num, den);
       c.p.y = lerp(inside.p.y, outside.p.y, num, den);
-      c.p.z = plane == kClipNear ? -kNearZ : lerp(inside.p.z, outside.p.z, num, den);
+      c.p.z = plane == kClipNear ? -camera.near_z : lerp(inside.p.z, outside.p.z, num, den);
       c.shade = lerp(inside.shade, outside.shade, num, den);
       out[n++] = c;
     }
@@ -128,6 +210,22 @@ int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out) {
 }
 
 }  // namespace
+
+bool scene_in_range(const Mesh& mesh, const DrawParams& params) {
+  const int64_t distance = params.distance < 0 ? -int64_t{params.distance} : params.distance;
+  return mesh.radius >= 0 && mesh.radius + distance <= kMaxCoord;
+}
+
+int32_t near_plane_z(int pos_bits) {
+  return static_cast<int32_t>(shift_round(kNearZFine, kNearZFineBits - pos_bits));
+}
+
+Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode) {
+  if (mode == NormalMode::LightInObjectSpace) return n;
+  const Vec3Q12 turned = rotate(r, n);
+  if (mode == NormalMode::RotateNormals) return turned;
+  return normalize_q12(turned.x.raw(), turned.y.raw(), turned.z.raw());
+}
 
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params) {
   switch (params.depth_test) {
@@ -143,10 +241,17 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
   assert(params.ramp >= 0 && params.ramp < kRamps);
   const bool gouraud = params.shading == Shading::Gouraud;
   assert(!gouraud || mesh.vertex_normals.size() == mesh.positions.size());
+  assert(scene_in_range(mesh, params));
+  const Quality& quality = params.quality;
+  assert(quality.sine_bits >= kMinSineBits && quality.sine_bits <= kSineTableBits);
+  assert(mesh.pos_bits >= kMinPosBits && mesh.pos_bits <= kMaxPosBits);
+  const Camera camera{near_plane_z(mesh.pos_bits), quality.subpixel_bits};
 
-  const Mat3 r = rotation(params.pitch, params.yaw, params.roll);
-  const Vec3Pos position{0, 0, -params.distance};
-  const Vec3Q12 light = object_light(params.light, r, position);
+  const Mat3 r = rotation(params.pitch, params.yaw, params.roll, quality.sine_bits);
+  const Vec3Pos position{0, 0, -params.distance};  // kPosBits
+  const Vec3Pos origin{0, 0, static_cast<int32_t>(-to_pos_bits(params.distance, mesh.pos_bits))};
+  const Lighting lighting = make_lighting(params.light, r, position, quality, mesh.pos_bits, gouraud);
+  const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
 
   const size_t count = mesh.positions.size();
   work.view.resize(count);
@@ -154,21 +259,62 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
   work.outside.resize(count);
   for (size_t i = 0; i < count; ++i) {
     Vec3Pos v = rotate(r, mesh.positions[i]);
-    v.z += position.z;
+    v.z += origin.z;
     work.view[i] = v;
-    work.outside[i] = outside_planes(v);
-    if (!(work.outside[i] & kClipNear)) work.screen[i] = project(v);
+    work.outside[i] = outside_planes(v, camera);
+    // Only positions inside the guard band are projected: beyond it x_s would not fit
+    // int32 near the camera, and those positions reach the fill through the clips only.
+    if (work.outside[i] == 0) work.screen[i] = project(v, camera);
   }
-  if (gouraud) {
+  // Where a point light is taken, in the normals' space.
+  auto position_of = [&](uint32_t i) { return object_space ? mesh.positions[i] : work.view[i]; };
+  auto centroid_light = [&](const uint32_t* index, int n) {
+    int64_t sum[3] = {0, 0, 0};
+    for (int k = 0; k < n; ++k) {
+      const Vec3Pos p = position_of(index[k]);
+      sum[0] += p.x;
+      sum[1] += p.y;
+      sum[2] += p.z;
+    }
+    return light_from(lighting, div_round(sum[0], n), div_round(sum[1], n), div_round(sum[2], n));
+  };
+  // Gouraud shades per position, unless the light is taken per polygon (then per corner).
+  const bool shade_per_corner = gouraud && lighting.per_polygon;
+  if (gouraud && !shade_per_corner) {
     work.vertex_shade.resize(count);
-    for (size_t i = 0; i < count; ++i)
-      work.vertex_shade[i] = gouraud_shade(dot_q24(mesh.vertex_normals[i], light), params.ambient);
+    if (object_space && !lighting.per_vertex) {
+      for (size_t i = 0; i < count; ++i)
+        work.vertex_shade[i] = gouraud_shade(dot_q24(mesh.vertex_normals[i], lighting.uniform),
+                                             params.ambient, quality.shade_bits);
+    } else {
+      for (size_t i = 0; i < count; ++i) {
+        const Vec3Pos p = position_of(static_cast<uint32_t>(i));
+        const Vec3Q12 l = lighting.per_vertex ? light_from(lighting, p.x, p.y, p.z) : lighting.uniform;
+        const Vec3Q12 n = lighting_normal(r, mesh.vertex_normals[i], quality.normal_mode);
+        work.vertex_shade[i] = gouraud_shade(dot_q24(n, l), params.ambient, quality.shade_bits);
+      }
+    }
   }
+  std::array<int32_t, kMaxPolygonCorners> shade_of{};
+  auto corner_shades = [&](const uint32_t* index, int n) {
+    if (!shade_per_corner) {
+      for (int k = 0; k < n; ++k) shade_of[k] = work.vertex_shade[index[k]];
+      return;
+    }
+    const Vec3Q12 l = centroid_light(index, n);
+    for (int k = 0; k < n; ++k) {
+      const Vec3Q12 normal = lighting_normal(r, mesh.vertex_normals[index[k]], quality.normal_mode);
+      shade_of[k] = gouraud_shade(dot_q24(normal, l), params.ambient, quality.shade_bits);
+    }
+  };
 
   DepthBuffer* depth_buffer = uses_depth_test(mesh, params) ? &depth : nullptr;
   FillStyle style;
   style.shading = params.shading;
   style.base = palette_index(params.ramp, 0);
+  style.subpixel_bits = quality.subpixel_bits;
+  style.shade_bits = quality.shade_bits;
+  style.dither = quality.dither;
 
   DrawStats stats;
   std::array<ScreenVertex, kMaxFillCorners> corners;
@@ -187,18 +333,23 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
     }
     int n = n_in;
     if (any_out == 0) {
-      for (int k = 0; k < n; ++k) {
-        corners[k] = work.screen[index[k]];
-        if (gouraud) corners[k].shade = work.vertex_shade[index[k]];
+      for (int k = 0; k < n; ++k) corners[k] = work.screen[index[k]];
+      if (signed_area2(corners.data(), n) <= 0) {
+        ++stats.culled;
+        continue;
+      }
+      if (gouraud) {
+        corner_shades(index, n);
+        for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
       }
     } else {
-      for (int k = 0; k < n; ++k)
-        clip_a[k] = {work.view[index[k]], gouraud ? work.vertex_shade[index[k]] : 0};
+      if (gouraud) corner_shades(index, n);
+      for (int k = 0; k < n; ++k) clip_a[k] = {work.view[index[k]], gouraud ? shade_of[k] : 0};
       ClipVertex* in = clip_a.data();
       ClipVertex* out = clip_b.data();
       for (int i = 0; i < kClipPlanes && n >= 3; ++i) {
         if (!(any_out & (1 << i))) continue;
-        n = clip_against(1 << i, in, n, out);
+        n = clip_against(1 << i, in, n, out, camera);
         std::swap(in, out);
       }
       if (n < 3) {
@@ -206,16 +357,21 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
         continue;
       }
       for (int k = 0; k < n; ++k) {
-        corners[k] = project(in[k].p);
+        corners[k] = project(in[k].p, camera);
         corners[k].shade = in[k].shade;
       }
+      if (signed_area2(corners.data(), n) <= 0) {
+        ++stats.culled;
+        continue;
+      }
     }
-    if (signed_area2(corners.data(), n) <= 0) {
-      ++stats.culled;
-      continue;
+    if (!gouraud) {
+      const Vec3Q12 l = lighting.per_polygon || lighting.per_vertex ? centroid_light(index, n_in)
+                                                                    : lighting.uniform;
+      const int64_t n_dot_l = dot_q24(lighting_normal(r, polygon.normal, quality.normal_mode), l);
+      style.flat_shade = static_cast<uint8_t>(flat_shade(n_dot_l, params.ambient));
+      if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, params.ambient, quality.shade_bits);
     }
-    if (!gouraud)
-      style.flat_shade = static_cast<uint8_t>(flat_shade(dot_q24(polygon.normal, light), params.ambient));
     fill_convex(corners.data(), n, style, frame, depth_buffer);
     ++stats.drawn;
   }

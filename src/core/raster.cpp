@@ -7,18 +7,26 @@
 #include <cassert>
 
 #include "mode13/fixed.hpp"
+#include "mode13/quality.hpp"
 
 namespace mode13 {
 namespace {
 
-constexpr int64_t kHalf = kSubpixelOne / 2;       // a pixel centre's offset, sub-pixel units
 constexpr int kXFracBits = 16;                    // x of an edge for interpolation: Q16 pixels
 constexpr int64_t kXOne = int64_t{1} << kXFracBits;
+static_assert(kMaxSubpixelBits <= kXFracBits);
 
-// The first pixel row (or column) whose centre is at or below (right of) the sub-pixel
-// coordinate c: ceil((c - 1/2 px) / 1 px). Used for rows and columns alike, so that a
-// centre exactly on an edge falls to the top and left (the top-left rule).
-constexpr int64_t first_centre_at_or_after(int64_t c) { return div_ceil(c - kHalf, kSubpixelOne); }
+// The first pixel row (or column) whose centre is at or below (right of) the coordinate c
+// of `sub` sub-pixel bits: ceil((c - 1/2 px) / 1 px) (a ceiling is minus the floor, an
+// arithmetic shift, of minus the value). Used for rows and columns alike, so that a centre
+// exactly on an edge falls to the top and left (the top-left rule).
+constexpr int64_t first_centre_at_or_after(int64_t c, int sub) {
+  return -(((int64_t{1} << (sub - 1)) - c) >> sub);
+}
+static_assert(first_centre_at_or_after(8, kSubpixelBits) == 0);
+static_assert(first_centre_at_or_after(9, kSubpixelBits) == 1);
+static_assert(first_centre_at_or_after(-8, kSubpixelBits) == -1);
+static_assert(first_centre_at_or_after(-7, kSubpixelBits) == 0);
 
 // One edge from its upper corner a to its lower corner b, stepped one pixel row at a time.
 //   Coverage: column = ceil(num / den), num = (Xa - 1/2)(dY) + (Yc - Ya) dX, den = 16 dY,
@@ -35,26 +43,27 @@ struct EdgeWalker {
   int64_t depth = 0, depth_step = 0;
 
   // Starts the walker at pixel row `row` (which may lie above the edge's first row when the
-  // top of the polygon is above the frame).
-  void start(const ScreenVertex& a, const ScreenVertex& b, int row) {
+  // top of the polygon is above the frame); coordinates have `sub` sub-pixel bits.
+  void start(const ScreenVertex& a, const ScreenVertex& b, int row, int sub) {
+    const int64_t one = int64_t{1} << sub, half = one / 2;
     const int64_t dx = int64_t{b.x} - a.x, dy = int64_t{b.y} - a.y;
     assert(dy > 0);
-    const int64_t y_offset = row * int64_t{kSubpixelOne} + kHalf - a.y;
-    den = kSubpixelOne * dy;
-    const int64_t num = (a.x - kHalf) * dy + y_offset * dx;
+    const int64_t y_offset = row * one + half - a.y;
+    den = one * dy;
+    const int64_t num = (a.x - half) * dy + y_offset * dx;
     column = static_cast<int32_t>(div_ceil(num, den));
     rem = column * den - num;
-    const int64_t num_step = kSubpixelOne * dx;
+    const int64_t num_step = one * dx;
     column_step = static_cast<int32_t>(div_floor(num_step, den));
     rem_step = num_step - column_step * den;
 
-    constexpr int kToX = kXFracBits - kSubpixelBits;
-    x = (int64_t{a.x} << kToX) + ((y_offset * dx) << kToX) / dy;
-    x_step = ((kSubpixelOne * dx) << kToX) / dy;
+    const int to_x = kXFracBits - sub;
+    x = (int64_t{a.x} << to_x) + ((y_offset * dx) << to_x) / dy;
+    x_step = ((one * dx) << to_x) / dy;
     shade = a.shade + y_offset * (int64_t{b.shade} - a.shade) / dy;
-    shade_step = kSubpixelOne * (int64_t{b.shade} - a.shade) / dy;
+    shade_step = one * (int64_t{b.shade} - a.shade) / dy;
     depth = a.depth + y_offset * (int64_t{b.depth} - a.depth) / dy;
-    depth_step = kSubpixelOne * (int64_t{b.depth} - a.depth) / dy;
+    depth_step = one * (int64_t{b.depth} - a.depth) / dy;
   }
 
   void step() {
@@ -73,14 +82,15 @@ struct EdgeWalker {
 // One side of the polygon: the corners from the top one to the bottom one, walking the
 // corner list forwards (the left side of a front face) or backwards (the right side).
 struct Chain {
-  Chain(const ScreenVertex* corners, int n, int step, int top, int last)
-      : v(corners), count(n), direction(step), corner(top), bottom(last) {}
+  Chain(const ScreenVertex* corners, int n, int step, int top, int last, int sub_bits)
+      : v(corners), count(n), direction(step), corner(top), bottom(last), sub(sub_bits) {}
 
   const ScreenVertex* v;
   int count;
   int direction;  // +1 or -1
   int corner;     // upper corner of the current edge
   int bottom;
+  int sub;        // sub-pixel bits of the corners
   int end_row = 0;  // first row the current edge does not cover
   EdgeWalker edge;
 
@@ -92,9 +102,9 @@ struct Chain {
     for (int guard = 0; guard < count; ++guard) {
       const ScreenVertex& a = v[corner];
       const ScreenVertex& b = v[next(corner)];
-      end_row = static_cast<int>(first_centre_at_or_after(b.y));
+      end_row = static_cast<int>(first_centre_at_or_after(b.y, sub));
       if (end_row > row && b.y > a.y) {
-        edge.start(a, b, row);
+        edge.start(a, b, row, sub);
         return true;
       }
       if (next(corner) == bottom) return false;
@@ -116,9 +126,29 @@ SpanValue span_value(int64_t left, int64_t right, int64_t width, int64_t prestep
   return {static_cast<int32_t>(left + step * prestep / kXOne), static_cast<int32_t>(step)};
 }
 
-template <Shading kShading, bool kDepthTest>
+// Dither thresholds (FillStyle): (2 k + 1) / 32 of a shade, with shade_bits of fraction, for
+// each Bayer entry k (without dithering the threshold is a half: rounding to nearest).
+struct Thresholds {
+  int32_t t[4][4];
+};
+
+Thresholds thresholds(int shade_bits) {
+  Thresholds out;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) out.t[y][x] = ((2 * kBayer4[y][x] + 1) << shade_bits) >> 5;
+  return out;
+}
+
+// kShading picks the per-pixel work at compile time; kDither makes Flat take the Gouraud
+// path with a constant shade, and both add the pixel's threshold before the shift.
+template <Shading kShading, bool kDepthTest, bool kDither>
 void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
                DepthBuffer* depth) {
+  constexpr bool kPerPixelShade = kShading == Shading::Gouraud || kDither;
+  const int shade_bits = style.shade_bits;
+  const int32_t shade_one = int32_t{1} << shade_bits;
+  Thresholds dither{};
+  if constexpr (kDither) dither = thresholds(shade_bits);
   for (; row < row_end; ++row) {
     if (row >= left.end_row && !left.seek(row)) return;
     if (row >= right.end_row && !right.seek(row)) return;
@@ -133,12 +163,13 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
           std::max<int64_t>(0, (int64_t{x_begin} << kXFracBits) + kXOne / 2 - l.x);
       const int64_t width = r.x - l.x;
       uint8_t* pixels = frame.row(row);
-      SpanValue shade{}, z{};
+      SpanValue shade{style.flat_value, 0}, z{};
       if constexpr (kShading == Shading::Gouraud)
         shade = span_value(l.shade, r.shade, width, prestep);
       if constexpr (kDepthTest) z = span_value(l.depth, r.depth, width, prestep);
       int32_t* zrow = kDepthTest ? depth->row(row) : nullptr;
       const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
+      const int32_t* threshold = dither.t[row & 3];
       int32_t s = shade.start, d = z.start;
       for (int x = x_begin; x < x_end; ++x) {
         if constexpr (kDepthTest) {
@@ -146,13 +177,15 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
           if (!hidden) zrow[x] = d;
           d += z.step;
           if (hidden) {
-            if constexpr (kShading == Shading::Gouraud) s += shade.step;
+            if constexpr (kPerPixelShade) s += shade.step;
             continue;
           }
         }
-        if constexpr (kShading == Shading::Gouraud) {
-          assert(s >= -kShadeOne / 2 && s < kMaxShade * kShadeOne + kShadeOne / 2);
-          pixels[x] = static_cast<uint8_t>(style.base + ((s + kShadeOne / 2) >> kShadeBits));
+        if constexpr (kPerPixelShade) {
+          assert(s >= -shade_one / 2 && s < kMaxShade * shade_one + shade_one / 2);
+          // Rounded to nearest (threshold 1/2), or dithered; kept to 0..15 either way.
+          const int32_t level = (s + (kDither ? threshold[x & 3] : shade_one / 2)) >> shade_bits;
+          pixels[x] = static_cast<uint8_t>(style.base + (kDither ? std::clamp(level, 0, kMaxShade) : level));
           s += shade.step;
         } else {
           pixels[x] = flat;
@@ -177,30 +210,40 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
                  DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);
   int top = 0, bottom = 0;
+  const int sub = style.subpixel_bits;
+  assert(sub >= kMinSubpixelBits && sub <= kMaxSubpixelBits);
+  assert(style.shade_bits >= kMinShadeBits && style.shade_bits <= kMaxShadeBits);
+  [[maybe_unused]] const int64_t limit = int64_t{kMaxScreenPixels} << sub;
   for (int i = 1; i < count; ++i) {
-    assert(v[i].x > -kMaxScreenCoord && v[i].x < kMaxScreenCoord);
-    assert(v[i].y > -kMaxScreenCoord && v[i].y < kMaxScreenCoord);
+    assert(v[i].x > -limit && v[i].x < limit);
+    assert(v[i].y > -limit && v[i].y < limit);
     if (v[i].y < v[top].y) top = i;
     if (v[i].y > v[bottom].y) bottom = i;
   }
   const int row_begin =
-      static_cast<int>(std::max<int64_t>(first_centre_at_or_after(v[top].y), 0));
-  const int row_end =
-      static_cast<int>(std::min<int64_t>(first_centre_at_or_after(v[bottom].y), kFrameHeight));
+      static_cast<int>(std::max<int64_t>(first_centre_at_or_after(v[top].y, sub), 0));
+  const int row_end = static_cast<int>(
+      std::min<int64_t>(first_centre_at_or_after(v[bottom].y, sub), kFrameHeight));
   if (row_begin >= row_end) return;
 
   // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
-  Chain left{v, count, +1, top, bottom};
-  Chain right{v, count, -1, top, bottom};
+  Chain left{v, count, +1, top, bottom, sub};
+  Chain right{v, count, -1, top, bottom, sub};
   if (!left.seek(row_begin) || !right.seek(row_begin)) return;
 
   const bool gouraud = style.shading == Shading::Gouraud;
+  auto rows = [&]<Shading kShading, bool kDepthTest>() {
+    if (style.dither)
+      fill_rows<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth);
+    else
+      fill_rows<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth);
+  };
   if (depth != nullptr) {
-    if (gouraud) fill_rows<Shading::Gouraud, true>(left, right, row_begin, row_end, style, frame, depth);
-    else fill_rows<Shading::Flat, true>(left, right, row_begin, row_end, style, frame, depth);
+    if (gouraud) rows.template operator()<Shading::Gouraud, true>();
+    else rows.template operator()<Shading::Flat, true>();
   } else {
-    if (gouraud) fill_rows<Shading::Gouraud, false>(left, right, row_begin, row_end, style, frame, depth);
-    else fill_rows<Shading::Flat, false>(left, right, row_begin, row_end, style, frame, depth);
+    if (gouraud) rows.template operator()<Shading::Gouraud, false>();
+    else rows.template operator()<Shading::Flat, false>();
   }
 }
 

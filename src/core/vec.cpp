@@ -14,10 +14,11 @@ int32_t round3(int64_t product) { return static_cast<int32_t>(shift_round(produc
 
 }  // namespace
 
-Mat3 rotation(Angle pitch, Angle yaw, Angle roll) {
-  const int64_t sa = sin_fine(pitch), ca = cos_fine(pitch);
-  const int64_t sb = sin_fine(yaw), cb = cos_fine(yaw);
-  const int64_t sg = sin_fine(roll), cg = cos_fine(roll);
+Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits) {
+  assert(sine_bits >= 1 && sine_bits <= kSineTableBits);
+  const int64_t sa = sin_fine(pitch, sine_bits), ca = cos_fine(pitch, sine_bits);
+  const int64_t sb = sin_fine(yaw, sine_bits), cb = cos_fine(yaw, sine_bits);
+  const int64_t sg = sin_fine(roll, sine_bits), cg = cos_fine(roll, sine_bits);
   // Rx(a) Ry(b) Rz(g), multiplied out. A sum of a two- and a three-factor product is taken
   // at three factors' precision (< 2^61), so that each entry is rounded only once.
   const int64_t one = int64_t{1} << kFine;
@@ -59,6 +60,15 @@ Vec3Q12 rotate_inverse(const Mat3& m, Vec3Q12 v) {
         int64_t{m.m[0][c].raw()} * v.x.raw() + int64_t{m.m[1][c].raw()} * v.y.raw() +
             int64_t{m.m[2][c].raw()} * v.z.raw(),
         kQ12Bits)));
+  };
+  return {column(0), column(1), column(2)};
+}
+
+Vec3Pos rotate_inverse(const Mat3& m, Vec3Pos v) {
+  auto column = [&](int c) {
+    int64_t sum = int64_t{m.m[0][c].raw()} * v.x + int64_t{m.m[1][c].raw()} * v.y +
+                  int64_t{m.m[2][c].raw()} * v.z;
+    return static_cast<int32_t>(shift_round(sum, kQ12Bits));
   };
   return {column(0), column(1), column(2)};
 }

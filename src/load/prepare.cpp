@@ -9,9 +9,11 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "mode13/fixed.hpp"
+#include "mode13/quality.hpp"
 
 namespace mode13 {
 namespace {
@@ -28,9 +30,13 @@ constexpr size_t kMaxPolygons = 1'000'000;
 // dent that shallow cannot show; culling alone still draws it right.
 constexpr double kConvexTolerance = 1e-6;
 
-// The first three corners are treated as collinear — their cross product no longer gives
-// the plane's direction — when |e1 x e2| < this x |e1| |e2| (an angle under ~1e-6 rad).
-constexpr double kCollinearSine = 1e-6;
+// The seed's normal (the first three corners' cross product) is kept when it lies within
+// this angle (rad) of the Newell normal, which weighs every corner. Within it, a flat shade
+// moves by 15 x 1e-4 = 0.0015 at most. Beyond it the first three corners are ill-conditioned
+// — nearly collinear, so that an offset of one of them from the plane, which clean_polygons
+// allows up to 1e-6 of the polygon's size, tilts their plane by offset / (their turn): 3e-7
+// on a turn of 1e-5 is 0.12 rad, two shades (tests/test_stress.cpp) — and Newell is taken.
+constexpr double kNormalAgreement = 1e-4;
 
 Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Vec3d cross(const Vec3d& a, const Vec3d& b) {
@@ -61,9 +67,10 @@ std::string format_number(double v) {
 // The unit face normal: the seed's formula, n = (p1 - p2) x (p1 - p3) = (p2 - p1) x (p3 - p1),
 // which for corners counter-clockwise about the front (right-handed) points out of the
 // front. When the first three corners are (nearly) collinear it fixes no direction — a
-// convex polygon may start with a straight-on corner — and the Newell normal, which uses
-// every corner and is what clean_polygons judged the polygon by, is taken instead; likewise
-// in the (impossible for a convex polygon) case that the two disagree in sign.
+// convex polygon may start with a straight-on corner — or an ill-conditioned one, and the
+// Newell normal, which uses every corner and is what clean_polygons judged the polygon by,
+// is taken instead: whenever the two differ by more than kNormalAgreement. (For a triangle
+// the two are the same vector.)
 Vec3d face_normal(const MeshData& data, const PolygonData& poly) {
   const auto& c = poly.corners;
   const Vec3d& p1 = data.positions[c[0]];
@@ -78,9 +85,11 @@ Vec3d face_normal(const MeshData& data, const PolygonData& poly) {
     for (int k = 0; k < 3; ++k) newell[k] += x[k];
   }
   double len = length(n);
-  if (len < kCollinearSine * length(e1) * length(e2) || dot(n, newell) <= 0) {
+  const double newell_len = length(newell);
+  if (!(len > 0) || dot(n, newell) <= 0 ||
+      length(cross(n, newell)) > kNormalAgreement * len * newell_len) {
     n = newell;
-    len = length(n);
+    len = newell_len;
   }
   if (!(len > 0)) {
     throw LoadError(data.source + ":" + std::to_string(poly.line) +
@@ -153,9 +162,13 @@ Mesh prepare_mesh(const MeshData& data, PrepareOptions options) {
                     " polygons (expected at most " + std::to_string(kMaxPositions) +
                     " of each)");
   }
+  if (options.pos_bits < kMinPosBits || options.pos_bits > kMaxPosBits)
+    throw std::invalid_argument("prepare_mesh: pos_bits out of range");
   Mesh mesh;
+  mesh.pos_bits = options.pos_bits;
   mesh.positions.reserve(data.positions.size());
-  constexpr double kLimit = static_cast<double>(kMaxCoord) / kPosOne;  // 16384 units
+  const double pos_one = std::ldexp(1.0, options.pos_bits);
+  const double kLimit = static_cast<double>(kMaxCoord) / kPosOne;  // 16384 units
   uint64_t farthest2 = 0;
   for (const Vec3d& p : data.positions) {
     int32_t q[3];
@@ -164,7 +177,7 @@ Mesh prepare_mesh(const MeshData& data, PrepareOptions options) {
         throw LoadError(data.source + ": coordinate " + format_number(p[k]) +
                         " beyond the limit ±16384 of the fixed-point format");
       }
-      q[k] = static_cast<int32_t>(round_half_up(p[k] * kPosOne));
+      q[k] = static_cast<int32_t>(round_half_up(p[k] * pos_one));
     }
     mesh.positions.push_back({q[0], q[1], q[2]});
     // |q| <= 2^30 each, so the sum of squares is below 2^62.

@@ -1,6 +1,8 @@
 #include "mode13/scene.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 #include "mode13/obj.hpp"
@@ -22,6 +24,14 @@ int32_t pos_from_units(double units) {
   return static_cast<int32_t>(std::lround(units * kPosOne));
 }
 
+bool parse_vec3(const std::string& text, Vec3d& out) {
+  std::istringstream in(text);
+  char comma1 = 0, comma2 = 0;
+  in >> out[0] >> comma1 >> out[1] >> comma2 >> out[2];
+  if (!in || comma1 != ',' || comma2 != ',' || !(in >> std::ws).eof()) return false;
+  return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
+}
+
 Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
   MeshData data;
   if (options.mesh_path.empty()) {
@@ -30,7 +40,22 @@ Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
     data = load_obj(options.mesh_path, warnings);
     if (options.fit) fit_unit(data);
   }
-  return prepare_mesh(data, {.vertex_normals = options.shading == Shading::Gouraud});
+  Mesh mesh = prepare_mesh(data, {.vertex_normals = options.shading == Shading::Gouraud});
+  // The pipeline's one range limit (scene_in_range): the farthest point of the object from
+  // the camera, radius + distance, within kMaxCoord units in every direction.
+  DrawParams params;
+  params.distance = pos_from_units(options.distance);
+  if (!scene_in_range(mesh, params)) {
+    const double limit = static_cast<double>(kMaxCoord) / kPosOne;
+    char message[200];
+    std::snprintf(message, sizeof message,
+                  ": mesh radius %.6g at distance %.6g reaches %.6g units from the camera "
+                  "(expected radius + distance at most %.0f; scale the mesh down or drop --no-fit)",
+                  static_cast<double>(mesh.radius) / kPosOne, options.distance,
+                  static_cast<double>(mesh.radius) / kPosOne + std::abs(options.distance), limit);
+    throw LoadError(data.source + message);
+  }
+  return mesh;
 }
 
 Palette load_scene_palette(const SceneOptions& options) {
