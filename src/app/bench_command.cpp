@@ -1,0 +1,296 @@
+// `mode13 bench`: run time against error. For each scene and quality setting (measure.hpp)
+// it times render_frame (clear and draw; single thread, warmed up, the median of repeated
+// runs with their spread) and measures the error against the double-precision reference,
+// prints a table, and optionally writes it as CSV and plots time against error with the
+// Pareto front marked (gnuplot, PNG).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "mode13/files.hpp"
+#include "mode13/measure.hpp"
+
+#ifndef MODE13_ASSETS_DIR
+#define MODE13_ASSETS_DIR "assets"
+#endif
+
+namespace mode13::app {
+namespace {
+
+struct Timing {
+  double median = 0, low = 0, high = 0;  // ns per frame: median, fastest and slowest run
+};
+
+struct Row {
+  std::string scene, setting;
+  Timing time;
+  SettingError error;
+};
+
+// Times render_frame on one scene for every setting: each run draws every pose `repeat`
+// times; the settings take turns run by run (after a warm-up run each), so that a burst of
+// load on a shared machine falls on all of them alike. ns per frame: median and range.
+std::vector<Timing> time_settings(Yardstick& yard, const std::vector<Setting>& settings, int runs,
+                                  double min_run_ns) {
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  Workspace work;
+  using Clock = std::chrono::steady_clock;
+  std::vector<std::vector<DrawParams>> params(settings.size());
+  for (size_t k = 0; k < settings.size(); ++k)
+    for (size_t i = 0; i < yard.scene().poses.size(); ++i)
+      params[k].push_back(yard.params(i, settings[k].quality));
+  auto run = [&](size_t k, int repeat) {
+    const Mesh& mesh = yard.mesh(settings[k].pos_bits);
+    const auto start = Clock::now();
+    for (int r = 0; r < repeat; ++r)
+      for (const DrawParams& p : params[k]) render_frame(mesh, p, 0, *frame, *depth, work);
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
+           (repeat * double(params[k].size()));
+  };
+  // Warm up, and choose the repeat count that makes a run of the defaults last min_run_ns.
+  for (size_t k = 0; k < settings.size(); ++k) run(k, 1);
+  const double once = std::max(1.0, run(0, 1) * params[0].size());
+  const int repeat = std::max(1, static_cast<int>(min_run_ns / once));
+  std::vector<std::vector<double>> per_frame(settings.size());
+  for (int i = 0; i < runs; ++i)
+    for (size_t k = 0; k < settings.size(); ++k) per_frame[k].push_back(run(k, repeat));
+  std::vector<Timing> out;
+  for (std::vector<double>& t : per_frame) {
+    std::sort(t.begin(), t.end());
+    out.push_back({t[t.size() / 2], t.front(), t.back()});
+  }
+  return out;
+}
+
+// Aggregate of one setting over the scenes measured: the sum of the median times (one frame
+// of each scene) and the mean errors.
+struct Summary {
+  std::string setting;
+  double time_ns = 0, spread_percent = 0;
+  double shade = 0, box = 0, coverage = 0;
+  bool pareto = false;
+};
+
+// Times within this fraction are taken as equal: the noise of a shared 2-core machine.
+constexpr double kTimeTolerance = 0.03;
+
+// A setting is on the front when no other is as fast (within kTimeTolerance) and at least as
+// good in per-pixel shade error and in coverage, and better in one of the three.
+void mark_pareto(std::vector<Summary>& s) {
+  for (Summary& a : s) {
+    a.pareto = true;
+    for (const Summary& b : s) {
+      if (&a == &b) continue;
+      const bool no_slower = b.time_ns <= a.time_ns * (1 + kTimeTolerance);
+      const bool no_worse = b.shade <= a.shade && b.coverage <= a.coverage;
+      const bool better = b.time_ns < a.time_ns * (1 - kTimeTolerance) || b.shade < a.shade ||
+                          b.coverage < a.coverage;
+      if (no_slower && no_worse && better) {
+        a.pareto = false;
+        break;
+      }
+    }
+  }
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(digits) << v;
+  return o.str();
+}
+
+const char* kCsvHeader =
+    "scene,setting,ns_median,ns_min,ns_max,coverage_mismatch_pct,shade_mean,shade_p99,"
+    "shade_max,box_mean,box_p99,box_max,pos_err_mean_px,pos_err_max_px,normal_err_mean_deg,"
+    "normal_err_max_deg";
+
+std::string csv_line(const Row& r) {
+  std::ostringstream o;
+  o << r.scene << ',' << r.setting << ',' << fixed(r.time.median, 0) << ',' << fixed(r.time.low, 0)
+    << ',' << fixed(r.time.high, 0) << ',' << fixed(r.error.coverage_percent, 4) << ','
+    << fixed(r.error.shade.mean, 4) << ',' << fixed(r.error.shade.p99, 4) << ','
+    << fixed(r.error.shade.max, 4) << ',' << fixed(r.error.box.mean, 4) << ','
+    << fixed(r.error.box.p99, 4) << ',' << fixed(r.error.box.max, 4) << ','
+    << fixed(r.error.position_mean_px, 5) << ',' << fixed(r.error.position_max_px, 5) << ','
+    << fixed(r.error.normal_mean_deg, 4) << ',' << fixed(r.error.normal_max_deg, 4);
+  return o.str();
+}
+
+void print_table(const std::vector<Row>& rows) {
+  std::printf("%-12s %-24s %10s %7s %7s %6s %6s %6s %6s %6s %7s %7s %6s %6s\n", "scene",
+              "setting", "us/frame", "spread", "cover%", "mean", "p99", "max", "box", "boxp99",
+              "pos_px", "posmax", "n_deg", "nmax");
+  for (const Row& r : rows) {
+    const double spread = 100.0 * (r.time.high - r.time.low) / r.time.median;
+    std::printf("%-12s %-24s %10.1f %6.1f%% %7.3f %6.3f %6.3f %6.3f %6.3f %6.3f %7.4f %7.4f %6.3f %6.3f\n",
+                r.scene.c_str(), r.setting.c_str(), r.time.median / 1000, spread,
+                r.error.coverage_percent, r.error.shade.mean, r.error.shade.p99, r.error.shade.max,
+                r.error.box.mean, r.error.box.p99, r.error.position_mean_px,
+                r.error.position_max_px, r.error.normal_mean_deg, r.error.normal_max_deg);
+  }
+}
+
+// Two panels, per-pixel and 4x4-box shade error against the summed run time; the Pareto
+// front (mark_pareto) drawn as a line through its points, every point labelled.
+void plot(const std::string& png, const std::vector<Summary>& summary, const std::string& title) {
+  const std::string dir = png + ".plot.d";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream all(dir + "/all.dat"), front(dir + "/front.dat");
+    std::vector<Summary> sorted = summary;
+    std::sort(sorted.begin(), sorted.end(),
+              [](const Summary& a, const Summary& b) { return a.time_ns < b.time_ns; });
+    for (const Summary& s : sorted) {
+      all << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << ' ' << s.coverage << " \""
+          << s.setting << "\"\n";
+      if (s.pareto)
+        front << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << " \"" << s.setting << "\"\n";
+    }
+  }
+  std::ofstream script(dir + "/plot.gp");
+  script << "set terminal pngcairo size 1400,700 font ',10' noenhanced\n"
+         << "set output '" << png << "'\n"
+         << "set multiplot layout 1,2 title '" << title << "'\n"
+         << "set grid\nset key top right\n"
+         << "set xlabel 'run time: one frame of each scene, us (median)'\n"
+         << "set ylabel 'shade error, mean over pixels both cover'\n"
+         << "set title 'per pixel'\n"
+         << "plot '" << dir << "/all.dat' using 1:2 with points pt 7 ps 1 lc rgb '#4060c0' title 'setting', \\\n"
+         << "  '' using 1:2:5 with labels offset 0.8,0.4 left font ',8' notitle, \\\n"
+         << "  '" << dir << "/front.dat' using 1:2 with linespoints pt 6 ps 2.2 lw 2 lc rgb '#d02020' title 'Pareto front (time, shade, coverage)'\n"
+         << "set ylabel 'shade error after a 4x4 box filter, mean'\n"
+         << "set title 'after a 4x4 box filter'\n"
+         << "plot '" << dir << "/all.dat' using 1:3 with points pt 7 ps 1 lc rgb '#4060c0' title 'setting', \\\n"
+         << "  '' using 1:3:5 with labels offset 0.8,0.4 left font ',8' notitle, \\\n"
+         << "  '" << dir << "/front.dat' using 1:3 with linespoints pt 6 ps 2.2 lw 2 lc rgb '#d02020' title 'Pareto front (per-pixel)'\n"
+         << "unset multiplot\n";
+  script.close();
+  const std::string command = "gnuplot '" + dir + "/plot.gp'";
+  if (std::system(command.c_str()) != 0)
+    throw IoError(png + ": gnuplot failed (is gnuplot installed? tools/setup installs gnuplot-nox)");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+
+Command add_bench_command(CLI::App& app) {
+  struct State {
+    std::string scenes = "torus,heavy_torus,sphere,cube,l_prism";
+    bool quick = false;
+    std::string csv, png, assets = MODE13_ASSETS_DIR;
+  };
+  auto state = std::make_shared<State>();
+  CLI::App* c = app.add_subcommand(
+      "bench", "run time against error: every quality setting on every scene, against the "
+               "double-precision reference");
+  c->add_option("--scenes", state->scenes,
+                "comma-separated: torus, heavy_torus, sphere, cube, l_prism (default: all)");
+  c->add_flag("--quick", state->quick, "fewer poses and runs (well under a minute)");
+  c->add_option("--csv", state->csv, "write the table as CSV");
+  c->add_option("--plot", state->png, "plot run time against error as PNG (gnuplot)");
+  c->add_option("--assets", state->assets, "the assets directory (for l_prism.obj)");
+
+  return [state] {
+    State& s = *state;
+    try {
+      const int poses = s.quick ? 2 : 8;
+      const int runs = s.quick ? 3 : 11;
+      const double min_run_ns = s.quick ? 1e6 : 2e7;
+      std::vector<std::string> wanted;
+      for (std::stringstream list(s.scenes); list.good();) {
+        std::string name;
+        std::getline(list, name, ',');
+        if (!name.empty()) wanted.push_back(name);
+      }
+      std::vector<MeasureScene> scenes;
+      for (MeasureScene& scene : standard_scenes(s.assets, poses)) {
+        if (std::find(wanted.begin(), wanted.end(), scene.name) != wanted.end())
+          scenes.push_back(std::move(scene));
+      }
+      if (scenes.size() != wanted.size()) {
+        std::cerr << "mode13 bench: unknown scene in '" << s.scenes
+                  << "' (expected torus, heavy_torus, sphere, cube, l_prism)\n";
+        return kExitUsage;
+      }
+      const std::vector<Setting> settings = standard_settings();
+      std::vector<Row> rows;
+      const size_t total = scenes.size() * settings.size();
+      for (MeasureScene& scene : scenes) {
+        std::cerr << "mode13 bench: reference frames of " << scene.name << "...\r" << std::flush;
+        Yardstick yard(std::move(scene));
+        const size_t first = rows.size();
+        for (const Setting& setting : settings) {
+          std::cerr << "mode13 bench: [" << rows.size() + 1 << "/" << total << "] error of "
+                    << yard.scene().name << " " << setting.name << "                    \r"
+                    << std::flush;
+          Row row;
+          row.scene = yard.scene().name;
+          row.setting = setting.name;
+          row.error = yard.measure(setting);
+          rows.push_back(row);
+        }
+        std::cerr << "mode13 bench: timing " << yard.scene().name << ", " << settings.size()
+                  << " settings x " << runs << " runs" << std::string(30, ' ') << "\r" << std::flush;
+        const std::vector<Timing> times = time_settings(yard, settings, runs, min_run_ns);
+        for (size_t k = 0; k < settings.size(); ++k) rows[first + k].time = times[k];
+      }
+      std::cerr << "mode13 bench: " << rows.size() << " measurements done" << std::string(30, ' ')
+                << "\n";
+      print_table(rows);
+
+      std::vector<Summary> summary;
+      for (const Setting& setting : settings) {
+        Summary sum;
+        sum.setting = setting.name;
+        double spread = 0;
+        for (const Row& r : rows) {
+          if (r.setting != setting.name) continue;
+          sum.time_ns += r.time.median;
+          spread = std::max(spread, (r.time.high - r.time.low) / r.time.median);
+          sum.shade += r.error.shade.mean / scenes.size();
+          sum.box += r.error.box.mean / scenes.size();
+          sum.coverage += r.error.coverage_percent / scenes.size();
+        }
+        sum.spread_percent = 100 * spread;
+        summary.push_back(sum);
+      }
+      mark_pareto(summary);
+      std::printf("\nover the scenes: run time of one frame of each (sum of medians), mean errors\n");
+      std::printf("%-24s %10s %8s %7s %7s %7s  %s\n", "setting", "us", "spread", "cover%",
+                  "shade", "box", "Pareto");
+      for (const Summary& sum : summary)
+        std::printf("%-24s %10.1f %7.1f%% %7.3f %7.4f %7.4f  %s\n", sum.setting.c_str(),
+                    sum.time_ns / 1000, sum.spread_percent, sum.coverage, sum.shade, sum.box,
+                    sum.pareto ? "*" : "");
+
+      if (!s.csv.empty()) {
+        std::string text = std::string(kCsvHeader) + "\n";
+        for (const Row& r : rows) text += csv_line(r) + "\n";
+        write_file_atomically(s.csv, text);
+        std::cout << "wrote " << s.csv << '\n';
+      }
+      if (!s.png.empty()) {
+        plot(s.png, summary, "mode13 bench: run time against error (" + s.scenes + ")");
+        std::cout << "wrote " << s.png << '\n';
+      }
+      return kExitOk;
+    } catch (const LoadError& e) {
+      std::cerr << "mode13: " << e.what() << '\n';
+    } catch (const IoError& e) {
+      std::cerr << "mode13: " << e.what() << '\n';
+    }
+    return kExitBadInput;
+  };
+}
+
+}  // namespace mode13::app
