@@ -1,0 +1,308 @@
+// `mode13 demo`: the spinning object in a window, through the presenter, with keys, mouse,
+// an overlay drawn into the index frame, OBJ drop and palette reload.
+//
+// Per frame the app turns degrees into the pipeline's DrawParams (draw_params, load-level
+// code with doubles) and the integer core draws; the spin follows the clock, not the frame
+// count: kSpinFramesPerSecond spin frames (DESIGN.md's 0.7 and 0.45 degrees) a second.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "../platform/overlay.hpp"
+#include "../platform/window.hpp"
+#include "commands.hpp"
+#include "mode13/image_io.hpp"
+#include "mode13/present.hpp"
+
+namespace mode13::app {
+namespace {
+
+using platform::Key;
+
+constexpr double kDegreesPerDragPixel = 0.5;
+constexpr double kLightStep = 0.25;          // view-space units an arrow key moves the light
+constexpr double kPaletteCheckSeconds = 0.5;
+constexpr double kMessageSeconds = 6;
+constexpr double kFpsWindowSeconds = 0.5;
+constexpr uint8_t kInk = palette_index(0, kMaxShade);  // the grey ramp's brightest shade
+constexpr int kShadow = palette_index(0, 0);
+constexpr int kTextColumns = kFrameWidth / platform::kGlyphWidth;
+
+constexpr const char* kHelp =
+    "F flat/gouraud  arrows move the light\n"
+    "+/- ambient  R next ramp  1-3 shapes\n"
+    "Space pause  S screenshot  H overlay\n"
+    "drag: turn  F11/Alt+Enter fullscreen\n"
+    "drop an OBJ file to load it  Esc quit";
+
+// Breaks a message into lines of the overlay's width, at spaces where it can.
+std::string wrap(const std::string& text) {
+  std::string out, line;
+  std::istringstream words(text);
+  std::string word;
+  while (words >> word) {
+    while (static_cast<int>(word.size()) > kTextColumns) {  // a long path: cut it
+      if (!line.empty()) out += line + '\n', line.clear();
+      out += word.substr(0, kTextColumns) + '\n';
+      word.erase(0, kTextColumns);
+    }
+    if (!line.empty() && static_cast<int>(line.size() + 1 + word.size()) > kTextColumns)
+      out += line + '\n', line.clear();
+    line += (line.empty() ? "" : " ") + word;
+  }
+  return out + line;
+}
+
+std::string free_screenshot_path() {
+  for (int i = 0;; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "mode13-%04d.png", i);
+    if (!std::filesystem::exists(name)) return std::filesystem::absolute(name).string();
+  }
+}
+
+std::filesystem::file_time_type modified(const std::string& path) {
+  std::error_code e;
+  return std::filesystem::last_write_time(path, e);
+}
+
+struct Demo {
+  SceneOptions scene;
+  double quit_after = 0;
+
+  Mesh mesh;
+  Palette palette;
+  std::unique_ptr<Frame> frame = std::make_unique<Frame>();
+  std::unique_ptr<DepthBuffer> depth = std::make_unique<DepthBuffer>();
+  Workspace work;
+
+  double spin = 0;             // spin frames elapsed (fractional)
+  double drag_yaw = 0, drag_pitch = 0;
+  bool paused = false;
+  int overlay = 0;             // 0 stats, 1 stats and keys, 2 nothing
+  bool screenshot = false;
+  std::string message;
+  double message_until = 0, now = 0;
+  std::filesystem::file_time_type palette_time{};
+  double palette_checked = 0;
+
+  void say(const std::string& text, bool error) {
+    (error ? std::cerr : std::cout) << "mode13 demo: " << text << std::endl;
+    message = text;
+    message_until = now + kMessageSeconds;
+  }
+
+  // Changes the scene through `change`; keeps the old scene when the new one cannot be
+  // drawn (a zero sun direction, a light at the object's centre).
+  template <class F>
+  void adjust(F change) {
+    SceneOptions before = scene;
+    change(scene);
+    try {
+      draw_params(scene, 0);
+    } catch (const std::invalid_argument& e) {
+      scene = before;
+      say(e.what(), true);
+    }
+  }
+
+  void load_mesh(SceneOptions options) {
+    try {
+      Warnings warnings;
+      Mesh loaded = load_scene_mesh(options, warnings);
+      print_warnings(warnings);
+      mesh = std::move(loaded);
+      scene = options;
+      say(options.mesh_path.empty() ? "shape: " + options.shape
+                                    : "loaded " + options.mesh_path,
+          false);
+    } catch (const LoadError& e) {
+      say(e.what(), true);  // the old mesh stays
+    }
+  }
+
+  void check_palette(Presenter& presenter) {
+    if (scene.palette_path.empty() || now - palette_checked < kPaletteCheckSeconds) return;
+    palette_checked = now;
+    const auto t = modified(scene.palette_path);
+    if (t == palette_time) return;
+    palette_time = t;
+    try {
+      palette = load_palette(scene.palette_path);
+      presenter.set_palette(palette);
+      say("palette reloaded from " + scene.palette_path, false);
+    } catch (const LoadError& e) {
+      say(std::string(e.what()) + " (keeping the old palette)", true);
+    }
+  }
+
+  void on_key(Key key, bool alt, platform::Window& window) {
+    switch (key) {
+      case Key::Escape: window.close(); break;
+      case Key::F11: window.toggle_fullscreen(); break;
+      case Key::Enter:
+        if (alt) window.toggle_fullscreen();
+        break;
+      case Key::Left: adjust([](SceneOptions& s) { s.light[0] -= kLightStep; }); break;
+      case Key::Right: adjust([](SceneOptions& s) { s.light[0] += kLightStep; }); break;
+      case Key::Up: adjust([](SceneOptions& s) { s.light[1] += kLightStep; }); break;
+      case Key::Down: adjust([](SceneOptions& s) { s.light[1] -= kLightStep; }); break;
+    }
+  }
+
+  void on_text(char32_t c) {
+    switch (c) {
+      case 'f': case 'F':
+        scene.shading = scene.shading == Shading::Flat ? Shading::Gouraud : Shading::Flat;
+        break;
+      case '+': case '=':
+        if (scene.ambient < kMaxShade) ++scene.ambient;
+        break;
+      case '-': case '_':
+        if (scene.ambient > 0) --scene.ambient;
+        break;
+      case 'r': case 'R':
+        scene.ramp = (scene.ramp + 1) % kRamps;
+        break;
+      case '1': case '2': case '3': {
+        SceneOptions o = scene;
+        o.mesh_path.clear();
+        o.shape = c == '1' ? "torus" : c == '2' ? "sphere" : "cube";
+        load_mesh(o);
+        break;
+      }
+      case ' ': paused = !paused; break;
+      case 's': case 'S': screenshot = true; break;
+      case 'h': case 'H': overlay = (overlay + 1) % 3; break;
+      default: break;
+    }
+  }
+
+  void draw_overlay(double fps, long render_us, const DrawStats& stats) {
+    if (overlay < 2) {
+      std::ostringstream s;
+      s << static_cast<int>(fps + 0.5) << " fps  render " << render_us << " us\n"
+        << stats.drawn << " drawn  " << stats.culled << " culled\n"
+        << (scene.shading == Shading::Flat ? "flat" : "gouraud") << "  ambient " << scene.ambient
+        << "  ramp " << scene.ramp << (paused ? "  paused" : "");
+      platform::draw_text(*frame, 2, 2, s.str(), kInk, kShadow);
+    }
+    if (overlay == 1) platform::draw_text(*frame, 2, 4 * platform::kTextLineHeight, kHelp, kInk, kShadow);
+    if (now < message_until) {
+      const std::string text = wrap(message);
+      const int lines = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+      platform::draw_text(*frame, 0, kFrameHeight - lines * platform::kTextLineHeight, text, kInk, kShadow);
+    }
+  }
+
+  int run() {
+    Warnings warnings;
+    mesh = load_scene_mesh(scene, warnings);
+    print_warnings(warnings);
+    palette = load_scene_palette(scene);
+    if (!scene.palette_path.empty()) palette_time = modified(scene.palette_path);
+    draw_params(scene, 0);  // an impossible light is a usage error before any window opens
+
+    std::string no_display;
+    auto window = platform::Window::open("mode13", 4 * kFrameWidth, 4 * kFrameWidth * 3 / 4, no_display);
+    if (!window) {
+      std::cerr << "mode13 demo: no display to open a window on (" << no_display << ").\n"
+                << "To render without a display, use mode13 capture, e.g.\n"
+                << "  mode13 capture --frames 120 --out spin.gif\n";
+      return kExitBadInput;
+    }
+    Presenter presenter(window->get_proc());
+    presenter.set_palette(palette);
+    window->events.key = [&](Key k, bool alt) { on_key(k, alt, *window); };
+    window->events.text = [&](char32_t c) { on_text(c); };
+    window->events.drag = [&](double dx, double dy) {
+      drag_yaw += dx * kDegreesPerDragPixel;
+      drag_pitch += dy * kDegreesPerDragPixel;
+    };
+    window->events.drop = [&](const std::string& path) {
+      SceneOptions o = scene;
+      o.mesh_path = path;
+      load_mesh(o);
+    };
+
+    double last = window->time(), fps_since = last, fps = 0;
+    int fps_frames = 0;
+    bool first = true;
+    while (!window->should_close()) {
+      now = window->time();
+      if (quit_after > 0 && now >= quit_after) break;
+      if (!paused) spin += (now - last) * kSpinFramesPerSecond;
+      last = now;
+      check_palette(presenter);
+
+      SceneOptions pose = scene;
+      pose.yaw += kSpinYawPerFrame * spin + drag_yaw;
+      pose.pitch += kSpinPitchPerFrame * spin + drag_pitch;
+      const DrawParams params = draw_params(pose, 0);
+      const auto start = std::chrono::steady_clock::now();
+      const DrawStats stats = render_frame(mesh, params, 0, *frame, *depth, work);
+      const long render_us = static_cast<long>(
+          std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count());
+      if (screenshot) {
+        screenshot = false;
+        const std::string path = free_screenshot_path();
+        try {
+          write_png(path, *frame, palette);
+          say("screenshot: " + path, false);
+        } catch (const IoError& e) {
+          say(e.what(), true);
+        }
+      }
+      draw_overlay(fps, render_us, stats);
+
+      int width = 0, height = 0;
+      window->framebuffer_size(width, height);
+      presenter.draw(*frame, width, height, Aspect::Display4x3);
+      window->swap_buffers();
+      if (first) {
+        std::cout << "mode13 demo: showing " << (scene.mesh_path.empty() ? scene.shape : scene.mesh_path)
+                  << " through " << presenter.renderer() << "; press H for the keys" << std::endl;
+        first = false;
+      }
+      window->poll_events();
+
+      ++fps_frames;
+      if (now - fps_since >= kFpsWindowSeconds) {
+        fps = fps_frames / (now - fps_since);
+        fps_frames = 0;
+        fps_since = now;
+      }
+    }
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+Command add_demo_command(CLI::App& app) {
+  auto demo = std::make_shared<Demo>();
+  CLI::App* c = app.add_subcommand("demo", "the spinning object in a window (keys: press H)");
+  add_scene_options(*c, demo->scene);
+  c->add_option("--quit-after", demo->quit_after, "quit after this many seconds (for scripted runs)")
+      ->check(CLI::Range(0.0, 1e6));
+  c->add_flag("--paused", demo->paused, "start with the spin paused (Space resumes it)");
+  return [demo] {
+    try {
+      return demo->run();
+    } catch (const LoadError& e) {
+      std::cerr << "mode13: " << e.what() << '\n';
+    } catch (const GlError& e) {
+      std::cerr << "mode13 demo: " << e.what() << '\n';
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "mode13 demo: " << e.what() << '\n';
+      return kExitUsage;
+    }
+    return kExitBadInput;
+  };
+}
+
+}  // namespace mode13::app

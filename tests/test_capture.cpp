@@ -1,0 +1,163 @@
+// `mode13 capture` as a user runs it: OSMesa and the presenter against `mode13 render`.
+#include <gif_lib.h>
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include "cli_runner.hpp"
+
+namespace mode13::testing {
+namespace {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgb;
+  const uint8_t* at(int x, int y) const { return &rgb[(static_cast<size_t>(y) * width + x) * 3]; }
+};
+
+Image read_png(const std::string& path) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  Image out;
+  if (!png_image_begin_read_from_file(&image, path.c_str())) return out;
+  image.format = PNG_FORMAT_RGB;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) out = {};
+  png_image_free(&image);
+  return out;
+}
+
+// `render --frames k` of these scene options, as a PNG.
+Image render_png(const TempDir& dir, int frames, const std::vector<std::string>& scene) {
+  std::vector<std::string> args = {"render", "--frames", std::to_string(frames), "--out", dir / "render.png"};
+  args.insert(args.end(), scene.begin(), scene.end());
+  const RunResult r = run_mode13(args);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return read_png(dir / "render.png");
+}
+
+// Nearest-neighbour scaling samples at pixel centres: row y of 480 shows row
+// floor((y + 1/2) * 200 / 480) of the frame (columns of 640 are plain doubling).
+int source_row(int y) { return (2 * y + 1) * 200 / 960; }
+
+RunResult capture(const std::vector<std::string>& options, const std::vector<std::string>& scene = {}) {
+  std::vector<std::string> args = {"capture"};
+  args.insert(args.end(), options.begin(), options.end());
+  args.insert(args.end(), scene.begin(), scene.end());
+  return run_mode13(args);
+}
+
+TEST(Capture, SquareAt320x200EqualsRenderPixelForPixel) {
+  TempDir dir;
+  const std::vector<std::string> scene = {"--shape", "sphere", "--shading", "flat", "--ramp", "4"};
+  const RunResult r = capture({"--frames", "3", "--size", "320x200", "--aspect", "square", "--out", dir / "frames"}, scene);
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (int i = 0; i < 3; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/frame-%04d.png", i);
+    const Image got = read_png(dir / name);
+    const Image want = render_png(dir, i + 1, scene);
+    ASSERT_EQ(got.width, 320) << name;
+    ASSERT_EQ(got.height, 200);
+    EXPECT_TRUE(got.rgb == want.rgb) << name;
+  }
+}
+
+TEST(Capture, At640x480ItIsNearestNeighbourScalingOfRender) {
+  TempDir dir;
+  const RunResult r = capture({"--out", dir / "f"});  // the defaults: 640x480, 4:3, 1 frame
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image got = read_png(dir / "f/frame-0000.png");
+  const Image want = render_png(dir, 1, {});
+  ASSERT_EQ(got.width, 640);
+  ASSERT_EQ(got.height, 480);
+  long bad = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x)
+      bad += !std::equal(got.at(x, y), got.at(x, y) + 3, want.at(x / 2, source_row(y)));
+  EXPECT_EQ(bad, 0);
+}
+
+TEST(Capture, AWideSizeIsLetterboxedAt4To3AndCentred) {
+  TempDir dir;
+  const RunResult r = capture({"--size", "800x480", "--out", dir / "f"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image wide = read_png(dir / "f/frame-0000.png");
+  ASSERT_EQ(wide.width, 800);
+  ASSERT_EQ(r.status, 0);
+  ASSERT_EQ(capture({"--size", "640x480", "--out", dir / "g"}).status, 0);
+  const Image plain = read_png(dir / "g/frame-0000.png");
+  long bad = 0, lit_bars = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 800; ++x) {
+      const uint8_t* p = wide.at(x, y);
+      if (x < 80 || x >= 720)
+        lit_bars += p[0] || p[1] || p[2];
+      else
+        bad += !std::equal(p, p + 3, plain.at(x - 80, y));
+    }
+  EXPECT_EQ(lit_bars, 0) << "the bars are black";
+  EXPECT_EQ(bad, 0) << "the image is the 640x480 one, centred";
+}
+
+TEST(Capture, AGifHoldsTheRawFramesIndexForIndex) {
+  TempDir dir;
+  constexpr int kFrames = 4;
+  const std::vector<std::string> scene = {"--yaw", "30", "--ambient", "5"};
+  const RunResult r = capture({"--frames", std::to_string(kFrames), "--size", "320x200", "--aspect", "square",
+                               "--out", dir / "spin.gif"}, scene);
+  ASSERT_EQ(r.status, 0) << r.err;
+  int error = 0;
+  GifFileType* gif = DGifOpenFileName((dir / "spin.gif").c_str(), &error);
+  ASSERT_NE(gif, nullptr) << GifErrorString(error);
+  ASSERT_EQ(DGifSlurp(gif), GIF_OK);
+  ASSERT_EQ(gif->ImageCount, kFrames);
+  ASSERT_EQ(gif->SWidth, 320);
+  ASSERT_EQ(gif->SHeight, 200);
+  for (int i = 0; i < kFrames; ++i) {
+    std::vector<std::string> args = {"render", "--frames", std::to_string(i + 1), "--indices", dir / "f.raw"};
+    args.insert(args.end(), scene.begin(), scene.end());
+    ASSERT_EQ(run_mode13(args).status, 0);
+    const std::string raw = read_file(dir / "f.raw");
+    ASSERT_EQ(raw.size(), 64000u);
+    const SavedImage& image = gif->SavedImages[i];
+    ASSERT_EQ(image.ImageDesc.Width, 320);
+    EXPECT_TRUE(std::equal(raw.begin(), raw.end(), reinterpret_cast<const char*>(image.RasterBits)))
+        << "frame " << i;
+  }
+  DGifCloseFile(gif, &error);
+}
+
+TEST(Capture, AScaledGifIsTheScaledIndices) {
+  TempDir dir;
+  ASSERT_EQ(capture({"--size", "640x480", "--out", dir / "s.gif"}).status, 0);
+  ASSERT_EQ(run_mode13({"render", "--indices", dir / "f.raw"}).status, 0);
+  const std::string raw = read_file(dir / "f.raw");
+  int error = 0;
+  GifFileType* gif = DGifOpenFileName((dir / "s.gif").c_str(), &error);
+  ASSERT_NE(gif, nullptr);
+  ASSERT_EQ(DGifSlurp(gif), GIF_OK);
+  ASSERT_EQ(gif->ImageCount, 1);
+  const uint8_t* bits = gif->SavedImages[0].RasterBits;
+  long bad = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x)
+      bad += bits[y * 640 + x] != static_cast<uint8_t>(raw[source_row(y) * 320 + x / 2]);
+  EXPECT_EQ(bad, 0);
+  DGifCloseFile(gif, &error);
+}
+
+TEST(Capture, BadUsageAndBadInput) {
+  TempDir dir;
+  EXPECT_EQ(capture({"--size", "640by480", "--out", dir / "x"}).status, 2);
+  EXPECT_EQ(capture({"--size", "0x480", "--out", dir / "x"}).status, 2);
+  EXPECT_EQ(capture({"--aspect", "16:9", "--out", dir / "x"}).status, 2);
+  EXPECT_EQ(capture({"--frames", "2"}).status, 2);  // --out is required
+  const RunResult r = capture({"--mesh", dir / "missing.obj", "--out", dir / "x"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("missing.obj"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace mode13::testing

@@ -1,0 +1,236 @@
+// `mode13 demo` in a real X server: the test starts Xvfb on a free display, runs the demo on
+// it with --quit-after, takes a screenshot of the whole screen with xwd, and stops Xvfb by
+// its own PID. Without a display the demo says so and points to `mode13 capture`.
+#include <gtest/gtest.h>
+#include <png.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fcntl.h>
+#include <thread>
+
+#include "cli_runner.hpp"
+#include "mode13/frame.hpp"
+#include "mode13/palette.hpp"
+
+namespace mode13::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+bool on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  size_t start = 0;
+  while (start <= dirs.size()) {
+    const size_t end = std::min(dirs.find(':', start), dirs.size());
+    if (access((dirs.substr(start, end - start) + "/" + program).c_str(), X_OK) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// Starts `args` with stdout and stderr to `log` and DISPLAY set (or removed when empty).
+pid_t spawn(const std::vector<std::string>& args, const std::string& display, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    dup2(out, 1);
+    dup2(out, 2);
+    if (display.empty())
+      unsetenv("DISPLAY");
+    else
+      setenv("DISPLAY", display.c_str(), 1);
+    std::vector<std::string> copy = args;
+    std::vector<char*> argv;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execvp(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits for the child up to `limit`; -1 if it is still running.
+int wait_for(pid_t pid, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(20ms);
+  }
+  return -1;
+}
+
+// An Xvfb of its own, stopped by its PID when the test ends, however it ends.
+struct Xvfb {
+  pid_t pid = -1;
+  std::string display;
+  explicit Xvfb(const std::string& log) {
+    for (int n = 73; n < 200; ++n) {
+      const std::string lock = "/tmp/.X" + std::to_string(n) + "-lock";
+      const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
+      if (std::filesystem::exists(lock) || std::filesystem::exists(socket)) continue;
+      display = ":" + std::to_string(n);
+      pid = spawn({"Xvfb", display, "-screen", "0", "800x600x24", "-nolisten", "tcp"}, "", log);
+      for (int i = 0; i < 500 && !std::filesystem::exists(socket); ++i) {
+        if (wait_for(pid, 20ms) != -1) {  // it exited: the display was taken after all
+          pid = -1;
+          break;
+        }
+      }
+      if (pid != -1 && std::filesystem::exists(socket)) return;
+      stop();
+    }
+    display.clear();
+  }
+  void stop() {
+    if (pid <= 0) return;
+    kill(pid, SIGTERM);
+    if (wait_for(pid, 5000ms) == -1) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+    pid = -1;
+  }
+  ~Xvfb() { stop(); }
+};
+
+struct Screenshot {
+  int width = 0, height = 0;
+  std::vector<Rgb> pixels;
+  Rgb at(int x, int y) const { return pixels[static_cast<size_t>(y) * width + x]; }
+};
+
+uint32_t big_endian(const std::string& s, size_t at) {
+  return (uint32_t{static_cast<uint8_t>(s[at])} << 24) | (uint32_t{static_cast<uint8_t>(s[at + 1])} << 16) |
+         (uint32_t{static_cast<uint8_t>(s[at + 2])} << 8) | uint32_t{static_cast<uint8_t>(s[at + 3])};
+}
+
+// X Window Dump, as xwd writes a TrueColor screen: a header of big-endian CARD32s, the
+// window name, the colour map, then ZPixmap rows of bytes_per_line bytes, bits_per_pixel
+// apart (Xvfb's 24-bit screen: 3 bytes a pixel, rows padded to 4 bytes a pixel).
+Screenshot read_xwd(const std::string& bytes) {
+  Screenshot shot;
+  if (bytes.size() < 100) return shot;
+  const auto field = [&](int i) { return big_endian(bytes, 4 * static_cast<size_t>(i)); };
+  const uint32_t header_size = field(0), format = field(2), width = field(4), height = field(5),
+                 byte_order = field(7), bits_per_pixel = field(11), bytes_per_line = field(12),
+                 red_mask = field(14), green_mask = field(15), blue_mask = field(16),
+                 ncolors = field(19);
+  if (format != 2 || width == 0 || red_mask == 0 || green_mask == 0 || blue_mask == 0) return shot;
+  const uint32_t stride = bits_per_pixel / 8;
+  if (stride < 3 || stride > 4) return shot;
+  const size_t data = header_size + 12 * static_cast<size_t>(ncolors);
+  if (bytes.size() < data + static_cast<size_t>(bytes_per_line) * height) return shot;
+  const auto channel = [](uint32_t v, uint32_t mask) {
+    return static_cast<uint8_t>((v & mask) >> __builtin_ctz(mask));
+  };
+  shot.width = static_cast<int>(width);
+  shot.height = static_cast<int>(height);
+  for (uint32_t y = 0; y < height; ++y)
+    for (uint32_t x = 0; x < width; ++x) {
+      const size_t at = data + y * static_cast<size_t>(bytes_per_line) + stride * x;
+      uint32_t v = 0;
+      for (uint32_t b = 0; b < stride; ++b) {
+        const uint32_t byte = static_cast<uint8_t>(bytes[at + b]);
+        v |= byte_order == 0 ? byte << (8 * b) : byte << (8 * (stride - 1 - b));  // 0: LSBFirst
+      }
+      shot.pixels.push_back({channel(v, red_mask), channel(v, green_mask), channel(v, blue_mask)});
+    }
+  return shot;
+}
+
+TEST(Demo, WithoutADisplayItSaysSoAndPointsToCapture) {
+  TempDir dir;
+  const pid_t pid = spawn({MODE13_EXE, "demo", "--quit-after", "1"}, "", dir / "log");
+  const int status = wait_for(pid, 30000ms);
+  const std::string log = read_file(dir / "log");
+  EXPECT_EQ(status, 1) << log;
+  EXPECT_NE(log.find("no display"), std::string::npos) << log;
+  EXPECT_NE(log.find("mode13 capture"), std::string::npos) << log;
+}
+
+TEST(Demo, ShowsTheSpinningObjectUnderXvfb) {
+  if (!on_path("Xvfb") || !on_path("xwd")) GTEST_SKIP() << "needs Xvfb and xwd (tools/setup installs them)";
+  TempDir dir;
+  Xvfb x(dir / "xvfb.log");
+  ASSERT_FALSE(x.display.empty()) << "no Xvfb display could start: " << read_file(dir / "xvfb.log");
+
+  // Paused, the demo shows spin frame 0 of its scene options, which `mode13 capture` can
+  // draw too; ramp 2 (orange) rather than the default shows that the options arrive.
+  const std::vector<std::string> scene = {"--ramp", "2", "--yaw", "30", "--pitch", "25"};
+  std::vector<std::string> args = {MODE13_EXE, "demo", "--paused", "--quit-after", "4"};
+  args.insert(args.end(), scene.begin(), scene.end());
+  const pid_t demo = spawn(args, x.display, dir / "demo.log");
+  // The demo prints one line once its first frame is on the screen.
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (read_file(dir / "demo.log").find("showing") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline && wait_for(demo, 50ms) == -1) {
+  }
+  std::this_thread::sleep_for(500ms);
+  const pid_t xwd = spawn({"xwd", "-root", "-silent", "-out", dir / "screen.xwd"}, x.display, dir / "xwd.log");
+  EXPECT_EQ(wait_for(xwd, 20000ms), 0) << read_file(dir / "xwd.log");
+  const int status = wait_for(demo, 30000ms);
+  if (status == -1) kill(demo, SIGKILL), waitpid(demo, nullptr, 0);
+  EXPECT_EQ(status, 0) << read_file(dir / "demo.log");
+  x.stop();
+
+  const Screenshot shot = read_xwd(read_file(dir / "screen.xwd"));
+  ASSERT_EQ(shot.width, 800);
+  ASSERT_EQ(shot.height, 600);
+
+  // The window: 1280x960 shrunk in 320x240 steps to fit 80% of the screen, so 640x480, at
+  // the top left (Xvfb has no window manager to place it elsewhere).
+  std::vector<std::string> capture = {"capture", "--size", "640x480", "--out", dir / "want"};
+  capture.insert(capture.end(), scene.begin(), scene.end());
+  ASSERT_EQ(run_mode13(capture).status, 0);
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&image, (dir / "want/frame-0000.png").c_str()));
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> want(PNG_IMAGE_SIZE(image));
+  ASSERT_TRUE(png_image_finish_read(&image, nullptr, want.data(), 0, nullptr));
+
+  // Below the overlay's three lines of text (frame rows 0..30, screen rows 0..74), the
+  // window is that image; its object pixels are of ramp 2; the rest of the screen is empty.
+  const Palette palette = default_palette();
+  const auto in_ramp = [&](Rgb c) {
+    for (int shade = 0; shade < kShadesPerRamp; ++shade)
+      if (palette.colors[palette_index(2, shade)] == c) return true;
+    return false;
+  };
+  constexpr int kBelowText = 80;
+  long differ = 0, object = 0, outside = 0, text = 0;
+  std::string first_difference;
+  for (int y = 0; y < shot.height; ++y)
+    for (int x = 0; x < shot.width; ++x) {
+      const Rgb c = shot.at(x, y);
+      if (x >= 640 || y >= 480) {
+        outside += !(c == Rgb{0, 0, 0});
+        continue;
+      }
+      if (y < kBelowText) {
+        text += c == palette.colors[palette_index(0, kMaxShade)];
+        continue;
+      }
+      const uint8_t* w = &want[(static_cast<size_t>(y) * 640 + x) * 3];
+      if (!(c == Rgb{w[0], w[1], w[2]}) && differ++ == 0)
+        first_difference = "first at (" + std::to_string(x) + ", " + std::to_string(y) + "): " +
+                           std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + " for " +
+                           std::to_string(w[0]) + "," + std::to_string(w[1]) + "," + std::to_string(w[2]);
+      object += in_ramp(c);
+    }
+  EXPECT_EQ(differ, 0) << "the window differs from mode13 capture's frame; " << first_difference;
+  EXPECT_GT(object, 20000) << "too little of the object on the screen";
+  EXPECT_EQ(outside, 0) << "something outside the window";
+  EXPECT_GT(text, 100) << "the overlay's text is missing";
+}
+
+}  // namespace
+}  // namespace mode13::testing
