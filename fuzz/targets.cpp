@@ -1,0 +1,156 @@
+// fuzz/targets.cpp — the fuzz targets' bodies (targets.hpp).
+#include "targets.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "mode13/obj.hpp"
+#include "mode13/palette.hpp"
+#include "mode13/pipeline.hpp"
+#include "mode13/prepare.hpp"
+#include "mode13/scene.hpp"
+#include "mode13/shapes.hpp"
+
+namespace mode13::fuzz {
+namespace {
+
+[[noreturn]] void broken(const std::string& what) {
+  std::fprintf(stderr, "fuzz: invariant broken: %s\n", what.c_str());
+  std::abort();
+}
+
+void expect_named(const std::exception& e, const std::string& name) {
+  if (std::string_view(e.what()).substr(0, name.size()) != name)
+    broken("message does not name " + name + ": " + e.what());
+}
+
+// A frame fenced by guard bytes, reused between inputs.
+constexpr size_t kFence = 256;
+constexpr uint8_t kCanary = 0xA5;
+struct Target {
+  uint8_t before[kFence];
+  Frame frame;
+  uint8_t after[kFence];
+  DepthBuffer depth;
+  Workspace work;
+  Target() {
+    for (size_t i = 0; i < kFence; ++i) before[i] = after[i] = kCanary;
+  }
+};
+
+Target& target() {
+  static auto t = std::make_unique<Target>();
+  return *t;
+}
+
+void draw_checked(const Mesh& mesh, const DrawParams& p) {
+  Target& t = target();
+  render_frame(mesh, p, 0, t.frame, t.depth, t.work);
+  for (size_t i = 0; i < kFence; ++i)
+    if (t.before[i] != kCanary || t.after[i] != kCanary) broken("write outside the frame");
+  for (uint8_t v : t.frame.pixels) {
+    if (v != 0 && (v / kShadesPerRamp != p.ramp || v % kShadesPerRamp < p.ambient))
+      broken("pixel " + std::to_string(v) + " outside ramp " + std::to_string(p.ramp));
+  }
+}
+
+uint32_t hash(const uint8_t* data, size_t size) {
+  uint32_t h = 2166136261u;  // FNV-1a
+  for (size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 16777619u;
+  return h;
+}
+
+}  // namespace
+
+void obj(const uint8_t* data, size_t size) {
+  const std::string name = "fuzz.obj";
+  Warnings warnings;
+  MeshData loaded;
+  try {
+    loaded = parse_obj(std::string_view(reinterpret_cast<const char*>(data), size), name, warnings);
+  } catch (const LoadError& e) {
+    expect_named(e, name);
+    return;
+  }
+  for (const PolygonData& poly : loaded.polygons) {
+    if (poly.corners.size() < 3 || poly.corners.size() > static_cast<size_t>(kMaxPolygonCorners))
+      broken("polygon of " + std::to_string(poly.corners.size()) + " corners after cleaning");
+    for (uint32_t c : poly.corners)
+      if (c >= loaded.positions.size()) broken("corner index out of range after parsing");
+  }
+  const uint32_t h = hash(data, size);
+  for (bool fit : {true, false}) {
+    MeshData mesh_data = loaded;
+    if (fit) fit_unit(mesh_data);
+    Mesh mesh;
+    try {
+      mesh = prepare_mesh(mesh_data);
+    } catch (const LoadError& e) {
+      expect_named(e, name);
+      continue;
+    }
+    DrawParams p;
+    p.pitch = Angle{h};
+    p.yaw = Angle{h * 2654435761u};
+    p.roll = Angle{h >> 7};
+    p.distance = fit ? (h % 8 == 0 ? kPosOne / 4 : 3 * kPosOne) : static_cast<int32_t>(h % (4 * kPosOne));
+    if (!scene_in_range(mesh, p)) continue;
+    p.ambient = static_cast<int>(h % 16);
+    p.ramp = static_cast<int>((h >> 4) % 16);
+    p.light.direction = {Q12::from_raw(-2365), Q12::from_raw(2365), Q12::from_raw(2365)};
+    p.shading = Shading::Flat;
+    draw_checked(mesh, p);
+    p.shading = Shading::Gouraud;
+    p.depth_test = DepthTest::On;
+    p.light.kind = LightKind::Point;
+    p.light.position = {kPosOne, 2 * kPosOne, kPosOne};
+    if (p.light.position != Vec3Pos{0, 0, -p.distance}) draw_checked(mesh, p);
+  }
+}
+
+void palette(const uint8_t* data, size_t size) {
+  const std::string name = "fuzz.pal";
+  Palette read;
+  try {
+    read = parse_palette(std::string_view(reinterpret_cast<const char*>(data), size), name);
+  } catch (const LoadError& e) {
+    expect_named(e, name);
+    return;
+  }
+  const Palette gpl = parse_palette(format_gpl(read), "again.gpl");
+  if (gpl.colors != read.colors) broken("a palette read does not write and read back as .gpl");
+  const Palette jasc = parse_palette(format_jasc(read), "again.pal");
+  if (jasc.colors != read.colors) broken("a palette read does not write and read back as JASC-PAL");
+}
+
+void vec3(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  Vec3d v{};
+  if (!parse_vec3(text, v)) return;
+  if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+    broken("parse_vec3 accepted a non-finite number");
+  SceneOptions o;
+  o.shape = "cube";
+  o.light = v;
+  o.light_kind = size % 2 ? LightKind::Point : LightKind::Sun;
+  // The command line's ranges: angles within +-1e6 degrees, distance 0..10000.
+  if (std::abs(v[0]) <= 1e6) o.yaw = v[0];
+  if (std::abs(v[1]) <= 1e6) o.pitch = v[1];
+  if (std::abs(v[2]) <= 1e4) o.distance = std::abs(v[2]);
+  Warnings warnings;
+  try {
+    const Mesh mesh = load_scene_mesh(o, warnings);
+    draw_checked(mesh, draw_params(o, static_cast<int>(size % 1000)));
+  } catch (const std::invalid_argument&) {
+    // a zero sun, a light at the object's centre, a length beyond the range: usage errors
+  } catch (const LoadError& e) {
+    expect_named(e, "cube");
+  }
+}
+
+}  // namespace mode13::fuzz

@@ -1,0 +1,116 @@
+// Hostile input at the command line (issue 6): every bad file exits 1 with a message naming
+// file:line (or the file) and what was expected, and leaves no output file behind.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "cli_runner.hpp"
+
+using namespace mode13::testing;
+
+namespace {
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(CliHostile, BadMeshFilesExitOneNamingFileLineAndWhatWasExpected) {
+  TempDir dir;
+  std::mt19937 rng(6);
+  std::string garbage(4096, '\0');
+  for (char& c : garbage) c = static_cast<char>(rng());
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  struct Case {
+    const char* name;
+    std::string text;
+    std::string says;  // after "NAME"
+  };
+  const Case cases[] = {
+      {"empty.obj", "", ": no polygons (expected at least one `f` record)"},
+      {"blank.obj", "\n\n# only a comment\n", ": no polygons"},
+      {"garbage.obj", garbage, ":1: binary data"},
+      {"long_number.obj", "v " + std::string(1 << 20, '7') + " 0 0\n", ""},
+      {"long_line.obj", tri + "f 1 2 3" + std::string(1 << 20, ' ') + "x\n", ":4: malformed face corner `x`"},
+      {"mid_line.obj", tri + "v 1 1", ":4: `v` record with 2 numbers (expected `v x y z [w]`)"},
+      {"mid_face.obj", tri + "f 1 2", ":4: face with 2 vertices (expected at least 3)"},
+      {"nan.obj", "v 0 0 nan\n" + tri + "f 2 3 4\n", ":1: coordinate `nan` is not finite"},
+      {"inf.obj", "v 0 -inf 0\n" + tri + "f 2 3 4\n", ":1: coordinate `-inf` is not finite"},
+      {"overflow.obj", "v 0 1e999 0\n" + tri + "f 2 3 4\n", ":1: coordinate `1e999` is not finite"},
+      {"malformed.obj", "v 0 0 0.0.1\n", ":1: malformed number `0.0.1`"},
+      {"index.obj", tri + "f 1 2 4\n", ":4: vertex index 4 out of range (expected 1..3 or -3..-1"},
+      {"zero.obj", tri + "f 0 1 2\n", ":4: vertex index 0"},
+      {"huge_index.obj", tri + "f 1 2 99999999999999999999\n", ":4: malformed face corner"},
+      {"beyond.obj", "v 20000 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\n", ": coordinate 20000 beyond the limit"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = dir / c.name;
+    write_bytes(path, c.text);
+    const RunResult r = run_mode13({"render", "--mesh", path, "--no-fit", "--out", dir / "out.png"});
+    EXPECT_EQ(r.status, 1) << c.name << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, path + c.says)) << c.name << "\n" << r.err.substr(0, 300);
+    EXPECT_LT(r.err.size(), 1000u) << c.name << ": the message quotes too much";
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+}
+
+TEST(CliHostile, MissingDirectoryAndUnreadableFilesExitOne) {
+  TempDir dir;
+  std::filesystem::create_directory(dir / "folder.obj");
+  write_bytes(dir / "secret.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  std::filesystem::permissions(dir / "secret.obj", std::filesystem::perms::none);
+  const bool root = ::geteuid() == 0;  // root reads any file
+  for (const std::string option : {"--mesh", "--palette"}) {
+    for (const std::string name : {"missing.obj", "folder.obj", "secret.obj"}) {
+      if (name == "secret.obj" && root) continue;
+      const RunResult r = run_mode13({"render", option, dir / name, "--out", dir / "out.png"});
+      EXPECT_EQ(r.status, 1) << option << " " << name << "\n" << r.err;
+      EXPECT_TRUE(contains(r.err, dir / name + ": cannot read: ")) << r.err;
+    }
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+}
+
+TEST(CliHostile, AMeshBeyondTheViewRangeExitsOneSayingWhy) {
+  // Radius 1e4 with --no-fit is fine at distance 6000 and too far at 7000: radius +
+  // distance must stay within 16384 units (the pipeline's fixed-point range).
+  TempDir dir;
+  write_bytes(dir / "big.obj", "v 10000 0 0\nv 0 10000 0\nv 0 0 10000\nf 1 2 3\n");
+  RunResult r = run_mode13({"render", "--mesh", dir / "big.obj", "--no-fit", "--distance", "6000",
+                            "--indices", dir / "ok.raw"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  r = run_mode13({"render", "--mesh", dir / "big.obj", "--no-fit", "--distance", "7000", "--indices",
+                  dir / "no.raw"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, dir / "big.obj: mesh radius 10000 at distance 7000 reaches 17000 units"))
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "no.raw"));
+  r = run_mode13({"render", "--mesh", dir / "big.obj", "--distance", "7000", "--indices", dir / "fit.raw"});
+  EXPECT_EQ(r.status, 0) << r.err;  // fitted, the same file draws
+}
+
+TEST(CliHostile, UnwritableOutputsLeaveNothingBehind) {
+  TempDir dir;
+  std::filesystem::create_directory(dir / "ro");
+  std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  const bool root = ::geteuid() == 0;
+  for (const std::string& out : {dir / "missing/x.png", dir / "ro/x.png", dir.path}) {
+    if (out == dir / "ro/x.png" && root) continue;
+    const RunResult r = run_mode13({"render", "--out", out});
+    EXPECT_EQ(r.status, 1) << out << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, out + ": cannot write")) << r.err;
+  }
+  std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_all);
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "ro"));
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path)) ++entries;
+  EXPECT_EQ(entries, 1) << "a temporary file was left behind";
+}
