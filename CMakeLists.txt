@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+include(cmake/checks.cmake)  # MODE13_SANITIZE, MODE13_FUZZ
 
 find_package(PkgConfig REQUIRED)
 find_package(PNG REQUIRED)
@@ -38,14 +39,48 @@ target_link_libraries(mode13_load PUBLIC mode13_core)
 add_library(mode13_io STATIC src/io/image_io.cpp)
 target_link_libraries(mode13_io PUBLIC mode13_load PNG::PNG)
 
-add_executable(mode13 src/app/main.cpp src/app/render_command.cpp)
-target_link_libraries(mode13 PRIVATE mode13_io CLI11::CLI11)
+# Platform: the presenter (OpenGL, shared), its two targets (GLFW window, OSMesa offscreen),
+# GIF output, the overlay font. It links neither libGL nor libOSMesa: GLFW dlopens libGL,
+# offscreen_osmesa.cpp dlopens libOSMesa, and the presenter takes GL through their
+# get-proc-address, so the two sets of gl* symbols never meet (include/mode13/present.hpp).
+find_package(glfw3 3.3 CONFIG REQUIRED)
+find_package(GIF REQUIRED)
+add_library(mode13_platform STATIC
+  src/platform/presenter_gl.cpp
+  src/platform/offscreen_osmesa.cpp
+  src/platform/window_glfw.cpp
+  src/platform/gif.cpp
+  src/platform/overlay.cpp)
+target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
+
+# The double-precision reference renderer and the error metrics: the yardstick of
+# `mode13 bench` and of the tests. Floating point is allowed here.
+add_library(mode13_reference STATIC
+  src/reference/reference.cpp
+  src/reference/error_metrics.cpp
+  src/reference/measure.cpp)
+target_link_libraries(mode13_reference PUBLIC mode13_load)
+
+add_executable(mode13 src/app/main.cpp src/app/render_command.cpp
+  src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp)
+target_link_libraries(mode13 PRIVATE mode13_io mode13_platform mode13_reference CLI11::CLI11)
+# `mode13 bench` finds assets/l_prism.obj here unless given --assets.
+target_compile_definitions(mode13 PRIVATE MODE13_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
 # Writes the built-in shapes and palette into assets/ (tools/make_assets).
 add_executable(make_assets tools/make_assets.cpp)
 target_link_libraries(make_assets PRIVATE mode13_io)
 
+# Stage micro-benchmarks (Google Benchmark), run by hand: build-dir/benchmarks/mode13_stages.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_subdirectory(benchmarks)
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(MODE13_FUZZ)
+  add_subdirectory(fuzz)
 endif()

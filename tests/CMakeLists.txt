@@ -15,7 +15,11 @@ mode13_test(test_core test_fixed.cpp test_angle.cpp test_vec.cpp test_raster.cpp
             test_pipeline.cpp)
 mode13_test(test_load test_obj.cpp test_prepare.cpp test_shapes.cpp)
 mode13_test(test_palette_io test_palette.cpp test_image_io.cpp)
-mode13_test(test_cli cli_runner.cpp test_cli.cpp test_golden.cpp)
+# Issue 6: numerical stress (guarded frames, limits, grazing, slivers, 10^6 frames), and
+# the fuzzers' corpora and crash regressions replayed through the fuzz targets' bodies.
+mode13_test(test_stress test_stress.cpp test_fuzz_corpus.cpp ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
+target_include_directories(test_stress PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+mode13_test(test_cli cli_runner.cpp test_cli.cpp test_cli_hostile.cpp test_golden.cpp)
 add_dependencies(test_cli mode13)
 
 # Accuracy against Mesa's fixed-function renderer through OSMesa. Links OSMesa only, never
@@ -25,3 +29,26 @@ target_link_libraries(test_accuracy PRIVATE PkgConfig::OSMESA)
 
 add_test(NAME core_has_no_floating_point
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_float.sh $<TARGET_FILE:mode13_core>)
+
+# The presenter (OSMesa target), the overlay font and GIF output, in process; capture and
+# the demo through the executable. test_demo starts its own Xvfb.
+mode13_test(test_present cli_runner.cpp test_present.cpp)
+target_link_libraries(test_present PRIVATE mode13_platform)
+mode13_test(test_capture cli_runner.cpp test_capture.cpp)
+target_link_libraries(test_capture PRIVATE GIF::GIF)
+add_dependencies(test_capture mode13)
+mode13_test(test_demo cli_runner.cpp test_demo.cpp)
+add_dependencies(test_demo mode13)
+
+# Issue 5: the error metrics and the quality knobs against the double-precision reference;
+# the reference against Mesa (OSMesa, as test_accuracy); `mode13 bench --quick` end to end
+# (a few seconds, bounded well under a minute).
+mode13_test(test_quality test_quality.cpp)
+target_link_libraries(test_quality PRIVATE mode13_reference)
+mode13_test(test_reference mesa_reference.cpp test_reference.cpp)
+target_link_libraries(test_reference PRIVATE mode13_reference PkgConfig::OSMESA)
+mode13_test(test_bench cli_runner.cpp test_bench.cpp)
+add_dependencies(test_bench mode13)
+add_test(NAME platform_keeps_gl_and_osmesa_apart
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_gl_apart.sh $<TARGET_FILE:mode13_platform>
+                 $<TARGET_FILE:mode13>)

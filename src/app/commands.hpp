@@ -20,6 +20,14 @@ using Command = std::function<int()>;
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
 Command add_render_command(CLI::App& app);
+Command add_capture_command(CLI::App& app);
+Command add_demo_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
+
+// The spin's pace in real time: the demo advances this many spin frames (DESIGN.md) a
+// second, and a captured GIF shows each frame for 1/50 s, so both turn at the same speed.
+inline constexpr int kSpinFramesPerSecond = 50;
+inline constexpr int kGifDelayCs = 100 / kSpinFramesPerSecond;
 
 // Prints load warnings as "mode13: warning: ..." on stderr.
 void print_warnings(const Warnings& warnings);

@@ -10,6 +10,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "mode13 0.1");
   app.require_subcommand(1);
   Command render = add_render_command(app);
+  Command capture = add_capture_command(app);
+  Command demo = add_demo_command(app);
+  Command bench = add_bench_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -20,6 +23,9 @@ int main(int argc, char** argv) {
   }
   for (CLI::App* command : app.get_subcommands()) {
     if (command->get_name() == "render") return render();
+    if (command->get_name() == "capture") return capture();
+    if (command->get_name() == "demo") return demo();
+    if (command->get_name() == "bench") return bench();
   }
   return kExitUsage;
 }
