@@ -7,6 +7,7 @@
 //   Depth    one int32 per pixel: kDepthNear * (-z_near / -z) in view space, so larger is
 //            nearer, 0 is "nothing drawn", and it is affine across a planar polygon on the
 //            screen (it is 1/z, scaled), which makes linear interpolation exact.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -33,11 +34,38 @@ struct Frame {
   void clear(uint8_t index) { pixels.fill(index); }
 };
 
+// The fill marks the columns of each row it may have written (mark), so that clear()
+// zeroes only those: a small object's frame does not pay for clearing 256000 bytes. The
+// buffer's contents are the same as after a full clear. Code that writes `depth` directly
+// marks what it writes, or calls clear_all().
 struct DepthBuffer {
   std::array<int32_t, kFramePixels> depth{};
+  // Row y may hold non-zero keys in columns [dirty_begin[y], dirty_end[y]) only (empty when
+  // dirty_end <= dirty_begin).
+  std::array<int16_t, kFrameHeight> dirty_begin{}, dirty_end{};
 
   int32_t* row(int y) { return depth.data() + y * kFrameWidth; }
-  void clear() { depth.fill(0); }
+  void mark(int y, int x_begin, int x_end) {
+    if (dirty_end[y] <= dirty_begin[y]) {
+      dirty_begin[y] = static_cast<int16_t>(x_begin);
+      dirty_end[y] = static_cast<int16_t>(x_end);
+    } else {
+      dirty_begin[y] = static_cast<int16_t>(x_begin < dirty_begin[y] ? x_begin : dirty_begin[y]);
+      dirty_end[y] = static_cast<int16_t>(x_end > dirty_end[y] ? x_end : dirty_end[y]);
+    }
+  }
+  void clear() {
+    for (int y = 0; y < kFrameHeight; ++y) {
+      if (dirty_end[y] > dirty_begin[y])
+        std::fill(row(y) + dirty_begin[y], row(y) + dirty_end[y], 0);
+      dirty_begin[y] = dirty_end[y] = 0;
+    }
+  }
+  void clear_all() {
+    depth.fill(0);
+    dirty_begin.fill(0);
+    dirty_end.fill(0);
+  }
 };
 
 }  // namespace mode13

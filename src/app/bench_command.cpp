@@ -18,6 +18,8 @@
 #include "commands.hpp"
 #include "mode13/files.hpp"
 #include "mode13/measure.hpp"
+#include "mode13/present.hpp"
+#include "../platform/llvmpipe_timer.hpp"
 
 #ifndef MODE13_ASSETS_DIR
 #define MODE13_ASSETS_DIR "assets"
@@ -70,6 +72,55 @@ std::vector<Timing> time_settings(Yardstick& yard, const std::vector<Setting>& s
     out.push_back({t[t.size() / 2], t.front(), t.back()});
   }
   return out;
+}
+
+// mode13 (default setting) against Mesa's llvmpipe on one thread, the same scene, runs
+// taking turns so that load on a shared machine falls on both alike.
+struct SideBySide {
+  std::string scene, renderer;
+  Timing mode13, llvmpipe;
+};
+
+SideBySide time_against_llvmpipe(Yardstick& yard, int runs, double min_run_ns) {
+  const MeasureScene& scene = yard.scene();
+  platform::FixedFunctionScene gl_scene;
+  gl_scene.mesh = &scene.mesh;
+  gl_scene.gouraud = scene.shading == Shading::Gouraud;
+  gl_scene.point_light = scene.light_kind == LightKind::Point;
+  gl_scene.light = scene.light;
+  gl_scene.ambient = scene.ambient;
+  gl_scene.distance = scene.distance;
+  gl_scene.poses = scene.poses;
+  platform::LlvmpipeTimer gl(gl_scene);
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  Workspace work;
+  std::vector<DrawParams> params;
+  for (size_t i = 0; i < scene.poses.size(); ++i) params.push_back(yard.params(i, Quality{}));
+  const Mesh& mesh = yard.mesh(kPosBits);
+  using Clock = std::chrono::steady_clock;
+  auto run_mode13 = [&](int repeat) {
+    const auto start = Clock::now();
+    for (int r = 0; r < repeat; ++r)
+      for (const DrawParams& p : params) render_frame(mesh, p, 0, *frame, *depth, work);
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
+           (repeat * double(params.size()));
+  };
+  const double once13 = std::max(1.0, run_mode13(1) * params.size());
+  const double once_gl = std::max(1.0, gl.run(1) * params.size());
+  const int repeat13 = std::max(1, static_cast<int>(min_run_ns / once13));
+  const int repeat_gl = std::max(1, static_cast<int>(min_run_ns / once_gl));
+  std::vector<double> t13, tgl;
+  for (int i = 0; i < runs; ++i) {
+    t13.push_back(run_mode13(repeat13));
+    tgl.push_back(gl.run(repeat_gl));
+  }
+  auto timing = [](std::vector<double>& t) {
+    std::sort(t.begin(), t.end());
+    return Timing{t[t.size() / 2], t.front(), t.back()};
+  };
+  if (gl.covered_pixels() == 0) throw GlError("llvmpipe drew nothing");
+  return {scene.name, gl.renderer(), timing(t13), timing(tgl)};
 }
 
 // Aggregate of one setting over the scenes measured: the sum of the median times (one frame
@@ -186,7 +237,7 @@ void plot(const std::string& png, const std::vector<Summary>& summary, const std
 Command add_bench_command(CLI::App& app) {
   struct State {
     std::string scenes = "torus,heavy_torus,sphere,cube,l_prism";
-    bool quick = false;
+    bool quick = false, llvmpipe = true;
     std::string csv, png, assets = MODE13_ASSETS_DIR;
   };
   auto state = std::make_shared<State>();
@@ -199,6 +250,8 @@ Command add_bench_command(CLI::App& app) {
   c->add_option("--csv", state->csv, "write the table as CSV");
   c->add_option("--plot", state->png, "plot run time against error as PNG (gnuplot)");
   c->add_option("--assets", state->assets, "the assets directory (for l_prism.obj)");
+  c->add_flag("!--no-llvmpipe", state->llvmpipe,
+              "skip the side-by-side with Mesa's llvmpipe (OSMesa, one thread)");
 
   return [state] {
     State& s = *state;
@@ -224,6 +277,8 @@ Command add_bench_command(CLI::App& app) {
       }
       const std::vector<Setting> settings = standard_settings();
       std::vector<Row> rows;
+      std::vector<SideBySide> versus;
+      std::string versus_note;
       const size_t total = scenes.size() * settings.size();
       for (MeasureScene& scene : scenes) {
         std::cerr << "mode13 bench: reference frames of " << scene.name << "...\r" << std::flush;
@@ -243,6 +298,15 @@ Command add_bench_command(CLI::App& app) {
                   << " settings x " << runs << " runs" << std::string(30, ' ') << "\r" << std::flush;
         const std::vector<Timing> times = time_settings(yard, settings, runs, min_run_ns);
         for (size_t k = 0; k < settings.size(); ++k) rows[first + k].time = times[k];
+        if (s.llvmpipe && versus_note.empty()) {
+          std::cerr << "mode13 bench: " << yard.scene().name << " against llvmpipe" << std::string(30, ' ')
+                    << "\r" << std::flush;
+          try {
+            versus.push_back(time_against_llvmpipe(yard, runs, min_run_ns));
+          } catch (const GlError& e) {
+            versus_note = e.what();
+          }
+        }
       }
       std::cerr << "mode13 bench: " << rows.size() << " measurements done" << std::string(30, ' ')
                 << "\n";
@@ -272,6 +336,21 @@ Command add_bench_command(CLI::App& app) {
         std::printf("%-24s %10.1f %7.1f%% %7.3f %7.4f %7.4f  %s\n", sum.setting.c_str(),
                     sum.time_ns / 1000, sum.spread_percent, sum.coverage, sum.shade, sum.box,
                     sum.pareto ? "*" : "");
+
+      if (s.llvmpipe) {
+        std::printf("\nagainst Mesa's llvmpipe, one thread (LP_NUM_THREADS=0), the same scenes, "
+                    "default setting, runs taking turns: us per frame (median, spread)\n");
+        if (!versus_note.empty()) std::printf("  not measured: %s\n", versus_note.c_str());
+        if (!versus.empty()) std::printf("  GL_RENDERER: %s\n", versus.front().renderer.c_str());
+        std::printf("%-12s %10s %8s %10s %8s %8s\n", "scene", "mode13", "spread", "llvmpipe",
+                    "spread", "ratio");
+        for (const SideBySide& v : versus)
+          std::printf("%-12s %10.1f %7.1f%% %10.1f %7.1f%% %7.2fx\n", v.scene.c_str(),
+                      v.mode13.median / 1000, 100 * (v.mode13.high - v.mode13.low) / v.mode13.median,
+                      v.llvmpipe.median / 1000,
+                      100 * (v.llvmpipe.high - v.llvmpipe.low) / v.llvmpipe.median,
+                      v.llvmpipe.median / v.mode13.median);
+      }
 
       if (!s.csv.empty()) {
         std::string text = std::string(kCsvHeader) + "\n";

@@ -5,12 +5,45 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "mode13/fixed.hpp"
 #include "mode13/quality.hpp"
 
 namespace mode13 {
 namespace {
+
+// Four lanes of the span loop (GCC vector extensions: SSE2 on x86-64, plain code elsewhere).
+typedef int32_t I32x4 __attribute__((vector_size(16)));
+typedef uint32_t U32x4 __attribute__((vector_size(16)));
+
+// Four pixels of a row widened to lanes (0..255), and lanes (0..255) narrowed back to four
+// pixels: two SSE2 unpacks or packs on x86-64 (where a vector conversion would go lane by
+// lane), plain code elsewhere.
+I32x4 load_pixels(const uint8_t* p) {
+#if defined(__SSE2__)
+  int32_t word;
+  std::memcpy(&word, p, sizeof word);
+  const __m128i zero = _mm_setzero_si128();
+  return reinterpret_cast<I32x4>(
+      _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero));
+#else
+  return I32x4{p[0], p[1], p[2], p[3]};
+#endif
+}
+
+void store_pixels(uint8_t* p, I32x4 v) {
+#if defined(__SSE2__)
+  const __m128i halves = _mm_packs_epi32(reinterpret_cast<__m128i>(v), reinterpret_cast<__m128i>(v));
+  const int32_t word = _mm_cvtsi128_si32(_mm_packus_epi16(halves, halves));
+  std::memcpy(p, &word, sizeof word);
+#else
+  for (int k = 0; k < 4; ++k) p[k] = static_cast<uint8_t>(v[k]);
+#endif
+}
 
 constexpr int kXFracBits = 16;                    // x of an edge for interpolation: Q16 pixels
 constexpr int64_t kXOne = int64_t{1} << kXFracBits;
@@ -69,10 +102,9 @@ struct EdgeWalker {
   void step() {
     column += column_step;
     rem -= rem_step;
-    if (rem < 0) {
-      rem += den;
-      ++column;
-    }
+    const int64_t borrow = rem >> 63;  // -1 when rem fell below 0: carry into the column
+    rem += den & borrow;
+    column -= static_cast<int32_t>(borrow);
     x += x_step;
     shade += shade_step;
     depth += depth_step;
@@ -94,7 +126,10 @@ struct Chain {
   int end_row = 0;  // first row the current edge does not cover
   EdgeWalker edge;
 
-  int next(int i) const { return (i + direction + count) % count; }
+  int next(int i) const {
+    const int n = i + direction;
+    return n < 0 ? n + count : n >= count ? n - count : n;
+  }
 
   // Moves to the edge that covers `row` and starts it there. False when the chain has no
   // such edge (only possible for a polygon made slightly non-convex by rounding).
@@ -167,28 +202,52 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       if constexpr (kShading == Shading::Gouraud)
         shade = span_value(l.shade, r.shade, width, prestep);
       if constexpr (kDepthTest) z = span_value(l.depth, r.depth, width, prestep);
-      int32_t* zrow = kDepthTest ? depth->row(row) : nullptr;
+      int32_t* zrow = nullptr;
+      if constexpr (kDepthTest) {
+        zrow = depth->row(row);
+        depth->mark(row, x_begin, x_end);
+      }
       const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
       const int32_t* threshold = dither.t[row & 3];
-      int32_t s = shade.start, d = z.start;
-      for (int x = x_begin; x < x_end; ++x) {
-        if constexpr (kDepthTest) {
-          const bool hidden = d <= zrow[x];
-          if (!hidden) zrow[x] = d;
-          d += z.step;
-          if (hidden) {
-            if constexpr (kPerPixelShade) s += shade.step;
-            continue;
+      // The span in groups of four pixels aligned to x = 0 mod 4 (the row's 320 pixels are
+      // whole groups, so no group leaves the row); lanes outside [x_begin, x_end) write back
+      // what they read. Lane k of a group at x holds value + (x + k - x_begin) step, which is
+      // what x + k - x_begin single steps reach (uint32 lanes: wrap-around adds).
+      const int x0 = x_begin & ~3;
+      const U32x4 ramp = {0, 1, 2, 3};
+      const U32x4 s_step4 = U32x4{} + 4u * static_cast<uint32_t>(shade.step);
+      const U32x4 z_step4 = U32x4{} + 4u * static_cast<uint32_t>(z.step);
+      U32x4 s4 = static_cast<uint32_t>(shade.start) + (ramp - (x_begin - x0)) * static_cast<uint32_t>(shade.step);
+      U32x4 z4 = static_cast<uint32_t>(z.start) + (ramp - (x_begin - x0)) * static_cast<uint32_t>(z.step);
+      const I32x4 add4 = kDither ? I32x4{threshold[0], threshold[1], threshold[2], threshold[3]}
+                                 : I32x4{} + shade_one / 2;
+      if constexpr (!kDepthTest && !kPerPixelShade) {
+        for (int x = x_begin; x < x_end; ++x) pixels[x] = flat;
+      } else {
+        for (int x = x0; x < x_end; x += 4) {
+          const I32x4 lane = x + I32x4{0, 1, 2, 3};
+          I32x4 draw = (lane >= x_begin) & (lane < x_end);  // -1: a pixel of the span
+          if constexpr (kDepthTest) {
+            I32x4 old;
+            std::memcpy(&old, zrow + x, sizeof old);
+            const I32x4 d = reinterpret_cast<I32x4>(z4);
+            draw &= d > old;
+            const I32x4 kept = draw ? d : old;
+            std::memcpy(zrow + x, &kept, sizeof kept);
+            z4 += z_step4;
           }
-        }
-        if constexpr (kPerPixelShade) {
-          assert(s >= -shade_one / 2 && s < kMaxShade * shade_one + shade_one / 2);
-          // Rounded to nearest (threshold 1/2), or dithered; kept to 0..15 either way.
-          const int32_t level = (s + (kDither ? threshold[x & 3] : shade_one / 2)) >> shade_bits;
-          pixels[x] = static_cast<uint8_t>(style.base + (kDither ? std::clamp(level, 0, kMaxShade) : level));
-          s += shade.step;
-        } else {
-          pixels[x] = flat;
+          I32x4 color = I32x4{} + flat;
+          if constexpr (kPerPixelShade) {
+            // Rounded to nearest (threshold 1/2), or dithered; kept to 0..15 either way.
+            I32x4 level = (reinterpret_cast<I32x4>(s4) + add4) >> shade_bits;
+            if constexpr (kDither) {
+              level = level < 0 ? 0 : level;
+              level = level > kMaxShade ? kMaxShade : level;
+            }
+            color = level + style.base;
+            s4 += s_step4;
+          }
+          store_pixels(pixels + x, draw ? color : load_pixels(pixels + x));
         }
       }
     }

@@ -10,8 +10,9 @@ namespace mode13::platform {
 
 class Offscreen {
  public:
-  // A width x height RGBA context, made current on this thread. Throws GlError.
-  Offscreen(int width, int height);
+  // A width x height RGBA context (with a depth buffer of depth_bits, 0 for none), made
+  // current on this thread. Throws GlError.
+  Offscreen(int width, int height, int depth_bits = 0);
   ~Offscreen();
   Offscreen(const Offscreen&) = delete;
   Offscreen& operator=(const Offscreen&) = delete;

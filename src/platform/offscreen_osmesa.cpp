@@ -61,11 +61,11 @@ struct Offscreen::Impl {
   std::vector<unsigned char> buffer;  // RGBA, OSMesa's colour buffer
 };
 
-Offscreen::Offscreen(int width, int height) : impl_(std::make_unique<Impl>()) {
+Offscreen::Offscreen(int width, int height, int depth_bits) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.osmesa = open_osmesa();
   // A GL 2.1 compatibility context: the presenter's GLSL 1.20 needs no more.
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, depth_bits, OSMESA_STENCIL_BITS, 0,
                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 2, OSMESA_CONTEXT_MINOR_VERSION, 1, 0};
   m.context = m.osmesa.CreateContextAttribs(attribs, nullptr);
