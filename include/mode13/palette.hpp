@@ -6,7 +6,8 @@
 //   base and add the light intensity to it"). Ramp 0 is grey; index 0 (black) is the
 //   default background.
 //   Files: GIMP palette (.gpl) and JASC-PAL (.pal), told apart by their first line, not by
-//   their name. Exactly 256 colours; anything else is a LoadError naming file:line.
+//   their name; and ramp specs (ramp_spec.hpp), by a name ending in .toml or a [[ramp]]
+//   table in the text. Exactly 256 colours; anything else is a LoadError naming file:line.
 #include <array>
 #include <cstdint>
 #include <string>
@@ -28,7 +29,7 @@ struct Palette {
 };
 
 // The built-in palette: 16 distinct ramps, each from near-black to its lit colour,
-// interpolated in linear light.
+// interpolated in linear light — assets/palettes/default.toml, built in at build time.
 Palette default_palette();
 
 Palette parse_palette(std::string_view text, const std::string& name);

@@ -1,5 +1,6 @@
 // `mode13 demo`: the spinning object in a window, through the presenter, with keys, mouse,
-// an overlay drawn into the index frame, OBJ drop and palette reload.
+// an overlay drawn into the index frame, OBJ drop, palette reload and the ramp editor
+// (LivePalette: the same reload and edit code the tests drive without a window).
 //
 // Per frame the app turns degrees into the pipeline's DrawParams (draw_params, load-level
 // code with doubles) and the integer core draws; the spin follows the clock, not the frame
@@ -16,6 +17,7 @@
 #include "../platform/window.hpp"
 #include "commands.hpp"
 #include "mode13/image_io.hpp"
+#include "mode13/live_palette.hpp"
 #include "mode13/present.hpp"
 
 namespace mode13::app {
@@ -31,13 +33,19 @@ constexpr double kFpsWindowSeconds = 0.5;
 constexpr uint8_t kInk = palette_index(0, kMaxShade);  // the grey ramp's brightest shade
 constexpr int kShadow = palette_index(0, 0);
 constexpr int kTextColumns = kFrameWidth / platform::kGlyphWidth;
+constexpr int kColourStep = 4;         // sRGB steps a ramp editor key moves a channel
+constexpr double kGammaStep = 1.1;     // factor a ramp editor key turns the gamma by
+constexpr int kEditorX = kFrameWidth - 16 * 8 - 2;  // the editor panel: 16 cells of 8
 
 constexpr const char* kHelp =
     "F flat/gouraud  arrows move the light\n"
     "+/- ambient  R next ramp  1-3 shapes\n"
     "Space pause  S screenshot  H overlay\n"
     "drag: turn  F11/Alt+Enter fullscreen\n"
-    "drop an OBJ file to load it  Esc quit";
+    "drop an OBJ file to load it  Esc quit\n"
+    "P palette  E ramp editor  [ ] ramp\n"
+    "editor: r/R g/G b/B less/more colour\n"
+    "D dark/lit end  c/C gamma  W write";
 
 // Breaks a message into lines of the overlay's width, at spaces where it can.
 std::string wrap(const std::string& text) {
@@ -65,17 +73,15 @@ std::string free_screenshot_path() {
   }
 }
 
-std::filesystem::file_time_type modified(const std::string& path) {
-  std::error_code e;
-  return std::filesystem::last_write_time(path, e);
-}
-
 struct Demo {
   SceneOptions scene;
   double quit_after = 0;
 
   Mesh mesh;
-  Palette palette;
+  std::unique_ptr<LivePalette> live;  // the palette, followed on disk and edited
+  bool palette_edited = false;        // to be sent to the presenter
+  bool show_chart = false, editing = false;
+  RampEnd edit_end = RampEnd::Lit;
   std::unique_ptr<Frame> frame = std::make_unique<Frame>();
   std::unique_ptr<DepthBuffer> depth = std::make_unique<DepthBuffer>();
   Workspace work;
@@ -87,7 +93,6 @@ struct Demo {
   bool screenshot = false;
   std::string message;
   double message_until = 0, now = 0;
-  std::filesystem::file_time_type palette_time{};
   double palette_checked = 0;
 
   void say(const std::string& text, bool error) {
@@ -125,19 +130,41 @@ struct Demo {
     }
   }
 
+  // Reloads the palette when its file changed; a file that does not load leaves the old one.
   void check_palette(Presenter& presenter) {
-    if (scene.palette_path.empty() || now - palette_checked < kPaletteCheckSeconds) return;
+    if (palette_edited) presenter.set_palette(live->palette()), palette_edited = false;
+    if (now - palette_checked < kPaletteCheckSeconds) return;
     palette_checked = now;
-    const auto t = modified(scene.palette_path);
-    if (t == palette_time) return;
-    palette_time = t;
-    try {
-      palette = load_palette(scene.palette_path);
-      presenter.set_palette(palette);
-      say("palette reloaded from " + scene.palette_path, false);
-    } catch (const LoadError& e) {
-      say(std::string(e.what()) + " (keeping the old palette)", true);
+    if (const auto change = live->poll()) {
+      if (!change->error) presenter.set_palette(live->palette());
+      say(change->message, change->error);
     }
+  }
+
+  // The ramp editor's keys (on the object's ramp); false for a key it does not take.
+  bool on_editor_text(char32_t c) {
+    const int channel = c == 'r' || c == 'R' ? 0 : c == 'g' || c == 'G' ? 1 : c == 'b' || c == 'B' ? 2 : -1;
+    if (channel >= 0) {
+      live->nudge(scene.ramp, edit_end, channel, c < 'a' ? kColourStep : -kColourStep);
+    } else if (c == 'c' || c == 'C') {
+      live->nudge_gamma(scene.ramp, c == 'C' ? kGammaStep : 1 / kGammaStep);
+    } else if (c == 'd' || c == 'D') {
+      edit_end = edit_end == RampEnd::Lit ? RampEnd::Dark : RampEnd::Lit;
+      return true;
+    } else if (c == 'w' || c == 'W') {
+      try {
+        const bool was_spec = live->is_spec();
+        const std::string path = live->write_spec();
+        say("wrote " + path + (was_spec ? "" : " (a new spec; now following it)"), false);
+      } catch (const IoError& e) {
+        say(e.what(), true);
+      }
+      return true;
+    } else {
+      return false;
+    }
+    palette_edited = true;
+    return true;
   }
 
   void on_key(Key key, bool alt, platform::Window& window) {
@@ -155,6 +182,7 @@ struct Demo {
   }
 
   void on_text(char32_t c) {
+    if (editing && on_editor_text(c)) return;
     switch (c) {
       case 'f': case 'F':
         scene.shading = scene.shading == Shading::Flat ? Shading::Gouraud : Shading::Flat;
@@ -178,6 +206,10 @@ struct Demo {
       case ' ': paused = !paused; break;
       case 's': case 'S': screenshot = true; break;
       case 'h': case 'H': overlay = (overlay + 1) % 3; break;
+      case '[': scene.ramp = (scene.ramp + kRamps - 1) % kRamps; break;
+      case ']': scene.ramp = (scene.ramp + 1) % kRamps; break;
+      case 'p': case 'P': show_chart = !show_chart; break;
+      case 'e': case 'E': editing = !editing; break;
       default: break;
     }
   }
@@ -191,7 +223,14 @@ struct Demo {
         << "  ramp " << scene.ramp << (paused ? "  paused" : "");
       platform::draw_text(*frame, 2, 2, s.str(), kInk, kShadow);
     }
-    if (overlay == 1) platform::draw_text(*frame, 2, 4 * platform::kTextLineHeight, kHelp, kInk, kShadow);
+    if (overlay == 1) {
+      platform::draw_text(*frame, 2, 4 * platform::kTextLineHeight, kHelp, kInk, kShadow);
+    } else {
+      if (show_chart)
+        platform::draw_palette_chart(*frame, 0, 4 * platform::kTextLineHeight,
+                                     live->palette().ramp_names, editing ? scene.ramp : -1, kInk);
+      if (editing) draw_editor();
+    }
     if (now < message_until) {
       const std::string text = wrap(message);
       const int lines = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
@@ -199,12 +238,37 @@ struct Demo {
     }
   }
 
+  // The ramp editor's panel, right, below the statistics: the ramp, its 16 shades, its
+  // ends (> the one the keys move) and gamma. The palette chart (P) sits on the left.
+  void draw_editor() {
+    auto hex = [](Rgb c) {
+      char s[8];
+      std::snprintf(s, sizeof s, "#%02x%02x%02x", c.r, c.g, c.b);
+      return std::string(s);
+    };
+    const int line = platform::kTextLineHeight;
+    const Rgb lit = live->end_colour(scene.ramp, RampEnd::Lit), dark = live->end_colour(scene.ramp, RampEnd::Dark);
+    char gamma[32];
+    std::snprintf(gamma, sizeof gamma, "gamma %.2f", live->gamma(scene.ramp));
+    const bool on_lit = edit_end == RampEnd::Lit;
+    std::string name = "edit " + std::to_string(scene.ramp) + " " + live->palette().ramp_names[scene.ramp];
+    name.resize(std::min<size_t>(name.size(), 16));
+    const int top = 4 * line;  // below the statistics
+    platform::draw_text(*frame, kEditorX, top, name, kInk, kShadow);
+    for (int s = 0; s < kShadesPerRamp; ++s)
+      for (int y = 0; y < line - 1; ++y)
+        std::fill_n(frame->row(top + line + y) + kEditorX + s * 8, 7, palette_index(scene.ramp, s));
+    platform::draw_text(*frame, kEditorX, top + 2 * line,
+                        std::string(on_lit ? ">" : " ") + "lit  " + hex(lit) + "\n" + (on_lit ? " " : ">") +
+                            "dark " + hex(dark) + "\n " + gamma,
+                        kInk, kShadow);
+  }
+
   int run() {
     Warnings warnings;
     mesh = load_scene_mesh(scene, warnings);
     print_warnings(warnings);
-    palette = load_scene_palette(scene);
-    if (!scene.palette_path.empty()) palette_time = modified(scene.palette_path);
+    live = std::make_unique<LivePalette>(scene.palette_path);  // as load_scene_palette
     draw_params(scene, 0);  // an impossible light is a usage error before any window opens
 
     std::string no_display;
@@ -216,7 +280,7 @@ struct Demo {
       return kExitBadInput;
     }
     Presenter presenter(window->get_proc());
-    presenter.set_palette(palette);
+    presenter.set_palette(live->palette());
     window->events.key = [&](Key k, bool alt) { on_key(k, alt, *window); };
     window->events.text = [&](char32_t c) { on_text(c); };
     window->events.drag = [&](double dx, double dy) {
@@ -251,7 +315,7 @@ struct Demo {
         screenshot = false;
         const std::string path = free_screenshot_path();
         try {
-          write_png(path, *frame, palette);
+          write_png(path, *frame, live->palette());
           say("screenshot: " + path, false);
         } catch (const IoError& e) {
           say(e.what(), true);

@@ -1,4 +1,5 @@
-// palette.cpp — the built-in palette and the .gpl / JASC-PAL readers and writers.
+// palette.cpp — the built-in palette (built from its ramp spec, ramp_spec.cpp) and the
+// .gpl / JASC-PAL readers and writers; ramp specs are read wherever a palette is.
 // Load time only: floating point is allowed here.
 #include "mode13/palette.hpp"
 
@@ -17,64 +18,12 @@
 #include <vector>
 
 #include "mode13/frame.hpp"
+#include "mode13/ramp_spec.hpp"
 
 namespace mode13 {
 namespace {
 
 constexpr int kColors = kRamps * kShadesPerRamp;
-
-// ---- Built-in palette ---------------------------------------------------------------
-
-struct RampSpec {
-  const char* name;
-  Rgb lit;  // sRGB colour of shade 15 (fully lit)
-};
-
-// Ramp 0 is grey; the fifteen colours are spread round the hue circle, plus two earthy
-// ramps, with every pair at least ~65 apart in sRGB (and ~28 in CIELAB).
-constexpr std::array<RampSpec, kRamps> kRampSpecs{{
-    {"grey", {255, 255, 255}},
-    {"red", {220, 40, 40}},
-    {"orange", {255, 128, 20}},
-    {"yellow", {255, 220, 40}},
-    {"lime", {160, 230, 30}},
-    {"green", {40, 180, 60}},
-    {"teal", {20, 160, 140}},
-    {"cyan", {60, 220, 240}},
-    {"sky", {100, 170, 255}},
-    {"blue", {30, 60, 240}},
-    {"indigo", {100, 40, 180}},
-    {"violet", {190, 110, 250}},
-    {"magenta", {230, 40, 200}},
-    {"pink", {255, 150, 190}},
-    {"brown", {140, 80, 40}},
-    {"tan", {230, 185, 140}},
-}};
-
-// Dark end of a colour ramp as a fraction of its lit colour, in linear light.
-constexpr double kDarkFraction = 0.02;
-
-// sRGB transfer function (IEC 61966-2-1), components in 0..1.
-double srgb_to_linear(double c) {
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
-}
-double linear_to_srgb(double l) {
-  return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
-}
-
-// One channel of shade s of a ramp whose lit channel is `lit` (sRGB 0..255):
-//   L    = decode(lit / 255)                         linear light of the lit colour
-//   t    = k + (1 - k) * s / 15                      k = kDarkFraction (0 for grey)
-//   out  = round(255 * encode(t * L))
-// i.e. shade s lies s/15 of the way from the dark colour k*L to L, in linear light, so
-// the ramp brightens the way light adds up (Lambert intensity is linear in light). The
-// grey ramp uses k = 0 and so runs from pure black (palette index 0, the background) to
-// white; k = 0.02 would encode to sRGB 39, not black.
-uint8_t shade_channel(uint8_t lit, int shade, double k) {
-  const double t = k + (1.0 - k) * shade / kMaxShade;
-  const double out = 255.0 * linear_to_srgb(t * srgb_to_linear(lit / 255.0));
-  return static_cast<uint8_t>(std::lround(std::clamp(out, 0.0, 255.0)));
-}
 
 // ---- Parsing -------------------------------------------------------------------------
 
@@ -224,21 +173,12 @@ std::string ramp_label(const Palette& palette, int ramp) {
 }  // namespace
 
 Palette default_palette() {
-  Palette palette;
-  for (int r = 0; r < kRamps; ++r) {
-    const RampSpec& spec = kRampSpecs[r];
-    const double k = r == 0 ? 0.0 : kDarkFraction;
-    for (int s = 0; s < kShadesPerRamp; ++s) {
-      palette.colors[palette_index(r, s)] = Rgb{shade_channel(spec.lit.r, s, k),
-                                                shade_channel(spec.lit.g, s, k),
-                                                shade_channel(spec.lit.b, s, k)};
-    }
-    palette.ramp_names[r] = spec.name;
-  }
+  static const Palette palette = build_palette(default_ramp_spec());
   return palette;
 }
 
 Palette parse_palette(std::string_view text, const std::string& name) {
+  if (name.ends_with(".toml")) return build_palette(parse_ramp_spec(text, name));
   const std::vector<std::string_view> lines = split_lines(text);
   if (std::all_of(lines.begin(), lines.end(), [](std::string_view l) { return trim(l).empty(); })) {
     fail(name, 1, "empty file (expected \"GIMP Palette\" or \"JASC-PAL\")");
@@ -246,8 +186,9 @@ Palette parse_palette(std::string_view text, const std::string& name) {
   const std::string_view header = trim(lines[0]);
   if (header == "GIMP Palette") return parse_gpl(lines, name);
   if (header == "JASC-PAL") return parse_jasc(lines, name);
+  if (is_ramp_spec(text, name)) return build_palette(parse_ramp_spec(text, name));
   fail(name, 1, "unknown palette header '" + std::string(header.substr(0, 40)) +
-                    "' (expected \"GIMP Palette\" or \"JASC-PAL\")");
+                    "' (expected \"GIMP Palette\", \"JASC-PAL\" or a .toml ramp spec)");
 }
 
 Palette load_palette(const std::string& path) { return parse_palette(read_file(path), path); }

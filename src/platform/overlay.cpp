@@ -2,6 +2,8 @@
 
 #include "font8x8.hpp"
 
+#include <algorithm>
+
 namespace mode13::platform {
 namespace {
 
@@ -34,6 +36,26 @@ void draw_glyphs(Frame& frame, int x0, int y0, std::string_view text, uint8_t in
 void draw_text(Frame& frame, int x, int y, std::string_view text, uint8_t ink, int shadow) {
   if (shadow >= 0) draw_glyphs(frame, x + 1, y + 1, text, static_cast<uint8_t>(shadow));
   draw_glyphs(frame, x, y, text, ink);
+}
+
+void draw_palette_chart(Frame& frame, int x, int y, const std::array<std::string, 16>& ramp_names,
+                        int selected, uint8_t ink) {
+  auto fill = [&](int x0, int y0, int w, int h, uint8_t index) {
+    for (int py = std::max(y0, 0); py < std::min(y0 + h, kFrameHeight); ++py)
+      for (int px = std::max(x0, 0); px < std::min(x0 + w, kFrameWidth); ++px) frame.row(py)[px] = index;
+  };
+  fill(x, y, kChartWidth, kChartHeight, 0);
+  const int cells = x + (kChartNameChars + 1) * kGlyphWidth;
+  draw_text(frame, cells, y + 1, "0", ink);
+  draw_text(frame, cells + 16 * kChartCell - 2 * kGlyphWidth, y + 1, "15", ink);
+  for (int r = 0; r < kRamps; ++r) {
+    const int row = y + (r + 1) * kTextLineHeight;
+    std::string label = (r == selected ? ">" : " ") + ramp_names[r];
+    if (label.size() > kChartNameChars + 1) label.resize(kChartNameChars + 1);
+    draw_text(frame, x, row, label, ink);
+    for (int s = 0; s < kShadesPerRamp; ++s)
+      fill(cells + s * kChartCell, row, kChartCell - 1, kTextLineHeight - 1, palette_index(r, s));
+  }
 }
 
 }  // namespace mode13::platform
