@@ -32,8 +32,20 @@ add_library(mode13_load STATIC
   src/load/shapes.cpp
   src/load/prepare.cpp
   src/load/palette.cpp
+  src/load/ramp_spec.cpp
+  src/load/live_palette.cpp
   src/load/scene.cpp)
 target_link_libraries(mode13_load PUBLIC mode13_core)
+# Ramp specs are TOML (toml++). The built-in palette is assets/palettes/default.toml,
+# embedded at configure time as a string literal in a generated header (CMake re-runs when
+# the file changes).
+pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
+target_link_libraries(mode13_load PRIVATE PkgConfig::TOMLPLUSPLUS)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS assets/palettes/default.toml)
+file(READ assets/palettes/default.toml MODE13_DEFAULT_PALETTE_SPEC)
+configure_file(cmake/default_palette_spec.hpp.in
+               generated/mode13_generated/default_palette_spec.hpp @ONLY)
+target_include_directories(mode13_load PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Files out: PNG (libpng) and raw frames.
 add_library(mode13_io STATIC src/io/image_io.cpp)
@@ -48,9 +60,11 @@ find_package(GIF REQUIRED)
 add_library(mode13_platform STATIC
   src/platform/presenter_gl.cpp
   src/platform/offscreen_osmesa.cpp
+  src/platform/llvmpipe_timer.cpp
   src/platform/window_glfw.cpp
   src/platform/gif.cpp
-  src/platform/overlay.cpp)
+  src/platform/overlay.cpp
+  src/platform/swatch.cpp)
 target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
 
 # The double-precision reference renderer and the error metrics: the yardstick of
@@ -62,7 +76,8 @@ add_library(mode13_reference STATIC
 target_link_libraries(mode13_reference PUBLIC mode13_load)
 
 add_executable(mode13 src/app/main.cpp src/app/render_command.cpp
-  src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp)
+  src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp
+  src/app/palette_command.cpp)
 target_link_libraries(mode13 PRIVATE mode13_io mode13_platform mode13_reference CLI11::CLI11)
 # `mode13 bench` finds assets/l_prism.obj here unless given --assets.
 target_compile_definitions(mode13 PRIVATE MODE13_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -52,3 +52,9 @@ add_dependencies(test_bench mode13)
 add_test(NAME platform_keeps_gl_and_osmesa_apart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_gl_apart.sh $<TARGET_FILE:mode13_platform>
                  $<TARGET_FILE:mode13>)
+
+# Issue 4: ramp specs (hand-worked values, round trips, bad files), the swatch, the demo's
+# live palette and ramp editor without a window, and `mode13 palette` end to end.
+mode13_test(test_ramp_spec cli_runner.cpp test_ramp_spec.cpp test_live_palette.cpp test_palette_cli.cpp)
+target_link_libraries(test_ramp_spec PRIVATE mode13_platform)
+add_dependencies(test_ramp_spec mode13)

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   Command capture = add_capture_command(app);
   Command demo = add_demo_command(app);
   Command bench = add_bench_command(app);
+  Command palette = add_palette_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
     if (command->get_name() == "capture") return capture();
     if (command->get_name() == "demo") return demo();
     if (command->get_name() == "bench") return bench();
+    if (command->get_name() == "palette") return palette();
   }
   return kExitUsage;
 }

@@ -59,7 +59,7 @@ void add_scene_options(CLI::App& c, SceneOptions& o) {
       ->excludes(light);
   c.add_option("--ambient", o.ambient, "ambient shade 0..15 (default: 3)")->check(CLI::Range(0, 15));
   c.add_option("--ramp", o.ramp, "the object's colour ramp 0..15 (default: 1)")->check(CLI::Range(0, 15));
-  c.add_option("--palette", o.palette_path, "palette file, .gpl or JASC .pal");
+  c.add_option("--palette", o.palette_path, "palette file: .gpl, JASC .pal, or a .toml ramp spec");
   c.add_flag("--no-fit{false}", o.fit, "keep the OBJ file's coordinates (no centring or scaling)");
 }
 
