@@ -6,7 +6,7 @@
 //
 // CONVENTIONS
 //   subpixel_bits   fraction bits of the projected screen coordinates, kMinSubpixelBits..
-//                   kMaxSubpixelBits (default kSubpixelBits = 4). Coverage stays exact for
+//                   kMaxSubpixelBits (default kSubpixelBits = 6). Coverage stays exact for
 //                   the rounded corners; fewer bits move the corners further.
 //   shade_bits      fraction bits of the Gouraud shade at the corners and of its steps along
 //                   edges and spans, kMinShadeBits..kMaxShadeBits (default kShadeBits = 16).
@@ -42,7 +42,7 @@ enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex };
 enum class NormalMode : uint8_t { LightInObjectSpace, RotateNormals, RotateAndRenormalize };
 
 struct Quality {
-  int subpixel_bits = 4;  // = kSubpixelBits (raster.hpp)
+  int subpixel_bits = 6;  // = kSubpixelBits (raster.hpp)
   int shade_bits = 16;    // = kShadeBits (raster.hpp)
   int sine_bits = 12;     // = kSineTableBits (angle.hpp)
   LightMode light_mode = LightMode::PerObject;

@@ -28,16 +28,16 @@
 
 namespace mode13 {
 
-inline constexpr int kSubpixelBits = 4;
+inline constexpr int kSubpixelBits = 6;  // chosen from mode13 bench: README "Fast and accurate"
 inline constexpr int32_t kSubpixelOne = int32_t{1} << kSubpixelBits;
 inline constexpr int kShadeBits = 16;
 inline constexpr int32_t kShadeOne = int32_t{1} << kShadeBits;
 
-// |x|, |y| below this (sub-pixel units; 16384 pixels) keep every product of the fill's
-// edge and span setup inside 64 bits. The pipeline's guard-band clip keeps to it. With
-// other sub-pixel bits (FillStyle) the bound is the same in pixels: kMaxScreenPixels.
-inline constexpr int32_t kMaxScreenCoord = int32_t{1} << 18;
-inline constexpr int32_t kMaxScreenPixels = kMaxScreenCoord >> kSubpixelBits;
+// |x|, |y| below kMaxScreenPixels pixels (kMaxScreenCoord in sub-pixel units) keep every
+// product of the fill's edge and span setup inside 64 bits, at any sub-pixel bits up to
+// kMaxSubpixelBits (FillStyle). The pipeline's guard-band clip keeps to it.
+inline constexpr int32_t kMaxScreenPixels = int32_t{1} << 14;
+inline constexpr int32_t kMaxScreenCoord = kMaxScreenPixels << kSubpixelBits;
 
 enum class Shading { Flat, Gouraud };
 

@@ -10,7 +10,7 @@
 // interpolation multiplies them by a coordinate difference (< 2^32) in 128 bits. Only
 // positions inside every plane are projected, and the clips leave every corner inside
 // (crossings are rounded, so within a unit), hence within the guard band: |x|, |y| below
-// (8192 + 160) 16 + 1 < kMaxScreenCoord sub-pixels, and the depth key is in
+// (8192 + 160) 64 + 1 < kMaxScreenCoord sub-pixels, and the depth key is in
 // [kDepthNear kNearZ / 2^31, kDepthNear] = [819, 2^29], never 0.
 #include "mode13/pipeline.hpp"
 

@@ -56,10 +56,11 @@ static_assert(kMaxSubpixelBits <= kXFracBits);
 constexpr int64_t first_centre_at_or_after(int64_t c, int sub) {
   return -(((int64_t{1} << (sub - 1)) - c) >> sub);
 }
-static_assert(first_centre_at_or_after(8, kSubpixelBits) == 0);
-static_assert(first_centre_at_or_after(9, kSubpixelBits) == 1);
-static_assert(first_centre_at_or_after(-8, kSubpixelBits) == -1);
-static_assert(first_centre_at_or_after(-7, kSubpixelBits) == 0);
+constexpr int64_t kHalfPixel = int64_t{1} << (kSubpixelBits - 1);
+static_assert(first_centre_at_or_after(kHalfPixel, kSubpixelBits) == 0);
+static_assert(first_centre_at_or_after(kHalfPixel + 1, kSubpixelBits) == 1);
+static_assert(first_centre_at_or_after(-kHalfPixel, kSubpixelBits) == -1);
+static_assert(first_centre_at_or_after(-kHalfPixel + 1, kSubpixelBits) == 0);
 
 // One edge from its upper corner a to its lower corner b, stepped one pixel row at a time.
 //   Coverage: column = ceil(num / den), num = (Xa - 1/2)(dY) + (Yc - Ya) dX, den = 16 dY,
