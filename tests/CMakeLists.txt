@@ -1,10 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# What every test program shares (support.hpp), built once.
+add_library(mode13_test_support STATIC support.cpp)
+target_link_libraries(mode13_test_support PUBLIC mode13_load)
+target_compile_definitions(mode13_test_support PRIVATE
+  MODE13_EXE="$<TARGET_FILE:mode13>"
+  MODE13_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # One test program per layer, so that each links only what it tests.
 function(mode13_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE mode13_io GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE mode13_io mode13_test_support GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     MODE13_EXE="$<TARGET_FILE:mode13>"
     MODE13_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -19,7 +26,7 @@ mode13_test(test_palette_io test_palette.cpp test_image_io.cpp)
 # the fuzzers' corpora and crash regressions replayed through the fuzz targets' bodies.
 mode13_test(test_stress test_stress.cpp test_fuzz_corpus.cpp ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
 target_include_directories(test_stress PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
-mode13_test(test_cli cli_runner.cpp test_cli.cpp test_cli_hostile.cpp test_golden.cpp)
+mode13_test(test_cli test_cli.cpp test_cli_hostile.cpp test_golden.cpp)
 add_dependencies(test_cli mode13)
 
 # Accuracy against Mesa's fixed-function renderer through OSMesa. Links OSMesa only, never
@@ -32,12 +39,12 @@ add_test(NAME core_has_no_floating_point
 
 # The presenter (OSMesa target), the overlay font and GIF output, in process; capture and
 # the demo through the executable. test_demo starts its own Xvfb.
-mode13_test(test_present cli_runner.cpp test_present.cpp)
+mode13_test(test_present test_present.cpp)
 target_link_libraries(test_present PRIVATE mode13_platform)
-mode13_test(test_capture cli_runner.cpp test_capture.cpp)
+mode13_test(test_capture test_capture.cpp)
 target_link_libraries(test_capture PRIVATE GIF::GIF)
 add_dependencies(test_capture mode13)
-mode13_test(test_demo cli_runner.cpp test_demo.cpp)
+mode13_test(test_demo test_demo.cpp)
 add_dependencies(test_demo mode13)
 
 # Issue 5: the error metrics and the quality knobs against the double-precision reference;
@@ -47,7 +54,7 @@ mode13_test(test_quality test_quality.cpp)
 target_link_libraries(test_quality PRIVATE mode13_reference)
 mode13_test(test_reference mesa_reference.cpp test_reference.cpp)
 target_link_libraries(test_reference PRIVATE mode13_reference PkgConfig::OSMESA)
-mode13_test(test_bench cli_runner.cpp test_bench.cpp)
+mode13_test(test_bench test_bench.cpp)
 add_dependencies(test_bench mode13)
 add_test(NAME platform_keeps_gl_and_osmesa_apart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_gl_apart.sh $<TARGET_FILE:mode13_platform>
@@ -55,6 +62,6 @@ add_test(NAME platform_keeps_gl_and_osmesa_apart
 
 # Issue 4: ramp specs (hand-worked values, round trips, bad files), the swatch, the demo's
 # live palette and ramp editor without a window, and `mode13 palette` end to end.
-mode13_test(test_ramp_spec cli_runner.cpp test_ramp_spec.cpp test_live_palette.cpp test_palette_cli.cpp)
+mode13_test(test_ramp_spec test_ramp_spec.cpp test_live_palette.cpp test_palette_cli.cpp)
 target_link_libraries(test_ramp_spec PRIVATE mode13_platform)
 add_dependencies(test_ramp_spec mode13)

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <vector>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 
 using namespace mode13::testing;
 

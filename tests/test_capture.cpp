@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 
 namespace mode13::testing {
 namespace {

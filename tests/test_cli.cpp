@@ -7,7 +7,7 @@
 #include <fstream>
 #include <memory>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 #include "mode13/pipeline.hpp"
 #include "mode13/scene.hpp"
 
@@ -65,7 +65,7 @@ TEST(Cli, FramesWritesTheLastFrameOfTheSpin) {
 
 TEST(Cli, TheDefaultOutputIsNamed) {
   TempDir dir;
-  const RunResult r = run_mode13({"render"}, dir.path);
+  const RunResult r = run_mode13({"render"}, dir.path());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "mode13.png"));
   EXPECT_NE(r.out.find("mode13.png"), std::string::npos);
@@ -130,7 +130,7 @@ TEST(Cli, AnUnwritableOutputExitsOneAndLeavesNothing) {
   EXPECT_TRUE(std::filesystem::is_directory(dir / "sub"));
   EXPECT_TRUE(std::filesystem::is_empty(dir / "sub"));
   int entries = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path)) ++entries;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
   EXPECT_EQ(entries, 1) << "a temporary file was left behind";
 }
 

@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 
 using namespace mode13::testing;
 
@@ -102,7 +102,7 @@ TEST(CliHostile, UnwritableOutputsLeaveNothingBehind) {
   std::filesystem::create_directory(dir / "ro");
   std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
   const bool root = ::geteuid() == 0;
-  for (const std::string& out : {dir / "missing/x.png", dir / "ro/x.png", dir.path}) {
+  for (const std::string& out : {dir / "missing/x.png", dir / "ro/x.png", dir.path()}) {
     if (out == dir / "ro/x.png" && root) continue;
     const RunResult r = run_mode13({"render", "--out", out});
     EXPECT_EQ(r.status, 1) << out << "\n" << r.err;
@@ -111,6 +111,6 @@ TEST(CliHostile, UnwritableOutputsLeaveNothingBehind) {
   std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_all);
   EXPECT_TRUE(std::filesystem::is_empty(dir / "ro"));
   int entries = 0;
-  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path)) ++entries;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
   EXPECT_EQ(entries, 1) << "a temporary file was left behind";
 }

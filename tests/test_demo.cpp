@@ -13,7 +13,7 @@
 #include <fcntl.h>
 #include <thread>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 #include "mode13/frame.hpp"
 #include "mode13/palette.hpp"
 

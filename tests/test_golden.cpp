@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 #include "mode13/frame.hpp"
 
 using namespace mode13;

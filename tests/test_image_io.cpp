@@ -14,42 +14,15 @@
 #include <vector>
 
 #include "mode13/image_io.hpp"
+#include "support.hpp"
 
 namespace mode13 {
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = testing::TempDir() + "mode13-io-XXXXXX";
-    char* made = mkdtemp(pattern.data());
-    EXPECT_NE(made, nullptr);
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::filesystem::permissions(path_, std::filesystem::perms::owner_all,
-                                 std::filesystem::perm_options::add);
-    std::filesystem::remove_all(path_);
-  }
-  const std::string& path() const { return path_; }
-  std::set<std::string> entries() const {
-    std::set<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(path_)) {
-      names.insert(e.path().filename().string());
-    }
-    return names;
-  }
+using testing::read_file;
+using testing::TempDir;
 
- private:
-  std::string path_;
-};
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct DecodedPng {
   bool ok = false;

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 #include "mode13/files.hpp"
 #include "mode13/frame.hpp"
 #include "mode13/live_palette.hpp"

@@ -15,9 +15,13 @@
 #include "mode13/frame.hpp"
 #include "mode13/files.hpp"
 #include "mode13/palette.hpp"
+#include "support.hpp"
 
 namespace mode13 {
 namespace {
+
+using testing::read_file;
+using testing::TempDir;
 
 double srgb_to_linear(uint8_t v) {
   const double c = v / 255.0;
@@ -64,27 +68,7 @@ std::string load_error_message(const std::string& text, const std::string& name)
   return "(no LoadError)";
 }
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = testing::TempDir() + "mode13-pal-XXXXXX";
-    char* made = mkdtemp(pattern.data());
-    EXPECT_NE(made, nullptr);
-    path_ = pattern;
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  const std::string& path() const { return path_; }
 
- private:
-  std::string path_;
-};
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // ---- Built-in palette ----------------------------------------------------------------
 

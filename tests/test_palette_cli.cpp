@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "cli_runner.hpp"
+#include "support.hpp"
 #include "mode13/palette.hpp"
 #include "mode13/ramp_spec.hpp"
 

@@ -11,24 +11,17 @@
 #include "mode13/obj.hpp"
 #include "mode13/prepare.hpp"
 #include "mode13/shapes.hpp"
+#include "support.hpp"
 
 namespace mode13 {
 namespace {
 
+using testing::newell;
+using testing::TempDir;
+
 double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
-Vec3d newell(const MeshData& m, const std::vector<uint32_t>& c) {
-  Vec3d n{0, 0, 0};
-  for (size_t i = 0; i < c.size(); ++i) {
-    const Vec3d& a = m.positions[c[i]];
-    const Vec3d& b = m.positions[c[(i + 1) % c.size()]];
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
-  return n;
-}
 
 Vec3d as_double(Vec3Q12 v) {
   return {v.x.raw() / 4096.0, v.y.raw() / 4096.0, v.z.raw() / 4096.0};

@@ -9,7 +9,7 @@
 #include "../src/platform/gif.hpp"
 #include "../src/platform/offscreen.hpp"
 #include "../src/platform/overlay.hpp"
-#include "cli_runner.hpp"
+#include "support.hpp"
 #include "mode13/present.hpp"
 
 namespace mode13 {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "../src/platform/swatch.hpp"
-#include "cli_runner.hpp"
+#include "support.hpp"
 #include "mode13/frame.hpp"
 #include "mode13/palette.hpp"
 #include "mode13/ramp_spec.hpp"

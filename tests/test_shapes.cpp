@@ -7,22 +7,12 @@
 
 #include "mode13/obj.hpp"
 #include "mode13/shapes.hpp"
+#include "support.hpp"
 
 namespace mode13 {
 namespace {
 
-Vec3d newell_normal(const MeshData& m, const PolygonData& p) {
-  Vec3d n{0, 0, 0};
-  const auto& c = p.corners;
-  for (size_t i = 0; i < c.size(); ++i) {
-    const Vec3d& a = m.positions[c[i]];
-    const Vec3d& b = m.positions[c[(i + 1) % c.size()]];
-    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
-  return n;
-}
+Vec3d newell_normal(const MeshData& m, const PolygonData& p) { return testing::newell(m, p.corners); }
 
 Vec3d centroid(const MeshData& m, const PolygonData& p) {
   Vec3d c{0, 0, 0};

@@ -1,4 +1,4 @@
-#include "cli_runner.hpp"
+#include "support.hpp"
 
 #include <fcntl.h>
 #include <sys/wait.h>
@@ -48,12 +48,40 @@ std::string read_file(const std::string& path) {
 
 TempDir::TempDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "mode13-test-XXXXXX").string();
-  path = mkdtemp(pattern.data());
+  if (mkdtemp(pattern.data()) == nullptr) std::abort();
+  path_ = pattern;
 }
 
 TempDir::~TempDir() {
+  namespace fs = std::filesystem;
   std::error_code ignored;
-  std::filesystem::remove_all(path, ignored);
+  for (const auto& e : fs::recursive_directory_iterator(path_, ignored))
+    fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add, ignored);
+  fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ignored);
+  fs::remove_all(path_, ignored);
+}
+
+std::string TempDir::write(const std::string& name, const std::string& text) const {
+  std::ofstream(file(name), std::ios::binary) << text;
+  return file(name);
+}
+
+std::set<std::string> TempDir::entries() const {
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(path_)) names.insert(e.path().filename().string());
+  return names;
+}
+
+Vec3d newell(const MeshData& m, const std::vector<uint32_t>& c) {
+  Vec3d n{0, 0, 0};
+  for (size_t i = 0; i < c.size(); ++i) {
+    const Vec3d& a = m.positions[c[i]];
+    const Vec3d& b = m.positions[c[(i + 1) % c.size()]];
+    n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+  }
+  return n;
 }
 
 }  // namespace mode13::testing

@@ -1,0 +1,47 @@
+#pragma once
+// What the test programs share: a temporary directory, reading a file whole, running the
+// built mode13 executable as a user would, and Newell's normal in double.
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mode13/mesh_data.hpp"
+
+namespace mode13::testing {
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs MODE13_EXE with the arguments (no shell: each is passed as it is) in `directory`.
+RunResult run_mode13(const std::vector<std::string>& args, const std::string& directory = MODE13_SOURCE_DIR);
+
+// The file's bytes, or "" when it cannot be read (tests compare; they do not report).
+std::string read_file(const std::string& path);
+
+// A fresh, empty temporary directory, removed with its contents (and any permissions a
+// test took away) by the destructor.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  const std::string& path() const { return path_; }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+  std::string operator/(const std::string& name) const { return file(name); }
+  // Writes `text` to the named file and returns its path.
+  std::string write(const std::string& name, const std::string& text) const;
+  // The names directly inside the directory.
+  std::set<std::string> entries() const;
+
+ private:
+  std::string path_;
+};
+
+// Newell's normal of a polygon (not normalised): length twice its area.
+Vec3d newell(const MeshData& mesh, const std::vector<uint32_t>& corners);
+
+}  // namespace mode13::testing
