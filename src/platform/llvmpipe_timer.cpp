@@ -16,17 +16,18 @@ namespace {
 
 constexpr int kWidth = 320, kHeight = 200;
 
-// The GL entry points the timer calls, from the context's get-proc-address.
+// The GL entry points the timer calls, listed once, from the context's get-proc-address.
+#define MODE13_LLVMPIPE_TIMER_GL(X)                                                          \
+  X(glViewport) X(glEnable) X(glDisable) X(glClearColor) X(glClearDepth) X(glClear)          \
+  X(glDepthFunc) X(glFrontFace) X(glCullFace) X(glMatrixMode) X(glLoadMatrixd)               \
+  X(glLoadIdentity) X(glTranslated) X(glRotated) X(glLightfv) X(glLightModelfv)              \
+  X(glLightModeli) X(glMaterialfv) X(glMaterialf) X(glShadeModel) X(glEnableClientState)     \
+  X(glVertexPointer) X(glNormalPointer) X(glDrawElements) X(glFinish) X(glGetString)         \
+  X(glGenBuffers) X(glBindBuffer) X(glBufferData) X(glReadPixels)
+
 struct Gl {
 #define MODE13_GL(name) decltype(&::name) name = nullptr;
-  MODE13_GL(glViewport) MODE13_GL(glEnable) MODE13_GL(glDisable) MODE13_GL(glClearColor)
-  MODE13_GL(glClearDepth) MODE13_GL(glClear) MODE13_GL(glDepthFunc) MODE13_GL(glFrontFace)
-  MODE13_GL(glCullFace) MODE13_GL(glMatrixMode) MODE13_GL(glLoadMatrixd) MODE13_GL(glLoadIdentity)
-  MODE13_GL(glTranslated) MODE13_GL(glRotated) MODE13_GL(glLightfv) MODE13_GL(glLightModelfv)
-  MODE13_GL(glLightModeli) MODE13_GL(glMaterialfv) MODE13_GL(glMaterialf) MODE13_GL(glShadeModel)
-  MODE13_GL(glEnableClientState) MODE13_GL(glVertexPointer) MODE13_GL(glNormalPointer)
-  MODE13_GL(glDrawElements) MODE13_GL(glFinish) MODE13_GL(glGetString) MODE13_GL(glGenBuffers)
-  MODE13_GL(glBindBuffer) MODE13_GL(glBufferData) MODE13_GL(glReadPixels)
+  MODE13_LLVMPIPE_TIMER_GL(MODE13_GL)
 #undef MODE13_GL
 };
 
@@ -39,14 +40,7 @@ void resolve(const GlGetProc& get, F& f, const char* name) {
 Gl load_gl(const GlGetProc& get) {
   Gl gl;
 #define MODE13_GL(name) resolve(get, gl.name, #name);
-  MODE13_GL(glViewport) MODE13_GL(glEnable) MODE13_GL(glDisable) MODE13_GL(glClearColor)
-  MODE13_GL(glClearDepth) MODE13_GL(glClear) MODE13_GL(glDepthFunc) MODE13_GL(glFrontFace)
-  MODE13_GL(glCullFace) MODE13_GL(glMatrixMode) MODE13_GL(glLoadMatrixd) MODE13_GL(glLoadIdentity)
-  MODE13_GL(glTranslated) MODE13_GL(glRotated) MODE13_GL(glLightfv) MODE13_GL(glLightModelfv)
-  MODE13_GL(glLightModeli) MODE13_GL(glMaterialfv) MODE13_GL(glMaterialf) MODE13_GL(glShadeModel)
-  MODE13_GL(glEnableClientState) MODE13_GL(glVertexPointer) MODE13_GL(glNormalPointer)
-  MODE13_GL(glDrawElements) MODE13_GL(glFinish) MODE13_GL(glGetString) MODE13_GL(glGenBuffers)
-  MODE13_GL(glBindBuffer) MODE13_GL(glBufferData) MODE13_GL(glReadPixels)
+  MODE13_LLVMPIPE_TIMER_GL(MODE13_GL)
 #undef MODE13_GL
   return gl;
 }
