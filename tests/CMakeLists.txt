@@ -65,3 +65,8 @@ add_test(NAME platform_keeps_gl_and_osmesa_apart
 mode13_test(test_ramp_spec test_ramp_spec.cpp test_live_palette.cpp test_palette_cli.cpp)
 target_link_libraries(test_ramp_spec PRIVATE mode13_platform)
 add_dependencies(test_ramp_spec mode13)
+
+# Issue 7: scene files (parsing, messages), frames of several objects sharing one depth
+# buffer, and `mode13 render --scene` end to end against `mode13 render`.
+mode13_test(test_scene test_scene_file.cpp)
+add_dependencies(test_scene mode13)

@@ -2,7 +2,8 @@
 // mode13/pipeline.hpp — one mesh, one frame: transform, light, clip, cull, fill (front end).
 //
 // CONVENTIONS
-//   Object transform  v_view = T(0, 0, -distance) * R v, R = rotation(pitch, yaw, roll).
+//   Object transform  v_view = T(position) * R v, R = rotation(pitch, yaw, roll); the
+//                     position is DrawParams::position when set, else (0, 0, -distance).
 //   Projection        gluPerspective(60 deg, 4/3) into the 320x200 viewport:
 //                     x_s = 160 + f_x x / -z, y_s = 100 - f_y y / -z,
 //                     f_y = 100 / tan 30 deg, f_x = 1.2 f_y; near plane z = -0.05, clipped
@@ -26,6 +27,8 @@
 //                     mesh's positions carry Mesh::pos_bits; the near plane is converted to
 //                     them, and the light and the object's distance (kPosBits) as well.
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "mode13/frame.hpp"
@@ -58,6 +61,8 @@ struct DrawParams {
   Quality quality;
   Angle pitch, yaw, roll;
   int32_t distance = 3 * kPosOne;
+  std::optional<Vec3Pos> position;  // the object's centre in view space (kPosBits); replaces
+                                    // (0, 0, -distance) when set
   Shading shading = Shading::Gouraud;
   Light light;
   int ambient = 3;  // 0..15
@@ -81,6 +86,9 @@ struct Workspace {
 
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params);
 
+// The object's centre in view space, kPosBits: params.position, else (0, 0, -distance).
+Vec3Pos object_position(const DrawParams& params);
+
 // The near plane z = -0.05 in a position format of pos_bits (kMinPosBits..kMaxPosBits).
 int32_t near_plane_z(int pos_bits);
 
@@ -88,8 +96,9 @@ int32_t near_plane_z(int pos_bits);
 // light is carried into object space, else R n, rescaled to length 4096 if asked.
 Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode);
 
-// The scene's one range limit: mesh.radius + |distance| <= kMaxCoord (16384 units). Then
-// every view-space component is below kMaxCoord (1 + 2^-10) < 2^31, which is what the
+// The scene's one range limit: mesh.radius + |p| <= kMaxCoord (16384 units) for every
+// component p of object_position(params). Then every view-space component is below
+// kMaxCoord (1 + 2^-10) < 2^31, which is what the
 // ranges of pipeline.cpp assume. draw_mesh asserts it; load_scene_mesh enforces it with a
 // LoadError. (Positions are bounded by the same kMaxCoord per component at load.)
 bool scene_in_range(const Mesh& mesh, const DrawParams& params);
@@ -103,5 +112,35 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
 // then draws the mesh.
 DrawStats render_frame(const Mesh& mesh, const DrawParams& params, uint8_t background,
                        Frame& frame, DepthBuffer& depth, Workspace& work);
+
+// One object of a scene: its mesh and its own transform, light and colours.
+struct SceneItem {
+  const Mesh* mesh = nullptr;
+  DrawParams params;
+};
+
+// The depth-test rule for one object of a scene of `objects` objects: DepthTest::Auto
+// means "off" only for a scene of one closed convex mesh, since culling alone hides
+// nothing of one object behind another.
+bool scene_uses_depth_test(const Mesh& mesh, const DrawParams& params, size_t objects);
+
+// Where an object's bounding sphere (its centre, radius Mesh::radius and a margin for the
+// rotation's rounding) lies: wholly in front of the near plane and inside the guard band
+// (no position can need a clip, so the per-position clip tests are skipped), wholly behind
+// the near plane or beyond one screen edge by a pixel (nothing of it can be drawn), or
+// across a plane (drawn as usual).
+enum class Bounds { Inside, Outside, Crossing };
+Bounds object_bounds(const Mesh& mesh, const DrawParams& params);
+
+// The skips render_scene may take; each leaves the frame byte for byte as it was.
+struct SceneSkips {
+  bool bounds = false;  // Bounds::Outside: not drawn; Bounds::Inside: no clip tests
+};
+
+// One frame of several objects: clears the frame to the background once, the depth buffer
+// once if any object uses it, then draws each object in turn, all sharing the depth
+// buffer. The stats are summed. A scene of one object draws exactly what render_frame does.
+DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Frame& frame,
+                       DepthBuffer& depth, Workspace& work, const SceneSkips& skips = {});
 
 }  // namespace mode13

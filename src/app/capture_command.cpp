@@ -51,6 +51,7 @@ std::string frame_name(int i) {
 Command add_capture_command(CLI::App& app) {
   struct State {
     SceneOptions scene;
+    std::string scene_file;
     int frames = 1;
     std::string out;
     std::string size = "640x480";
@@ -61,6 +62,7 @@ Command add_capture_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "capture", "render frames of the spin headless (OSMesa) to PNGs in a folder or one GIF");
   add_scene_options(*c, state->scene);
+  add_scene_file_option(*c, state->scene_file);
   c->add_option("--frames", state->frames, "frames of the spin (default: 1)")
       ->check(CLI::Range(1, 100000));
   c->add_option("--out", state->out, "FILE.gif for one animated GIF, else a folder for frame-0000.png, ...")
@@ -86,9 +88,9 @@ Command add_capture_command(CLI::App& app) {
     const bool gif = ends_with_gif(s.out);
     try {
       Warnings warnings;
-      const Mesh mesh = load_scene_mesh(s.scene, warnings);
+      const FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
-      const Palette palette = load_scene_palette(s.scene);
+      const Palette& palette = source.palette();
       if (!gif) {
         std::error_code e;
         std::filesystem::create_directories(s.out, e);
@@ -109,7 +111,7 @@ Command add_capture_command(CLI::App& app) {
       std::vector<uint8_t> indices(static_cast<size_t>(width) * height);
       std::vector<double> present_us, read_us;  // --timing
       for (int i = 0; i < s.frames; ++i) {
-        render_frame(mesh, draw_params(s.scene, i), 0, *frame, *depth, work);
+        source.render(i, *frame, *depth, work);
         const auto start = std::chrono::steady_clock::now();
         presenter.draw(*frame, width, height, s.aspect);
         presenter.finish();

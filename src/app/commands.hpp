@@ -3,10 +3,14 @@
 // returns the callback that runs it once the line is parsed; a callback returns the exit
 // status (0 ok, 1 bad input) and reports through stderr.
 #include <functional>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "mode13/scene.hpp"
+#include "mode13/scene_file.hpp"
 
 namespace mode13::app {
 
@@ -18,6 +22,33 @@ using Command = std::function<int()>;
 
 // The scene options of DESIGN.md, shared by every subcommand that draws.
 void add_scene_options(CLI::App& command, SceneOptions& options);
+
+// --scene FILE.toml (scene_file.hpp), excluding every option of add_scene_options (call it
+// after them).
+void add_scene_file_option(CLI::App& command, std::string& path);
+
+// What a drawing subcommand draws: the scene file when `scene_path` is set, else the one
+// object of the scene options (drawn by render_frame, exactly as before scene files).
+// Loading throws LoadError / IoError as the loaders do.
+class FrameSource {
+ public:
+  FrameSource(const SceneOptions& options, const std::string& scene_path, Warnings& warnings);
+  // Clears the frame and draws spin frame `frame_index` into it.
+  DrawStats render(int frame_index, Frame& frame, DepthBuffer& depth, Workspace& work) const;
+  const Palette& palette() const { return palette_; }
+  // Scene files only: the skips of SceneSkips (on unless turned off).
+  void set_skips(bool on) { skips_.bounds = on; }
+  // What the analysis of the scene can skip, one line each (the --explain text).
+  std::string explain() const;
+
+ private:
+  SceneSkips skips_{.bounds = true};
+  const SceneOptions& options_;
+  bool from_file_ = false;
+  SceneFile file_;
+  std::vector<Mesh> meshes_;
+  Palette palette_;
+};
 
 Command add_render_command(CLI::App& app);
 Command add_capture_command(CLI::App& app);

@@ -63,15 +63,86 @@ void add_scene_options(CLI::App& c, SceneOptions& o) {
   c.add_flag("--no-fit{false}", o.fit, "keep the OBJ file's coordinates (no centring or scaling)");
 }
 
+void add_scene_file_option(CLI::App& c, std::string& path) {
+  CLI::Option* scene = c.add_option("--scene", path, "TOML scene file: several objects, a light (README.md)");
+  for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance",
+                           "--light", "--sun", "--ambient", "--ramp", "--palette", "--no-fit"})
+    scene->excludes(c.get_option(name));
+}
+
+FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_path, Warnings& warnings)
+    : options_(options), from_file_(!scene_path.empty()) {
+  if (from_file_) {
+    file_ = load_scene_file(scene_path);
+    meshes_ = load_scene_file_meshes(file_, warnings);
+    palette_ = load_scene_file_palette(file_);
+    scene_items(file_, meshes_, 0);  // a bad light fails here, before anything is drawn
+  } else {
+    meshes_.push_back(load_scene_mesh(options, warnings));
+    palette_ = load_scene_palette(options);
+  }
+}
+
+DrawStats FrameSource::render(int frame_index, Frame& frame, DepthBuffer& depth, Workspace& work) const {
+  if (!from_file_) return render_frame(meshes_[0], draw_params(options_, frame_index), 0, frame, depth, work);
+  const std::vector<SceneItem> items = scene_items(file_, meshes_, frame_index);
+  return render_scene(items, static_cast<uint8_t>(file_.background), frame, depth, work, skips_);
+}
+
+std::string FrameSource::explain() const {
+  std::ostringstream out;
+  std::vector<SceneItem> items;
+  std::vector<std::string> names;
+  if (from_file_) {
+    items = scene_items(file_, meshes_, 0);
+    for (const SceneObject& o : file_.objects)
+      names.push_back(o.mesh_path.empty() ? o.shape : o.mesh_path);
+  } else {
+    items.push_back({&meshes_[0], draw_params(options_, 0)});
+    names.push_back(options_.mesh_path.empty() ? options_.shape : options_.mesh_path);
+  }
+  const bool skipping = !from_file_ ? false : skips_.bounds;
+  out << items.size() << (items.size() == 1 ? " object" : " objects") << '\n';
+  bool any_depth = false;
+  for (size_t k = 0; k < items.size(); ++k) {
+    const SceneItem& item = items[k];
+    const bool gouraud = item.params.shading == Shading::Gouraud;
+    const bool depth = scene_uses_depth_test(*item.mesh, item.params, items.size());
+    any_depth = any_depth || depth;
+    out << "object " << k + 1 << " (" << names[k] << "): vertex normals "
+        << (gouraud ? "computed (Gouraud)" : "skipped (flat)") << "; depth test "
+        << (depth ? (items.size() > 1 ? "on (it shares the frame)" : "on (not closed convex)")
+                  : "off (closed convex: culling alone is exact)");
+    if (from_file_) {
+      out << "; ";
+      switch (object_bounds(*item.mesh, item.params)) {
+        case Bounds::Inside: out << "inside the clip volume (near plane, guard band): clip tests "; break;
+        case Bounds::Outside: out << "outside the view (behind the near plane or off screen): the whole object "; break;
+        case Bounds::Crossing: out << "crosses a clip plane: clipped as usual"; break;
+      }
+      if (object_bounds(*item.mesh, item.params) != Bounds::Crossing)
+        out << (skipping ? "skipped" : "not skipped (--no-skips)");
+    }
+    out << '\n';
+  }
+  out << "z-buffer: " << (any_depth ? "cleared and tested" : "skipped (one closed convex object)") << '\n';
+  return out.str();
+}
+
 Command add_render_command(CLI::App& app) {
   struct State {
     SceneOptions scene;
     int frames = 1;
     std::string out, indices;
+    std::string scene_file;
+    bool explain = false, no_skips = false;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand("render", "draw frames offscreen; write the last as PNG and/or raw indices");
   add_scene_options(*c, state->scene);
+  add_scene_file_option(*c, state->scene_file);
+  c->add_flag("--explain", state->explain, "print what the scene's analysis skips, per object");
+  c->add_flag("--no-skips", state->no_skips, "with --scene: draw every object fully (the frames are the same)");
   c->add_option("--frames", state->frames, "frames of the spin to draw; the last is written (default: 1)")
       ->check(CLI::Range(1, 10000000));
   c->add_option("--out", state->out, "PNG file for the frame (default: mode13.png when no --indices)");
@@ -81,14 +152,15 @@ Command add_render_command(CLI::App& app) {
     State& s = *state;
     try {
       Warnings warnings;
-      const Mesh mesh = load_scene_mesh(s.scene, warnings);
+      FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
-      const Palette palette = load_scene_palette(s.scene);
+      source.set_skips(!s.no_skips);
+      if (s.explain) std::cout << source.explain();
+      const Palette& palette = source.palette();
       auto frame = std::make_unique<Frame>();
       auto depth = std::make_unique<DepthBuffer>();
       Workspace work;
-      for (int i = 0; i < s.frames; ++i)
-        render_frame(mesh, draw_params(s.scene, i), 0, *frame, *depth, work);
+      for (int i = 0; i < s.frames; ++i) source.render(i, *frame, *depth, work);
       if (s.out.empty() && s.indices.empty()) s.out = "mode13.png";
       if (!s.out.empty()) {
         write_png(s.out, *frame, palette);

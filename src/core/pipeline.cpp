@@ -153,8 +153,8 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
       out.point[c] = shift_round(r.m[0][c].raw() * d[0] + r.m[1][c].raw() * d[1] +
                                      r.m[2][c].raw() * d[2], kQ12Bits);
   } else {
-    out.point[0] = d[0];
-    out.point[1] = d[1];
+    out.point[0] = d[0] - to_pos_bits(-int64_t{object_position.x}, pos_bits);
+    out.point[1] = d[1] - to_pos_bits(-int64_t{object_position.y}, pos_bits);
     out.point[2] = d[2] - to_pos_bits(-int64_t{object_position.z}, pos_bits);
   }
   return out;
@@ -211,9 +211,20 @@ int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out,
 
 }  // namespace
 
+Vec3Pos object_position(const DrawParams& params) {
+  return params.position ? *params.position : Vec3Pos{0, 0, -params.distance};
+}
+
 bool scene_in_range(const Mesh& mesh, const DrawParams& params) {
-  const int64_t distance = params.distance < 0 ? -int64_t{params.distance} : params.distance;
-  return mesh.radius >= 0 && mesh.radius + distance <= kMaxCoord;
+  if (mesh.radius < 0) return false;
+  if (!params.position) {
+    const int64_t distance = params.distance < 0 ? -int64_t{params.distance} : params.distance;
+    return mesh.radius + distance <= kMaxCoord;
+  }
+  const Vec3Pos p = *params.position;
+  for (const int64_t c : {int64_t{p.x}, int64_t{p.y}, int64_t{p.z}})
+    if (mesh.radius + (c < 0 ? -c : c) > kMaxCoord) return false;
+  return true;
 }
 
 int32_t near_plane_z(int pos_bits) {
@@ -235,8 +246,66 @@ bool uses_depth_test(const Mesh& mesh, const DrawParams& params) {
   }
 }
 
+namespace {
+
+// The object's centre in the mesh's format, rounded symmetrically about the camera.
+Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params) {
+  const Vec3Pos position = object_position(params);  // kPosBits
+  auto origin_of = [&](int32_t c) { return static_cast<int32_t>(-to_pos_bits(-int64_t{c}, mesh.pos_bits)); };
+  return {origin_of(position.x), origin_of(position.y), origin_of(position.z)};
+}
+
+// Whether the ball (centre c, radius r) lies wholly on the positive side of the plane
+// a x + b y + c z > 0 through the camera: d(c) > 0 and d(c)^2 > r^2 |n|^2. d is below 2^62
+// and |n|^2 below 2^63 (a, b, c below 2^31), r below 2^32: every square fits 128 bits.
+bool ball_beyond(int64_t a, int64_t b, int64_t c, Vec3Pos centre, int64_t r) {
+  const Int128 d = Int128{a} * centre.x + Int128{b} * centre.y + Int128{c} * centre.z;
+  if (d <= 0) return false;
+  const Int128 n2 = Int128{a} * a + Int128{b} * b + Int128{c} * c;
+  return d * d > Int128{r} * r * n2;
+}
+
+DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& frame,
+                            DepthBuffer& depth, Workspace& work, bool all_inside);
+
+}  // namespace
+
+Bounds object_bounds(const Mesh& mesh, const DrawParams& params) {
+  assert(scene_in_range(mesh, params));
+  const Vec3Pos c = mesh_origin(mesh, params);
+  // Every drawn corner lies within r of the centre: a rotated position within radius
+  // (1 + 3.7e-4) + 1 (the matrix entries within 0.51/4096 of exact, then rounding), a clip
+  // crossing on an edge between two of them within rounding (+1).
+  const int64_t r = int64_t{mesh.radius} + mesh.radius / 1024 + 4;
+  const int64_t depth = -int64_t{c.z};
+  const int64_t near_z = near_plane_z(mesh.pos_bits);
+  if (depth + r < near_z) return Bounds::Outside;  // wholly behind the near plane
+  // Beyond a screen edge by a pixel: x_s < -1, x_s > 321, y_s < -1, y_s > 201. These planes
+  // pass through the camera; depth = -z.
+  constexpr int64_t kEdgeX = int64_t{kFrameWidth / 2 + 1} << kFocalBits;
+  constexpr int64_t kEdgeY = int64_t{kFrameHeight / 2 + 1} << kFocalBits;
+  if (ball_beyond(-kFocalX, 0, kEdgeX, c, r) || ball_beyond(kFocalX, 0, kEdgeX, c, r) ||
+      ball_beyond(0, kFocalY, kEdgeY, c, r) || ball_beyond(0, -kFocalY, kEdgeY, c, r))
+    return Bounds::Outside;
+  // Inside the near plane and the guard band's four planes (plane_distance >= 0).
+  if (depth - r >= near_z && ball_beyond(kFocalX, 0, -kGuardScale, c, r) &&
+      ball_beyond(-kFocalX, 0, -kGuardScale, c, r) && ball_beyond(0, -kFocalY, -kGuardScale, c, r) &&
+      ball_beyond(0, kFocalY, -kGuardScale, c, r))
+    return Bounds::Inside;
+  return Bounds::Crossing;
+}
+
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work) {
+  return draw_mesh_checked(mesh, params, frame, depth, work, false);
+}
+
+namespace {
+
+// draw_mesh; with all_inside (object_bounds is Inside) the per-position clip tests are
+// skipped, since every one would find the position inside.
+DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& frame,
+                            DepthBuffer& depth, Workspace& work, bool all_inside) {
   assert(params.ambient >= 0 && params.ambient <= kMaxShade);
   assert(params.ramp >= 0 && params.ramp < kRamps);
   const bool gouraud = params.shading == Shading::Gouraud;
@@ -248,8 +317,8 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
   const Camera camera{near_plane_z(mesh.pos_bits), quality.subpixel_bits};
 
   const Mat3 r = rotation(params.pitch, params.yaw, params.roll, quality.sine_bits);
-  const Vec3Pos position{0, 0, -params.distance};  // kPosBits
-  const Vec3Pos origin{0, 0, static_cast<int32_t>(-to_pos_bits(params.distance, mesh.pos_bits))};
+  const Vec3Pos position = object_position(params);  // kPosBits
+  const Vec3Pos origin = mesh_origin(mesh, params);
   const Lighting lighting = make_lighting(params.light, r, position, quality, mesh.pos_bits, gouraud);
   const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
 
@@ -259,9 +328,12 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
   work.outside.resize(count);
   for (size_t i = 0; i < count; ++i) {
     Vec3Pos v = rotate(r, mesh.positions[i]);
+    v.x += origin.x;
+    v.y += origin.y;
     v.z += origin.z;
     work.view[i] = v;
-    work.outside[i] = outside_planes(v, camera);
+    work.outside[i] = all_inside ? 0 : outside_planes(v, camera);
+    assert(!all_inside || outside_planes(v, camera) == 0);
     // Only positions inside the guard band are projected: beyond it x_s would not fit
     // int32 near the camera, and those positions reach the fill through the clips only.
     if (work.outside[i] == 0) work.screen[i] = project(v, camera);
@@ -378,11 +450,40 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
   return stats;
 }
 
+}  // namespace
+
 DrawStats render_frame(const Mesh& mesh, const DrawParams& params, uint8_t background,
                        Frame& frame, DepthBuffer& depth, Workspace& work) {
   frame.clear(background);
   if (uses_depth_test(mesh, params)) depth.clear();
   return draw_mesh(mesh, params, frame, depth, work);
+}
+
+bool scene_uses_depth_test(const Mesh& mesh, const DrawParams& params, size_t objects) {
+  if (params.depth_test == DepthTest::Auto && objects > 1) return true;
+  return uses_depth_test(mesh, params);
+}
+
+DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Frame& frame,
+                       DepthBuffer& depth, Workspace& work, const SceneSkips& skips) {
+  frame.clear(background);
+  bool any_depth = false;
+  for (const SceneItem& item : items)
+    any_depth = any_depth || scene_uses_depth_test(*item.mesh, item.params, items.size());
+  if (any_depth) depth.clear();
+  DrawStats total;
+  for (const SceneItem& item : items) {
+    DrawParams params = item.params;
+    params.depth_test = scene_uses_depth_test(*item.mesh, params, items.size()) ? DepthTest::On
+                                                                                 : DepthTest::Off;
+    const Bounds bounds = skips.bounds ? object_bounds(*item.mesh, params) : Bounds::Crossing;
+    if (bounds == Bounds::Outside) continue;
+    const DrawStats s = draw_mesh_checked(*item.mesh, params, frame, depth, work, bounds == Bounds::Inside);
+    total.drawn += s.drawn;
+    total.culled += s.culled;
+    total.clipped_away += s.clipped_away;
+  }
+  return total;
 }
 
 }  // namespace mode13

@@ -1,0 +1,65 @@
+#pragma once
+// mode13/scene_file.hpp — scene files: several objects, one light, the ambient shade and the
+// background, in TOML (README.md, "Scene files"). Load time only: floating point is allowed.
+//
+// CONVENTIONS
+//   The camera is DESIGN.md's: at the origin looking down -z, x right, y up. Positions are
+//   the objects' centres in view space, in units; angles are degrees, the spin in degrees
+//   per frame: frame i of an object is at angles + i * spin (yaw, pitch, roll).
+//   Mesh and palette paths are relative to the scene file's folder.
+//   Errors are LoadError "FILE:LINE: what (expected ...)".
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mode13/mesh.hpp"
+#include "mode13/mesh_data.hpp"
+#include "mode13/palette.hpp"
+#include "mode13/pipeline.hpp"
+#include "mode13/scene.hpp"
+
+namespace mode13 {
+
+inline constexpr int kMaxSceneObjects = 64;
+
+struct SceneObject {
+  std::string mesh_path;         // empty: the built-in `shape`; else resolved against the file
+  std::string shape = "torus";   // torus | sphere | cube
+  bool fit = true;
+  Shading shading = Shading::Gouraud;
+  Vec3d position = {0, 0, -3};   // units, view space
+  Vec3d angles = {0, 0, 0};      // yaw, pitch, roll at frame 0, degrees
+  Vec3d spin = {0, 0, 0};        // yaw, pitch, roll added per frame, degrees
+  int ramp = 1;
+  int line = 1;                  // where the [[object]] table starts, for messages
+};
+
+struct SceneFile {
+  std::string source;            // the file's name, for messages
+  std::vector<SceneObject> objects;
+  LightKind light_kind = LightKind::Sun;
+  Vec3d light = {-1, 1, 1};      // Point: position; Sun: direction towards the light
+  int ambient = 3;
+  int background = 0;            // palette index
+  std::string palette_path;      // empty: the built-in palette
+};
+
+// Parses a scene file's text; `name` names it in messages and mesh paths are resolved
+// against its folder. LoadError on a TOML error, an unknown key or a bad value.
+SceneFile parse_scene_file(std::string_view text, const std::string& name);
+SceneFile load_scene_file(const std::string& path);
+
+// Loads (or builds) and prepares every object's mesh; warnings are appended. LoadError
+// (naming the scene file and the object's line) when an object is beyond the pipeline's
+// range (scene_in_range).
+std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warnings);
+
+Palette load_scene_file_palette(const SceneFile& scene);
+
+// The objects of frame `frame_index`, one per object, pointing into `meshes` (as loaded by
+// load_scene_file_meshes). LoadError for a zero sun direction or a point light at an
+// object's centre.
+std::vector<SceneItem> scene_items(const SceneFile& scene, const std::vector<Mesh>& meshes,
+                                   int frame_index);
+
+}  // namespace mode13

@@ -1,0 +1,297 @@
+// scene_file.cpp — scene files (TOML, read with toml++) to objects, and objects to the
+// pipeline's SceneItems. Load time only: floating point is allowed here.
+#include "mode13/scene_file.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "mode13/files.hpp"
+#include "mode13/obj.hpp"
+#include "mode13/prepare.hpp"
+#include "mode13/shapes.hpp"
+
+namespace mode13 {
+namespace {
+
+// Positions and the light: within the pipeline's coordinate limit, with room for a mesh.
+constexpr double kMaxUnits = 10000;
+constexpr double kMaxDegrees = 1e6;
+constexpr double kMaxSpin = 360;  // degrees per frame
+
+[[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
+  throw LoadError(name + ":" + std::to_string(std::max(line, 1)) + ": " + what);
+}
+
+int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+int count_lines(std::string_view text) {
+  int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+  return text.empty() || text.back() == '\n' ? lines : lines + 1;
+}
+
+std::string number_text(double v) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+struct Reader {
+  const std::string& file;
+  std::filesystem::path folder;  // paths in the file are relative to it
+
+  [[noreturn]] void bad(const toml::node& node, const std::string& what) const {
+    fail(file, line_of(node), what);
+  }
+
+  double number(const toml::node& node, const std::string& what, double limit) const {
+    const std::string expected = " (expected a number from " + number_text(-limit) + " to " +
+                                 number_text(limit) + ")";
+    if (!node.is_number()) bad(node, what + " is " + type_name(node) + expected);
+    const double v = node.is_integer() ? static_cast<double>(node.as_integer()->get())
+                                       : node.as_floating_point()->get();
+    if (!std::isfinite(v) || std::abs(v) > limit)
+      bad(node, what + " " + number_text(v) + " is out of range" + expected);
+    return v;
+  }
+
+  Vec3d vec3(const toml::node& node, const std::string& what, double limit) const {
+    const std::string expected = " (expected [x, y, z], three numbers)";
+    const auto* a = node.as_array();
+    if (!a) bad(node, what + " is " + type_name(node) + expected);
+    if (a->size() != 3) bad(node, what + " has " + std::to_string(a->size()) + " values" + expected);
+    Vec3d v;
+    for (size_t i = 0; i < 3; ++i) v[i] = number(*a->get(i), what + " value", limit);
+    return v;
+  }
+
+  int integer(const toml::node& node, const std::string& what, int lo, int hi) const {
+    const std::string expected =
+        " (expected an integer " + std::to_string(lo) + ".." + std::to_string(hi) + ")";
+    if (!node.is_integer()) bad(node, what + " is " + type_name(node) + expected);
+    const int64_t v = node.as_integer()->get();
+    if (v < lo || v > hi) bad(node, what + " " + std::to_string(v) + " is out of range" + expected);
+    return static_cast<int>(v);
+  }
+
+  std::string string(const toml::node& node, const std::string& what, const std::string& expected) const {
+    const auto* s = node.as_string();
+    if (!s) bad(node, what + " is " + type_name(node) + " (expected " + expected + ")");
+    return s->get();
+  }
+
+  std::string path(const toml::node& node, const std::string& what) const {
+    const std::string text = string(node, what, "a file name");
+    if (text.empty()) bad(node, what + " is empty (expected a file name)");
+    const std::filesystem::path p(text);
+    return p.is_absolute() ? text : (folder / p).string();
+  }
+
+  bool boolean(const toml::node& node, const std::string& what) const {
+    if (!node.is_boolean()) bad(node, what + " is " + type_name(node) + " (expected true or false)");
+    return node.as_boolean()->get();
+  }
+
+  SceneObject object(const toml::table& table) const {
+    SceneObject o;
+    o.line = line_of(table);
+    const toml::node *mesh = nullptr, *shape = nullptr;
+    for (auto&& [key, node] : table) {
+      const std::string_view k = key.str();
+      if (k == "mesh") {
+        mesh = &node;
+        o.mesh_path = path(node, "mesh");
+      } else if (k == "shape") {
+        shape = &node;
+        o.shape = string(node, "shape", "\"torus\", \"sphere\" or \"cube\"");
+        if (o.shape != "torus" && o.shape != "sphere" && o.shape != "cube")
+          bad(node, "unknown shape \"" + o.shape.substr(0, 40) + "\" (expected \"torus\", \"sphere\" or \"cube\")");
+      } else if (k == "fit") {
+        o.fit = boolean(node, "fit");
+      } else if (k == "shading") {
+        const std::string s = string(node, "shading", "\"flat\" or \"gouraud\"");
+        if (s != "flat" && s != "gouraud")
+          bad(node, "unknown shading \"" + s.substr(0, 40) + "\" (expected \"flat\" or \"gouraud\")");
+        o.shading = s == "flat" ? Shading::Flat : Shading::Gouraud;
+      } else if (k == "position") {
+        o.position = vec3(node, "position", kMaxUnits);
+      } else if (k == "angles") {
+        o.angles = vec3(node, "angles", kMaxDegrees);
+      } else if (k == "spin") {
+        o.spin = vec3(node, "spin", kMaxSpin);
+      } else if (k == "ramp") {
+        o.ramp = integer(node, "ramp", 0, kRamps - 1);
+      } else {
+        bad(node, "unknown key '" + std::string(k).substr(0, 40) +
+                      "' in [[object]] (expected mesh, shape, fit, shading, position, angles, "
+                      "spin or ramp)");
+      }
+    }
+    if (mesh && shape) bad(*shape, "both mesh and shape (expected one of them)");
+    return o;
+  }
+
+  void light(const toml::table& table, SceneFile& scene) const {
+    for (auto&& [key, node] : table) {
+      const std::string_view k = key.str();
+      if (k != "sun" && k != "point")
+        bad(node, "unknown key '" + std::string(k).substr(0, 40) + "' in [light] (expected sun or point)");
+    }
+    const toml::node *sun = table.get("sun"), *point = table.get("point");
+    if (sun && point)
+      bad(line_of(*sun) > line_of(*point) ? *sun : *point, "a second light (expected one of sun or point)");
+    for (auto&& [key, node] : table) {
+      const std::string_view k = key.str();
+      scene.light_kind = k == "sun" ? LightKind::Sun : LightKind::Point;
+      scene.light = vec3(node, std::string(k), kMaxUnits);
+      if (scene.light_kind == LightKind::Sun && scene.light == Vec3d{0, 0, 0})
+        bad(node, "the sun's direction is zero (expected a non-zero vector towards the light)");
+    }
+  }
+
+  void camera(const toml::table& table, SceneFile& scene) const {
+    for (auto&& [key, node] : table) {
+      if (key.str() != "background")
+        bad(node, "unknown key '" + std::string(key.str()).substr(0, 40) +
+                      "' in [camera] (expected background; the camera itself is fixed at the "
+                      "origin, looking down -z)");
+      scene.background = integer(node, "background", 0, 255);
+    }
+  }
+};
+
+}  // namespace
+
+SceneFile parse_scene_file(std::string_view text, const std::string& name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    fail(name, static_cast<int>(e.source().begin.line),
+         std::string(e.description()) + " (expected a TOML scene file)");
+  }
+  const Reader read{name, std::filesystem::path(name).parent_path()};
+  SceneFile scene;
+  scene.source = name;
+  for (auto&& [key, node] : root) {
+    const std::string_view k = key.str();
+    if (k == "object") {
+      const toml::array* objects = node.as_array();
+      if (!objects || !objects->is_array_of_tables())
+        read.bad(node, "object is " + type_name(node) + " (expected [[object]] tables)");
+      for (size_t i = 0; i < objects->size(); ++i) {
+        const toml::table& table = *objects->get(i)->as_table();
+        if (static_cast<int>(i) == kMaxSceneObjects)
+          fail(name, line_of(table), "too many objects (expected at most " +
+                                         std::to_string(kMaxSceneObjects) + ")");
+        scene.objects.push_back(read.object(table));
+      }
+    } else if (k == "light") {
+      if (!node.is_table()) read.bad(node, "light is " + type_name(node) + " (expected a [light] table)");
+      read.light(*node.as_table(), scene);
+    } else if (k == "camera") {
+      if (!node.is_table()) read.bad(node, "camera is " + type_name(node) + " (expected a [camera] table)");
+      read.camera(*node.as_table(), scene);
+    } else if (k == "ambient") {
+      scene.ambient = read.integer(node, "ambient", 0, kMaxShade);
+    } else if (k == "palette") {
+      scene.palette_path = read.path(node, "palette");
+    } else {
+      read.bad(node, "unknown key '" + std::string(k).substr(0, 40) +
+                         "' (expected [[object]], [light], [camera], ambient or palette)");
+    }
+  }
+  if (scene.objects.empty())
+    fail(name, count_lines(text) + 1, "no [[object]] tables (expected at least one)");
+  return scene;
+}
+
+SceneFile load_scene_file(const std::string& path) { return parse_scene_file(read_file(path), path); }
+
+std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warnings) {
+  std::vector<Mesh> meshes;
+  meshes.reserve(scene.objects.size());
+  for (const SceneObject& o : scene.objects) {
+    MeshData data;
+    if (o.mesh_path.empty()) {
+      data = builtin_shape(o.shape);
+    } else {
+      data = load_obj(o.mesh_path, warnings);
+      if (o.fit) fit_unit(data);
+    }
+    Mesh mesh = prepare_mesh(data, {.vertex_normals = o.shading == Shading::Gouraud});
+    DrawParams params;
+    params.position = Vec3Pos{pos_from_units(o.position[0]), pos_from_units(o.position[1]),
+                              pos_from_units(o.position[2])};
+    if (!scene_in_range(mesh, params)) {
+      char message[200];
+      std::snprintf(message, sizeof message,
+                    "mesh radius %.6g at this position reaches beyond %.0f units from the camera "
+                    "(expected radius + |coordinate| at most that; scale the mesh down or drop fit = false)",
+                    static_cast<double>(mesh.radius) / kPosOne, static_cast<double>(kMaxCoord) / kPosOne);
+      fail(scene.source, o.line, message);
+    }
+    meshes.push_back(std::move(mesh));
+  }
+  return meshes;
+}
+
+Palette load_scene_file_palette(const SceneFile& scene) {
+  return scene.palette_path.empty() ? default_palette() : load_palette(scene.palette_path);
+}
+
+std::vector<SceneItem> scene_items(const SceneFile& scene, const std::vector<Mesh>& meshes,
+                                   int frame_index) {
+  Light light;
+  light.kind = scene.light_kind;
+  const auto [x, y, z] = scene.light;
+  if (light.kind == LightKind::Sun) {
+    // As draw_params (scene.cpp) does it, so that one object draws what `mode13 render` does.
+    const double length = std::sqrt(x * x + y * y + z * z);
+    if (!(length > 0) || !std::isfinite(length))
+      throw LoadError(scene.source + ": the sun's direction must be a non-zero finite vector");
+    auto unit = [&](double c) { return Q12::from_raw(static_cast<int32_t>(std::lround(c / length * kQ12One))); };
+    light.direction = {unit(x), unit(y), unit(z)};
+  } else {
+    light.position = {pos_from_units(x), pos_from_units(y), pos_from_units(z)};
+  }
+  std::vector<SceneItem> items;
+  items.reserve(scene.objects.size());
+  for (size_t k = 0; k < scene.objects.size(); ++k) {
+    const SceneObject& o = scene.objects[k];
+    SceneItem item;
+    item.mesh = &meshes[k];
+    DrawParams& p = item.params;
+    p.yaw = angle_from_degrees(o.angles[0] + o.spin[0] * frame_index);
+    p.pitch = angle_from_degrees(o.angles[1] + o.spin[1] * frame_index);
+    p.roll = angle_from_degrees(o.angles[2] + o.spin[2] * frame_index);
+    p.position = Vec3Pos{pos_from_units(o.position[0]), pos_from_units(o.position[1]),
+                         pos_from_units(o.position[2])};
+    p.distance = -p.position->z;
+    p.shading = o.shading;
+    p.ambient = scene.ambient;
+    p.ramp = o.ramp;
+    p.light = light;
+    if (light.kind == LightKind::Point && light.position == *p.position)
+      fail(scene.source, o.line, "the point light sits at this object's centre (expected it elsewhere)");
+    items.push_back(item);
+  }
+  return items;
+}
+
+}  // namespace mode13
