@@ -2,7 +2,6 @@
 // Load time only: floating point is allowed here.
 #include "mode13/ramp_spec.hpp"
 
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <charconv>
@@ -13,6 +12,7 @@
 #include "mode13/files.hpp"
 #include "mode13/frame.hpp"
 #include "mode13_generated/default_palette_spec.hpp"  // kDefaultPaletteSpec
+#include "toml_support.hpp"
 
 namespace mode13 {
 namespace {
@@ -100,23 +100,10 @@ uint8_t ramp_channel(const RampDef& ramp, int channel, int shade, const Resolved
 
 // ---- Parsing -------------------------------------------------------------------------
 
-[[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
-  throw LoadError(name + ":" + std::to_string(std::max(line, 1)) + ": " + what);
-}
-
-int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
-
-std::string type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
-  }
-}
+using toml_support::count_lines;
+using toml_support::fail;
+using toml_support::line_of;
+using toml_support::type_name;
 
 struct Reader {
   const std::string& file;  // for messages
@@ -258,10 +245,6 @@ struct Reader {
   }
 };
 
-int count_lines(std::string_view text) {
-  int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-  return text.empty() || text.back() == '\n' ? lines : lines + 1;
-}
 
 std::string hex(Rgb c) {
   char s[8];
@@ -308,13 +291,7 @@ double linear_to_srgb(double l) {
 }
 
 RampSpec parse_ramp_spec(std::string_view text, const std::string& name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    fail(name, static_cast<int>(e.source().begin.line),
-         std::string(e.description()) + " (expected a TOML ramp spec)");
-  }
+  const toml::table root = toml_support::parse(text, name, "a TOML ramp spec");
   const Reader read{name};
   RampSpec spec;
   const toml::array* ramps = nullptr;

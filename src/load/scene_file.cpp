@@ -2,7 +2,6 @@
 // pipeline's SceneItems. Load time only: floating point is allowed here.
 #include "mode13/scene_file.hpp"
 
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 #include "mode13/obj.hpp"
 #include "mode13/prepare.hpp"
 #include "mode13/shapes.hpp"
+#include "toml_support.hpp"
 
 namespace mode13 {
 namespace {
@@ -22,28 +22,11 @@ constexpr double kMaxUnits = 10000;
 constexpr double kMaxDegrees = 1e6;
 constexpr double kMaxSpin = 360;  // degrees per frame
 
-[[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
-  throw LoadError(name + ":" + std::to_string(std::max(line, 1)) + ": " + what);
-}
+using toml_support::count_lines;
+using toml_support::fail;
+using toml_support::line_of;
+using toml_support::type_name;
 
-int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
-
-std::string type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
-  }
-}
-
-int count_lines(std::string_view text) {
-  int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-  return text.empty() || text.back() == '\n' ? lines : lines + 1;
-}
 
 std::string number_text(double v) {
   char text[48];
@@ -178,13 +161,7 @@ struct Reader {
 }  // namespace
 
 SceneFile parse_scene_file(std::string_view text, const std::string& name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    fail(name, static_cast<int>(e.source().begin.line),
-         std::string(e.description()) + " (expected a TOML scene file)");
-  }
+  const toml::table root = toml_support::parse(text, name, "a TOML scene file");
   const Reader read{name, std::filesystem::path(name).parent_path()};
   SceneFile scene;
   scene.source = name;
