@@ -78,7 +78,7 @@ target_link_libraries(mode13_reference PUBLIC mode13_load)
 
 add_executable(mode13 src/app/main.cpp src/app/render_command.cpp
   src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp
-  src/app/palette_command.cpp)
+  src/app/palette_command.cpp src/app/report.cpp)
 target_link_libraries(mode13 PRIVATE mode13_io mode13_platform mode13_reference CLI11::CLI11)
 # `mode13 bench` finds assets/l_prism.obj here unless given --assets.
 target_compile_definitions(mode13 PRIVATE MODE13_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

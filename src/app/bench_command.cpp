@@ -255,7 +255,7 @@ Command add_bench_command(CLI::App& app) {
 
   return [state] {
     State& s = *state;
-    try {
+    return run_reporting("bench", [&] {
       const int poses = s.quick ? 2 : 8;
       const int runs = s.quick ? 3 : 11;
       const double min_run_ns = s.quick ? 1e6 : 2e7;
@@ -363,12 +363,7 @@ Command add_bench_command(CLI::App& app) {
         std::cout << "wrote " << s.png << '\n';
       }
       return kExitOk;
-    } catch (const LoadError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    } catch (const IoError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    }
-    return kExitBadInput;
+    });
   };
 }
 

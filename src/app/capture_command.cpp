@@ -86,7 +86,7 @@ Command add_capture_command(CLI::App& app) {
     int width = 0, height = 0;
     parse_size(s.size, width, height);
     const bool gif = ends_with_gif(s.out);
-    try {
+    return run_reporting("capture", [&] {
       Warnings warnings;
       const FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
@@ -137,17 +137,7 @@ Command add_capture_command(CLI::App& app) {
                   << " us, read-back " << median(read_us) << " us; " << presenter.renderer() << ")\n";
       }
       return kExitOk;
-    } catch (const LoadError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    } catch (const IoError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    } catch (const GlError& e) {
-      std::cerr << "mode13 capture: " << e.what() << '\n';
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "mode13 capture: " << e.what() << '\n';
-      return kExitUsage;
-    }
-    return kExitBadInput;
+    });
   };
 }
 

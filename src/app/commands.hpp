@@ -20,6 +20,11 @@ inline constexpr int kExitUsage = 2;
 
 using Command = std::function<int()>;
 
+// Runs a subcommand's body and turns what it throws into the exit status, reported on
+// stderr: bad input (LoadError, IoError — the message names file:line) and a failing GL
+// exit 1; options that cannot be used together (std::invalid_argument) exit 2.
+int run_reporting(const std::string& command, const std::function<int()>& body);
+
 // The scene options of DESIGN.md, shared by every subcommand that draws.
 void add_scene_options(CLI::App& command, SceneOptions& options);
 

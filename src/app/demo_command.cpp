@@ -354,19 +354,7 @@ Command add_demo_command(CLI::App& app) {
   c->add_option("--quit-after", demo->quit_after, "quit after this many seconds (for scripted runs)")
       ->check(CLI::Range(0.0, 1e6));
   c->add_flag("--paused", demo->paused, "start with the spin paused (Space resumes it)");
-  return [demo] {
-    try {
-      return demo->run();
-    } catch (const LoadError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    } catch (const GlError& e) {
-      std::cerr << "mode13 demo: " << e.what() << '\n';
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "mode13 demo: " << e.what() << '\n';
-      return kExitUsage;
-    }
-    return kExitBadInput;
-  };
+  return [demo] { return run_reporting("demo", [&] { return demo->run(); }); };
 }
 
 }  // namespace mode13::app

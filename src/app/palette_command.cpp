@@ -68,7 +68,7 @@ Command add_palette_command(CLI::App& app) {
   check->add_option("PAL", st->in, "palette or ramp spec")->required();
 
   return [st, make, convert, show, check] {
-    try {
+    return run_reporting("palette", [&] {
       if (make->parsed()) {
         const Palette palette = load_palette(st->in);
         write_palette(palette, st->out);
@@ -90,12 +90,7 @@ Command add_palette_command(CLI::App& app) {
         std::cout << st->in << ": ok, 256 colours in 16 ramps: " << names << '\n';
       }
       return kExitOk;
-    } catch (const LoadError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    } catch (const IoError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    }
-    return kExitBadInput;
+    });
   };
 }
 

@@ -150,7 +150,7 @@ Command add_render_command(CLI::App& app) {
 
   return [state] {
     State& s = *state;
-    try {
+    return run_reporting("render", [&] {
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
@@ -171,15 +171,7 @@ Command add_render_command(CLI::App& app) {
         std::cout << "wrote " << s.indices << '\n';
       }
       return kExitOk;
-    } catch (const LoadError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    } catch (const IoError& e) {
-      std::cerr << "mode13: " << e.what() << '\n';
-    } catch (const std::invalid_argument& e) {  // options that cannot be drawn together
-      std::cerr << "mode13 render: " << e.what() << '\n';
-      return kExitUsage;
-    }
-    return kExitBadInput;
+    });
   };
 }
 
