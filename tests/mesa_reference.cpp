@@ -50,7 +50,6 @@ MesaContext& mesa() {
   return instance;
 }
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 
 Vec3d normalised(const Vec3d& v) {
   const double length = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);

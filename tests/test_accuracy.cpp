@@ -75,7 +75,6 @@ std::array<double, 2> project(const Pose& pose, const Vec3d& v) {
   return {160.0 + fx * p[0] / -p[2], 100.0 - fy * p[1] / -p[2]};
 }
 
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 Vec3d unit(const Vec3d& v) {
   const double length = std::sqrt(dot(v, v));

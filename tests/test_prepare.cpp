@@ -19,7 +19,6 @@ namespace {
 using testing::newell;
 using testing::TempDir;
 
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
 

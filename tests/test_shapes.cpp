@@ -22,7 +22,6 @@ Vec3d centroid(const MeshData& m, const PolygonData& p) {
   return c;
 }
 
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
 // Every directed edge once, and its reverse once: closed and consistently wound.

@@ -7,6 +7,7 @@
 //   PolygonData.line is the 1-based source line of its `f` record (0 for built-in shapes),
 //   so that every later complaint about the polygon can name file:line.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,14 @@
 namespace mode13 {
 
 using Vec3d = std::array<double, 3>;
+
+// Plain double vector arithmetic for load-time code and tools.
+inline Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+inline double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
 struct PolygonData {
   std::vector<uint32_t> corners;

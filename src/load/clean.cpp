@@ -31,12 +31,6 @@ constexpr double kTurnTolerance = 1e-12;    // x s^2
 // rather than letting one record of a hostile file take minutes.
 constexpr size_t kMaxSplitCorners = 4096;
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
 struct Vec2d {
   double x, y;

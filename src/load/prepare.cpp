@@ -38,12 +38,6 @@ constexpr double kConvexTolerance = 1e-6;
 // on a turn of 1e-5 is 0.12 rad, two shades (tests/test_stress.cpp) — and Newell is taken.
 constexpr double kNormalAgreement = 1e-4;
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
 // x rounded to nearest, ties toward +infinity (fixed.hpp), exact for every double.
 double round_half_up(double x) {

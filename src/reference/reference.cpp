@@ -18,12 +18,6 @@ const double kFocalX = 1.2 * kFocalY;
 // prepare_mesh's test for three nearly collinear first corners.
 constexpr double kCollinearSine = 1e-6;
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 Vec3d scaled(const Vec3d& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 Vec3d unit_or(const Vec3d& a, const Vec3d& fallback) {
   const double len = length(a);
