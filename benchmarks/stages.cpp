@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "mode13/measure.hpp"
 #include "mode13/palette.hpp"
 #include "mode13/pipeline.hpp"
 #include "mode13/prepare.hpp"
@@ -152,6 +153,32 @@ void BM_Present(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kFramePixels);
 }
 BENCHMARK(BM_Present);
+
+// Whole frames (clear and draw, render_frame) of `mode13 bench`'s scenes with the default
+// quality, every pose in turn: the torus, the heavy torus, the sphere, the flat cube and
+// the L-prism, in that order (range 0).
+void BM_Frame(benchmark::State& state) {
+  static std::vector<MeasureScene> scenes = standard_scenes(MODE13_ASSETS_DIR, 8);
+  MeasureScene& scene = scenes[static_cast<size_t>(state.range(0))];
+  state.SetLabel(scene.name);
+  Yardstick yard(scene);
+  const Mesh& mesh = yard.mesh(kPosBits);
+  std::vector<DrawParams> params;
+  for (size_t i = 0; i < scene.poses.size(); ++i) params.push_back(yard.params(i, Quality{}));
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  Workspace work;
+  for (auto _ : state) {
+    for (const DrawParams& p : params) render_frame(mesh, p, 0, *frame, *depth, work);
+    benchmark::ClobberMemory();
+  }
+  // Time per frame: one iteration draws every pose.
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(params.size()));
+  state.counters["us_per_frame"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * params.size()) * 1e-6,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Frame)->DenseRange(0, 4);
 
 }  // namespace
 }  // namespace mode13

@@ -48,8 +48,21 @@ struct ScreenVertex {
 };
 
 // Twice the signed area, in sub-pixel units squared, sum of x_i y_(i-1) - x_(i-1) y_i:
-// > 0 when clockwise in the screen's frame (a front face).
-int64_t signed_area2(const ScreenVertex* v, int count);
+// > 0 when clockwise in the screen's frame (a front face). The second form takes the
+// corners v[index[0]], ..., v[index[count - 1]] (the cull, before anything is copied).
+inline int64_t signed_area2(const ScreenVertex* v, int count) {
+  int64_t sum = 0;
+  for (int i = 0, j = count - 1; i < count; j = i++)
+    sum += int64_t{v[i].x} * v[j].y - int64_t{v[j].x} * v[i].y;
+  return sum;
+}
+
+inline int64_t signed_area2(const ScreenVertex* v, const uint32_t* index, int count) {
+  int64_t sum = 0;
+  for (int i = 0, j = count - 1; i < count; j = i++)
+    sum += int64_t{v[index[i]].x} * v[index[j]].y - int64_t{v[index[j]].x} * v[index[i]].y;
+  return sum;
+}
 
 // The run-time quality settings of the fill (quality.hpp) ride along with the style; the
 // defaults are the engine's own formats.

@@ -47,8 +47,16 @@ struct Mat3 {
 // sine_bits reads the sine table at that many bits of entries per turn (Quality).
 Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits = kSineTableBits);
 
-// M v for a position (Q12 x Q16 products in 64 bits, rounded to Q16).
-Vec3Pos rotate(const Mat3& m, Vec3Pos v);
+// M v for a position (Q12 x Q16 products in 64 bits, rounded to Q16). Inline: the vertex
+// stage calls it for every position of every frame.
+inline Vec3Pos rotate(const Mat3& m, Vec3Pos v) {
+  auto row = [&](int r) {
+    const int64_t sum = int64_t{m.m[r][0].raw()} * v.x + int64_t{m.m[r][1].raw()} * v.y +
+                        int64_t{m.m[r][2].raw()} * v.z;
+    return static_cast<int32_t>(shift_round(sum, kQ12Bits));
+  };
+  return {row(0), row(1), row(2)};
+}
 // M v for a unit vector, rounded to Q12.
 Vec3Q12 rotate(const Mat3& m, Vec3Q12 v);
 // M^T v: the inverse rotation, which carries a view-space direction into object space.

@@ -66,16 +66,19 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera) {
   }
 }
 
+// The planes p is outside of: plane_distance < 0 for each, written out for the vertex
+// stage, which asks it of every position.
 uint8_t outside_planes(Vec3Pos p, const Camera& camera) {
-  uint8_t code = 0;
-  for (int i = 0; i < kClipPlanes; ++i)
-    if (plane_distance(1 << i, p, camera) < 0) code |= static_cast<uint8_t>(1 << i);
-  return code;
+  const int64_t depth = -int64_t{p.z};
+  const int64_t fx = kFocalX * p.x, fy = kFocalY * p.y, guard = kGuardScale * depth;
+  return static_cast<uint8_t>((depth - camera.near_z < 0 ? kClipNear : 0) |
+                              (fx + guard < 0 ? kClipLeft : 0) | (guard - fx < 0 ? kClipRight : 0) |
+                              (guard - fy < 0 ? kClipTop : 0) | (fy + guard < 0 ? kClipBottom : 0));
 }
 
 // Screen position (sub-pixel) and depth key of a point in front of the near plane. x/z is
 // the same number in any position format, so only the sub-pixel bits enter.
-ScreenVertex project(Vec3Pos p, const Camera& camera) {
+inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
   const int64_t depth = -int64_t{p.z};
   assert(depth >= camera.near_z);
   const int sub = camera.subpixel_bits;
@@ -405,14 +408,16 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     }
     int n = n_in;
     if (any_out == 0) {
-      for (int k = 0; k < n; ++k) corners[k] = work.screen[index[k]];
-      if (signed_area2(corners.data(), n) <= 0) {
+      if (signed_area2(work.screen.data(), index, n) <= 0) {
         ++stats.culled;
         continue;
       }
-      if (gouraud) {
+      for (int k = 0; k < n; ++k) corners[k] = work.screen[index[k]];
+      if (shade_per_corner) {
         corner_shades(index, n);
         for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
+      } else if (gouraud) {
+        for (int k = 0; k < n; ++k) corners[k].shade = work.vertex_shade[index[k]];
       }
     } else {
       if (gouraud) corner_shades(index, n);

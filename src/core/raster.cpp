@@ -259,13 +259,6 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
 
 }  // namespace
 
-int64_t signed_area2(const ScreenVertex* v, int count) {
-  int64_t sum = 0;
-  for (int i = 0, j = count - 1; i < count; j = i++)
-    sum += int64_t{v[i].x} * v[j].y - int64_t{v[j].x} * v[i].y;
-  return sum;
-}
-
 void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);

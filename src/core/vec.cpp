@@ -35,15 +35,6 @@ Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits) {
   return m;
 }
 
-Vec3Pos rotate(const Mat3& m, Vec3Pos v) {
-  auto row = [&](int r) {
-    int64_t sum = int64_t{m.m[r][0].raw()} * v.x + int64_t{m.m[r][1].raw()} * v.y +
-                  int64_t{m.m[r][2].raw()} * v.z;
-    return static_cast<int32_t>(shift_round(sum, kQ12Bits));
-  };
-  return {row(0), row(1), row(2)};
-}
-
 Vec3Q12 rotate(const Mat3& m, Vec3Q12 v) {
   auto row = [&](int r) {
     return Q12::from_raw(static_cast<int32_t>(shift_round(
