@@ -1,10 +1,12 @@
 // The convex polygon filler: two edge chains walked down from the top corner, one span per
-// pixel row between them. Coverage is exact (rational edge stepping); shade and depth are
-// stepped in fixed point.
+// pixel row between them. Coverage is exact (rational edge stepping); shade is stepped in
+// fixed point along the edges and across each span; depth, which is affine across a planar
+// polygon (frame.hpp), comes from the polygon's plane.
 #include "mode13/raster.hpp"
 
 #include <algorithm>
 #include <cassert>
+#include <cstdlib>
 #include <cstring>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -66,7 +68,7 @@ static_assert(first_centre_at_or_after(-kHalfPixel + 1, kSubpixelBits) == 0);
 //   Coverage: column = ceil(num / den), num = (Xa - 1/2)(dY) + (Yc - Ya) dX, den = 16 dY,
 //   carried as the column and rem = column * den - num (0 <= rem < den), so each row costs
 //   an add and a compare, with no rounding at all.
-//   Interpolation: x in Q16 pixels, shade, depth, each stepped by a truncated increment.
+//   Interpolation: x in Q16 pixels and shade, each stepped by a truncated increment.
 struct EdgeWalker {
   int32_t column = 0;
   int64_t rem = 0, den = 1;
@@ -74,7 +76,6 @@ struct EdgeWalker {
   int64_t rem_step = 0;
   int64_t x = 0, x_step = 0;
   int64_t shade = 0, shade_step = 0;
-  int64_t depth = 0, depth_step = 0;
 
   // Starts the walker at pixel row `row` (which may lie above the edge's first row when the
   // top of the polygon is above the frame); coordinates have `sub` sub-pixel bits.
@@ -96,8 +97,6 @@ struct EdgeWalker {
     x_step = ((one * dx) << to_x) / dy;
     shade = a.shade + y_offset * (int64_t{b.shade} - a.shade) / dy;
     shade_step = one * (int64_t{b.shade} - a.shade) / dy;
-    depth = a.depth + y_offset * (int64_t{b.depth} - a.depth) / dy;
-    depth_step = one * (int64_t{b.depth} - a.depth) / dy;
   }
 
   void step() {
@@ -108,7 +107,6 @@ struct EdgeWalker {
     column -= static_cast<int32_t>(borrow);
     x += x_step;
     shade += shade_step;
-    depth += depth_step;
   }
 };
 
@@ -175,14 +173,60 @@ Thresholds thresholds(int shade_bits) {
   return out;
 }
 
+// The depth key over the polygon's plane: key(X, Y) = key0 + (gx (X - x0) + gy (Y - y0)) /
+// 2^kPlaneBits at sub-pixel point (X, Y), through corner 0 and the fan triangle (0, i, i+1)
+// of largest area (the corners' keys are rounded, so any three define the plane to within
+// that rounding; the largest triangle is the best conditioned). The gradients carry
+// kPlaneBits fraction bits: |d key| < 2^29 and |d X|, |d Y| < 2^21 keep the numerators below
+// 2^51 << 11 < 2^63, and every product gx dX below 2^61.
+constexpr int kPlaneBits = 11;
+
+struct DepthPlane {
+  int64_t x0 = 0, y0 = 0, key0 = 0;
+  int64_t gx = 0, gy = 0;
+
+  DepthPlane() = default;
+  DepthPlane(const ScreenVertex* v, int count) {
+    int best = 1;
+    int64_t best_area = 0;
+    for (int i = 1; i + 1 < count; ++i) {
+      const int64_t area = (int64_t{v[i].x} - v[0].x) * (int64_t{v[i + 1].y} - v[0].y) -
+                           (int64_t{v[i + 1].x} - v[0].x) * (int64_t{v[i].y} - v[0].y);
+      if (std::abs(area) > std::abs(best_area)) {
+        best_area = area;
+        best = i;
+      }
+    }
+    x0 = v[0].x;
+    y0 = v[0].y;
+    key0 = v[0].depth;
+    if (best_area == 0) return;  // no area: a flat key (no pixel centre is inside anyway)
+    const ScreenVertex& b = v[best];
+    const ScreenVertex& c = v[best + 1];
+    const int64_t bx = b.x - x0, by = b.y - y0, bk = b.depth - key0;
+    const int64_t cx = c.x - x0, cy = c.y - y0, ck = c.depth - key0;
+    gx = ((bk * cy - ck * by) << kPlaneBits) / best_area;
+    gy = ((ck * bx - bk * cx) << kPlaneBits) / best_area;
+  }
+
+  // The key at sub-pixel point (X, Y), rounded to nearest.
+  int64_t at(int64_t x, int64_t y) const {
+    return key0 + shift_round(gx * (x - x0) + gy * (y - y0), kPlaneBits);
+  }
+};
+
 // kShading picks the per-pixel work at compile time; kDither makes Flat take the Gouraud
 // path with a constant shade, and both add the pixel's threshold before the shift.
 template <Shading kShading, bool kDepthTest, bool kDither>
 void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
-               DepthBuffer* depth) {
+               DepthBuffer* depth, const DepthPlane& plane) {
   constexpr bool kPerPixelShade = kShading == Shading::Gouraud || kDither;
   const int shade_bits = style.shade_bits;
   const int32_t shade_one = int32_t{1} << shade_bits;
+  const int64_t one = int64_t{1} << style.subpixel_bits, half = one / 2;
+  // The key's step per pixel, truncated like the shade's: a span of w pixels ends within w
+  // units of the plane (units of 2^-29 of the near plane's key).
+  const int32_t z_step = static_cast<int32_t>((plane.gx * one) / (int64_t{1} << kPlaneBits));
   Thresholds dither{};
   if constexpr (kDither) dither = thresholds(shade_bits);
   for (; row < row_end; ++row) {
@@ -202,7 +246,8 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       SpanValue shade{style.flat_value, 0}, z{};
       if constexpr (kShading == Shading::Gouraud)
         shade = span_value(l.shade, r.shade, width, prestep);
-      if constexpr (kDepthTest) z = span_value(l.depth, r.depth, width, prestep);
+      if constexpr (kDepthTest)
+        z = {static_cast<int32_t>(plane.at(x_begin * one + half, row * one + half)), z_step};
       int32_t* zrow = nullptr;
       if constexpr (kDepthTest) {
         zrow = depth->row(row);
@@ -262,7 +307,7 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
 void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);
-  int top = 0, bottom = 0;
+  int top = 0, bottom = 0, leftmost = 0, rightmost = 0;
   const int sub = style.subpixel_bits;
   assert(sub >= kMinSubpixelBits && sub <= kMaxSubpixelBits);
   assert(style.shade_bits >= kMinShadeBits && style.shade_bits <= kMaxShadeBits);
@@ -272,12 +317,19 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
     assert(v[i].y > -limit && v[i].y < limit);
     if (v[i].y < v[top].y) top = i;
     if (v[i].y > v[bottom].y) bottom = i;
+    if (v[i].x < v[leftmost].x) leftmost = i;
+    if (v[i].x > v[rightmost].x) rightmost = i;
   }
   const int row_begin =
       static_cast<int>(std::max<int64_t>(first_centre_at_or_after(v[top].y, sub), 0));
   const int row_end = static_cast<int>(
       std::min<int64_t>(first_centre_at_or_after(v[bottom].y, sub), kFrameHeight));
   if (row_begin >= row_end) return;
+  // Nor a column (small polygons often fall between pixel centres): the same rule sideways,
+  // a centre on the rightmost corner or edge being outside as on a right edge.
+  const int64_t column_begin = std::max<int64_t>(first_centre_at_or_after(v[leftmost].x, sub), 0);
+  const int64_t column_end = std::min<int64_t>(first_centre_at_or_after(v[rightmost].x, sub), kFrameWidth);
+  if (column_begin >= column_end) return;
 
   // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
   Chain left{v, count, +1, top, bottom, sub};
@@ -285,11 +337,12 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   if (!left.seek(row_begin) || !right.seek(row_begin)) return;
 
   const bool gouraud = style.shading == Shading::Gouraud;
+  const DepthPlane plane = depth != nullptr ? DepthPlane(v, count) : DepthPlane();
   auto rows = [&]<Shading kShading, bool kDepthTest>() {
     if (style.dither)
-      fill_rows<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth);
+      fill_rows<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane);
     else
-      fill_rows<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth);
+      fill_rows<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
   };
   if (depth != nullptr) {
     if (gouraud) rows.template operator()<Shading::Gouraud, true>();
