@@ -4,6 +4,8 @@
 // status (0 ok, 1 bad input) and reports through stderr.
 #include <functional>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -29,8 +31,19 @@ int run_reporting(const std::string& command, const std::function<int()>& body);
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
 // --scene FILE.toml (scene_file.hpp), excluding every option of add_scene_options (call it
-// after them).
-void add_scene_file_option(CLI::App& command, std::string& path);
+// after them). With `positional`, the file may also be given as the command's one
+// positional argument (`mode13 demo SCENE.toml`).
+void add_scene_file_option(CLI::App& command, std::string& path, bool positional = false);
+
+// The demo's live changes to a scene file, applied to every object alike.
+struct LiveView {
+  double spin = 0;                 // spin frames, fractional (the clock's)
+  Vec3d turn = {0, 0, 0};          // yaw, pitch, roll added, degrees (the mouse drag)
+  int ambient = 3;                 // in place of the file's
+  LightKind light_kind = LightKind::Sun;
+  Vec3d light = {-1, 1, 1};        // in place of the file's
+  std::optional<Shading> shading;  // every object's, else each object's own
+};
 
 // What a drawing subcommand draws: the scene file when `scene_path` is set, else the one
 // object of the scene options (drawn by render_frame, exactly as before scene files).
@@ -45,6 +58,18 @@ class FrameSource {
   void set_skips(bool on) { skips_.bounds = on; }
   // What the analysis of the scene can skip, one line each (the --explain text).
   std::string explain() const;
+
+  // Scene files only, for the demo and the bench, which build a frame's objects apart from
+  // drawing them: render(i) is render_items(items(i)).
+  bool from_file() const { return from_file_; }
+  const SceneFile& file() const { return file_; }
+  // The objects of spin frame `frame_index` (scene_items).
+  std::vector<SceneItem> items(int frame_index) const;
+  // The objects as `view` shows them. LoadError for an impossible light (scene_items).
+  std::vector<SceneItem> items(const LiveView& view) const;
+  // Clears the frame to the file's background and draws `items` with the skips set.
+  DrawStats render_items(std::span<const SceneItem> items, Frame& frame, DepthBuffer& depth,
+                         Workspace& work) const;
 
  private:
   SceneSkips skips_{.bounds = true};

@@ -63,8 +63,9 @@ void add_scene_options(CLI::App& c, SceneOptions& o) {
   c.add_flag("--no-fit{false}", o.fit, "keep the OBJ file's coordinates (no centring or scaling)");
 }
 
-void add_scene_file_option(CLI::App& c, std::string& path) {
-  CLI::Option* scene = c.add_option("--scene", path, "TOML scene file: several objects, a light (README.md)");
+void add_scene_file_option(CLI::App& c, std::string& path, bool positional) {
+  CLI::Option* scene = c.add_option(positional ? "scene,--scene" : "--scene", path,
+                                    "TOML scene file: several objects, a light (README.md)");
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance",
                            "--light", "--sun", "--ambient", "--ramp", "--palette", "--no-fit"})
     scene->excludes(c.get_option(name));
@@ -85,7 +86,27 @@ FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_p
 
 DrawStats FrameSource::render(int frame_index, Frame& frame, DepthBuffer& depth, Workspace& work) const {
   if (!from_file_) return render_frame(meshes_[0], draw_params(options_, frame_index), 0, frame, depth, work);
-  const std::vector<SceneItem> items = scene_items(file_, meshes_, frame_index);
+  return render_items(items(frame_index), frame, depth, work);
+}
+
+std::vector<SceneItem> FrameSource::items(int frame_index) const { return scene_items(file_, meshes_, frame_index); }
+
+std::vector<SceneItem> FrameSource::items(const LiveView& view) const {
+  // Frame 0 of a copy whose angles are the view's: angles + spin * view.spin + turn, so
+  // that a whole view.spin with no turn is exactly items(view.spin).
+  SceneFile live = file_;
+  live.ambient = view.ambient;
+  live.light_kind = view.light_kind;
+  live.light = view.light;
+  for (SceneObject& o : live.objects) {
+    for (int a = 0; a < 3; ++a) o.angles[a] = o.angles[a] + o.spin[a] * view.spin + view.turn[a];
+    if (view.shading) o.shading = *view.shading;
+  }
+  return scene_items(live, meshes_, 0);
+}
+
+DrawStats FrameSource::render_items(std::span<const SceneItem> items, Frame& frame, DepthBuffer& depth,
+                                    Workspace& work) const {
   return render_scene(items, static_cast<uint8_t>(file_.background), frame, depth, work, skips_);
 }
 
