@@ -64,6 +64,50 @@ TEST(Capture, SquareAt320x200EqualsRenderPixelForPixel) {
   }
 }
 
+// Every example scene file, as the issue asks: capture --scene at 320x200 square is
+// render --scene --frames k, frame for frame.
+TEST(Capture, SceneFilesAt320x200EqualRenderPixelForPixel) {
+  constexpr int kFrames = 3;
+  for (const char* name : {"one_torus", "several", "static", "off_screen", "near_plane"}) {
+    TempDir dir;
+    const std::vector<std::string> scene = {"--scene", std::string(MODE13_SOURCE_DIR) + "/assets/scenes/" + name + ".toml"};
+    const RunResult r = capture({"--frames", std::to_string(kFrames), "--size", "320x200", "--aspect", "square",
+                                 "--out", dir / "frames"}, scene);
+    ASSERT_EQ(r.status, 0) << name << ": " << r.err;
+    for (int i = 0; i < kFrames; ++i) {
+      char file[32];
+      std::snprintf(file, sizeof file, "frames/frame-%04d.png", i);
+      const Image got = read_png(dir / file);
+      const Image want = render_png(dir, i + 1, scene);
+      ASSERT_EQ(got.width, 320) << name << " " << file;
+      ASSERT_EQ(got.height, 200);
+      ASSERT_EQ(want.width, 320);
+      EXPECT_TRUE(got.rgb == want.rgb) << name << " " << file;
+    }
+  }
+}
+
+TEST(Capture, ExplainPrintsWhatRenderExplainPrints) {
+  TempDir dir;
+  for (const char* name : {"several", "one_torus", "off_screen"}) {
+    const std::string scene = std::string(MODE13_SOURCE_DIR) + "/assets/scenes/" + name + ".toml";
+    for (const std::vector<std::string>& extra : {std::vector<std::string>{}, {"--no-skips"}}) {
+      std::vector<std::string> cap = {"--scene", scene, "--explain", "--size", "32x20", "--out", dir / "f"};
+      std::vector<std::string> ren = {"render", "--scene", scene, "--explain", "--indices", dir / "f.raw"};
+      cap.insert(cap.end(), extra.begin(), extra.end());
+      ren.insert(ren.end(), extra.begin(), extra.end());
+      const RunResult c = capture(cap);
+      const RunResult r = run_mode13(ren);
+      ASSERT_EQ(c.status, 0) << c.err;
+      ASSERT_EQ(r.status, 0) << r.err;
+      // Each prints the explanation, then its "wrote ..." line.
+      const std::string explained = r.out.substr(0, r.out.find("wrote "));
+      EXPECT_NE(explained.find("z-buffer:"), std::string::npos) << r.out;
+      EXPECT_EQ(c.out.substr(0, c.out.find("wrote ")), explained) << name;
+    }
+  }
+}
+
 TEST(Capture, At640x480ItIsNearestNeighbourScalingOfRender) {
   TempDir dir;
   const RunResult r = capture({"--out", dir / "f"});  // the defaults: 640x480, 4:3, 1 frame
@@ -157,6 +201,11 @@ TEST(Capture, BadUsageAndBadInput) {
   const RunResult r = capture({"--mesh", dir / "missing.obj", "--out", dir / "x"});
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("missing.obj"), std::string::npos) << r.err;
+  const std::string scene = std::string(MODE13_SOURCE_DIR) + "/assets/scenes/several.toml";
+  EXPECT_EQ(capture({"--scene", scene, "--shading", "flat", "--out", dir / "x"}).status, 2);
+  const RunResult bad = capture({"--scene", dir.write("bad.toml", "ambient = 3\nbackground = 1\n"), "--out", dir / "x"});
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("bad.toml:2"), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -57,6 +57,7 @@ Command add_capture_command(CLI::App& app) {
     std::string size = "640x480";
     Aspect aspect = Aspect::Display4x3;
     bool timing = false;
+    bool explain = false, no_skips = false;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand(
@@ -80,6 +81,8 @@ Command add_capture_command(CLI::App& app) {
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, Aspect>{{"4:3", Aspect::Display4x3}, {"square", Aspect::Square}}));
   c->add_flag("--timing", state->timing, "print the median time of present + read-back");
+  c->add_flag("--explain", state->explain, "print what the scene's analysis skips, per object (as render)");
+  c->add_flag("--no-skips", state->no_skips, "with --scene: draw every object fully (the frames are the same)");
 
   return [state] {
     State& s = *state;
@@ -88,8 +91,10 @@ Command add_capture_command(CLI::App& app) {
     const bool gif = ends_with_gif(s.out);
     return run_reporting("capture", [&] {
       Warnings warnings;
-      const FrameSource source(s.scene, s.scene_file, warnings);
+      FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
+      source.set_skips(!s.no_skips);
+      if (s.explain) std::cout << source.explain();
       const Palette& palette = source.palette();
       if (!gif) {
         std::error_code e;
