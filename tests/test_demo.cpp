@@ -156,17 +156,28 @@ TEST(Demo, WithoutADisplayItSaysSoAndPointsToCapture) {
   EXPECT_NE(log.find("mode13 capture"), std::string::npos) << log;
 }
 
-TEST(Demo, ShowsTheSpinningObjectUnderXvfb) {
-  if (!on_path("Xvfb") || !on_path("xwd")) GTEST_SKIP() << "needs Xvfb and xwd (tools/setup installs them)";
+// What a screenshot of the demo holds against `mode13 capture`'s frame at 640x480.
+struct ScreenCheck {
+  long differ = 0;   // window pixels below the overlay's text that are not capture's
+  long object = 0;   // of those, pixels of one of `ramps`
+  long outside = 0;  // non-black pixels outside the window
+  long text = 0;     // pixels of the overlay's ink above kBelowText
+  std::string first_difference;
+};
+
+// Runs `mode13 demo --paused --quit-after 4 ARGS...` on an Xvfb of its own, screenshots it,
+// and compares the window with `mode13 capture --size 640x480 CAPTURE...` (the same scene).
+// Paused, the demo shows spin frame 0, which capture draws too.
+ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
+                              const std::vector<std::string>& capture_args, const std::vector<int>& ramps) {
+  ScreenCheck check;
   TempDir dir;
   Xvfb x(dir / "xvfb.log");
-  ASSERT_FALSE(x.display.empty()) << "no Xvfb display could start: " << read_file(dir / "xvfb.log");
+  EXPECT_FALSE(x.display.empty()) << "no Xvfb display could start: " << read_file(dir / "xvfb.log");
+  if (x.display.empty()) return check;
 
-  // Paused, the demo shows spin frame 0 of its scene options, which `mode13 capture` can
-  // draw too; ramp 2 (orange) rather than the default shows that the options arrive.
-  const std::vector<std::string> scene = {"--ramp", "2", "--yaw", "30", "--pitch", "25"};
   std::vector<std::string> args = {MODE13_EXE, "demo", "--paused", "--quit-after", "4"};
-  args.insert(args.end(), scene.begin(), scene.end());
+  args.insert(args.end(), demo_args.begin(), demo_args.end());
   const pid_t demo = spawn(args, x.display, dir / "demo.log");
   // The demo prints one line once its first frame is on the screen.
   const auto deadline = std::chrono::steady_clock::now() + 20s;
@@ -182,54 +193,101 @@ TEST(Demo, ShowsTheSpinningObjectUnderXvfb) {
   x.stop();
 
   const Screenshot shot = read_xwd(read_file(dir / "screen.xwd"));
-  ASSERT_EQ(shot.width, 800);
-  ASSERT_EQ(shot.height, 600);
+  EXPECT_EQ(shot.width, 800);
+  EXPECT_EQ(shot.height, 600);
+  if (shot.width != 800 || shot.height != 600) return check;
 
   // The window: 1280x960 shrunk in 320x240 steps to fit 80% of the screen, so 640x480, at
   // the top left (Xvfb has no window manager to place it elsewhere).
   std::vector<std::string> capture = {"capture", "--size", "640x480", "--out", dir / "want"};
-  capture.insert(capture.end(), scene.begin(), scene.end());
-  ASSERT_EQ(run_mode13(capture).status, 0);
+  capture.insert(capture.end(), capture_args.begin(), capture_args.end());
+  const RunResult captured = run_mode13(capture);
+  EXPECT_EQ(captured.status, 0) << captured.err;
   png_image image{};
   image.version = PNG_IMAGE_VERSION;
-  ASSERT_TRUE(png_image_begin_read_from_file(&image, (dir / "want/frame-0000.png").c_str()));
+  if (!png_image_begin_read_from_file(&image, (dir / "want/frame-0000.png").c_str())) {
+    ADD_FAILURE() << "capture wrote no frame";
+    return check;
+  }
   image.format = PNG_FORMAT_RGB;
   std::vector<uint8_t> want(PNG_IMAGE_SIZE(image));
-  ASSERT_TRUE(png_image_finish_read(&image, nullptr, want.data(), 0, nullptr));
+  EXPECT_TRUE(png_image_finish_read(&image, nullptr, want.data(), 0, nullptr));
 
   // Below the overlay's three lines of text (frame rows 0..30, screen rows 0..74), the
-  // window is that image; its object pixels are of ramp 2; the rest of the screen is empty.
+  // window is that image; the rest of the screen is empty.
   const Palette palette = default_palette();
-  const auto in_ramp = [&](Rgb c) {
-    for (int shade = 0; shade < kShadesPerRamp; ++shade)
-      if (palette.colors[palette_index(2, shade)] == c) return true;
+  const auto in_ramps = [&](Rgb c) {
+    for (int ramp : ramps)
+      for (int shade = 0; shade < kShadesPerRamp; ++shade)
+        if (palette.colors[palette_index(ramp, shade)] == c) return true;
     return false;
   };
   constexpr int kBelowText = 80;
-  long differ = 0, object = 0, outside = 0, text = 0;
-  std::string first_difference;
   for (int y = 0; y < shot.height; ++y)
     for (int x = 0; x < shot.width; ++x) {
       const Rgb c = shot.at(x, y);
       if (x >= 640 || y >= 480) {
-        outside += !(c == Rgb{0, 0, 0});
+        check.outside += !(c == Rgb{0, 0, 0});
         continue;
       }
       if (y < kBelowText) {
-        text += c == palette.colors[palette_index(0, kMaxShade)];
+        check.text += c == palette.colors[palette_index(0, kMaxShade)];
         continue;
       }
       const uint8_t* w = &want[(static_cast<size_t>(y) * 640 + x) * 3];
-      if (!(c == Rgb{w[0], w[1], w[2]}) && differ++ == 0)
-        first_difference = "first at (" + std::to_string(x) + ", " + std::to_string(y) + "): " +
-                           std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + " for " +
-                           std::to_string(w[0]) + "," + std::to_string(w[1]) + "," + std::to_string(w[2]);
-      object += in_ramp(c);
+      if (!(c == Rgb{w[0], w[1], w[2]}) && check.differ++ == 0)
+        check.first_difference = "first at (" + std::to_string(x) + ", " + std::to_string(y) + "): " +
+                                 std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) +
+                                 " for " + std::to_string(w[0]) + "," + std::to_string(w[1]) + "," +
+                                 std::to_string(w[2]);
+      check.object += in_ramps(c);
     }
-  EXPECT_EQ(differ, 0) << "the window differs from mode13 capture's frame; " << first_difference;
-  EXPECT_GT(object, 20000) << "too little of the object on the screen";
-  EXPECT_EQ(outside, 0) << "something outside the window";
-  EXPECT_GT(text, 100) << "the overlay's text is missing";
+  return check;
+}
+
+TEST(Demo, ShowsTheSpinningObjectUnderXvfb) {
+  if (!on_path("Xvfb") || !on_path("xwd")) GTEST_SKIP() << "needs Xvfb and xwd (tools/setup installs them)";
+  // Ramp 2 (orange) rather than the default shows that the options arrive.
+  const std::vector<std::string> scene = {"--ramp", "2", "--yaw", "30", "--pitch", "25"};
+  const ScreenCheck c = check_demo_screen(scene, scene, {2});
+  EXPECT_EQ(c.differ, 0) << "the window differs from mode13 capture's frame; " << c.first_difference;
+  EXPECT_GT(c.object, 20000) << "too little of the object on the screen";
+  EXPECT_EQ(c.outside, 0) << "something outside the window";
+  EXPECT_GT(c.text, 100) << "the overlay's text is missing";
+}
+
+TEST(Demo, ShowsASceneFileUnderXvfb) {
+  if (!on_path("Xvfb") || !on_path("xwd")) GTEST_SKIP() << "needs Xvfb and xwd (tools/setup installs them)";
+  // The scene file given as the positional argument; capture takes it as --scene. Its four
+  // objects are of ramps 1, 4, 6 and 9.
+  const std::string scene = std::string(MODE13_SOURCE_DIR) + "/assets/scenes/several.toml";
+  const ScreenCheck c = check_demo_screen({scene}, {"--scene", scene}, {1, 4, 6, 9});
+  EXPECT_EQ(c.differ, 0) << "the window differs from mode13 capture --scene's frame; " << c.first_difference;
+  EXPECT_GT(c.object, 20000) << "too little of the objects on the screen";
+  EXPECT_EQ(c.outside, 0) << "something outside the window";
+  EXPECT_GT(c.text, 100) << "the overlay's text is missing";
+}
+
+// A scene file is read before any window opens, so these need no display.
+TEST(Demo, ABadSceneFileIsBadInputNamingItsLine) {
+  TempDir dir;
+  const std::string bad = dir.write("bad.toml", "ambient = 3\n[[object]]\nshape = \"teapot\"\n");
+  for (const std::vector<std::string>& form : {std::vector<std::string>{"--scene", bad}, {bad}}) {
+    std::vector<std::string> args = {MODE13_EXE, "demo", "--quit-after", "1"};
+    args.insert(args.end(), form.begin(), form.end());
+    const pid_t pid = spawn(args, "", dir / "log");
+    const int status = wait_for(pid, 30000ms);
+    const std::string log = read_file(dir / "log");
+    EXPECT_EQ(status, 1) << log;
+    EXPECT_NE(log.find("bad.toml:3"), std::string::npos) << log;
+  }
+}
+
+TEST(Demo, ASceneFileWithSceneOptionsIsAUsageError) {
+  const std::string scene = std::string(MODE13_SOURCE_DIR) + "/assets/scenes/several.toml";
+  EXPECT_EQ(run_mode13({"demo", "--scene", scene, "--shape", "cube"}).status, 2);
+  EXPECT_EQ(run_mode13({"demo", scene, "--ramp", "3"}).status, 2);
+  EXPECT_EQ(run_mode13({"demo", scene, "--scene", scene}).status, 2);
 }
 
 }  // namespace

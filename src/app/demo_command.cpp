@@ -5,12 +5,17 @@
 // Per frame the app turns degrees into the pipeline's DrawParams (draw_params, load-level
 // code with doubles) and the integer core draws; the spin follows the clock, not the frame
 // count: kSpinFramesPerSecond spin frames (DESIGN.md's 0.7 and 0.45 degrees) a second.
+//
+// With a scene file (--scene) it shows the file through FrameSource: the light, ambient,
+// drag and F (shading) apply to every object; shapes (1-3) and OBJ drop are off, and the
+// ramp keys choose the ramp the editor works on, the objects keeping their own.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "../platform/overlay.hpp"
@@ -65,6 +70,11 @@ std::string wrap(const std::string& text) {
   return out + line;
 }
 
+long microseconds_since(std::chrono::steady_clock::time_point start) {
+  return static_cast<long>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count());
+}
+
 std::string free_screenshot_path() {
   for (int i = 0;; ++i) {
     char name[32];
@@ -74,8 +84,12 @@ std::string free_screenshot_path() {
 }
 
 struct Demo {
-  SceneOptions scene;
+  SceneOptions scene;  // with a scene file: its light and ambient, and the editor's ramp
+  std::string scene_path;
   double quit_after = 0;
+
+  std::unique_ptr<FrameSource> source;  // a scene file's objects, when scene_path is set
+  std::optional<Shading> all_shading;   // a scene file's: every object's, else the file's
 
   Mesh mesh;
   std::unique_ptr<LivePalette> live;  // the palette, followed on disk and edited
@@ -101,18 +115,43 @@ struct Demo {
     message_until = now + kMessageSeconds;
   }
 
+  // A scene file as the keys and the clock show it now.
+  LiveView view() const {
+    LiveView v;
+    v.spin = spin;
+    v.turn = {drag_yaw, drag_pitch, 0};
+    v.ambient = scene.ambient;
+    v.light_kind = scene.light_kind;
+    v.light = scene.light;
+    v.shading = all_shading;
+    return v;
+  }
+
   // Changes the scene through `change`; keeps the old scene when the new one cannot be
-  // drawn (a zero sun direction, a light at the object's centre).
+  // drawn (a zero sun direction, a light at an object's centre).
   template <class F>
   void adjust(F change) {
     SceneOptions before = scene;
     change(scene);
     try {
-      draw_params(scene, 0);
+      if (source)
+        source->items(view());
+      else
+        draw_params(scene, 0);
     } catch (const std::invalid_argument& e) {
       scene = before;
       say(e.what(), true);
+    } catch (const LoadError& e) {
+      scene = before;
+      say(e.what(), true);
     }
+  }
+
+  // The ramp keys with a scene file: its objects keep their ramps; the keys pick the one the
+  // editor and the chart work on.
+  void pick_ramp(int ramp) {
+    scene.ramp = ramp;
+    if (source) say("ramp " + std::to_string(ramp) + " picked for the editor (objects keep their own)", false);
   }
 
   void load_mesh(SceneOptions options) {
@@ -185,7 +224,14 @@ struct Demo {
     if (editing && on_editor_text(c)) return;
     switch (c) {
       case 'f': case 'F':
-        scene.shading = scene.shading == Shading::Flat ? Shading::Gouraud : Shading::Flat;
+        if (source) {  // every object: as in the file -> all flat -> all Gouraud -> as in the file
+          all_shading = !all_shading                       ? std::optional(Shading::Flat)
+                        : *all_shading == Shading::Flat ? std::optional(Shading::Gouraud)
+                                                        : std::nullopt;
+          say(std::string("shading: ") + shading_name(), false);
+        } else {
+          scene.shading = scene.shading == Shading::Flat ? Shading::Gouraud : Shading::Flat;
+        }
         break;
       case '+': case '=':
         if (scene.ambient < kMaxShade) ++scene.ambient;
@@ -194,9 +240,13 @@ struct Demo {
         if (scene.ambient > 0) --scene.ambient;
         break;
       case 'r': case 'R':
-        scene.ramp = (scene.ramp + 1) % kRamps;
+        pick_ramp((scene.ramp + 1) % kRamps);
         break;
       case '1': case '2': case '3': {
+        if (source) {
+          say("the scene file sets the shapes: keys 1-3 are off", false);
+          break;
+        }
         SceneOptions o = scene;
         o.mesh_path.clear();
         o.shape = c == '1' ? "torus" : c == '2' ? "sphere" : "cube";
@@ -206,12 +256,17 @@ struct Demo {
       case ' ': paused = !paused; break;
       case 's': case 'S': screenshot = true; break;
       case 'h': case 'H': overlay = (overlay + 1) % 3; break;
-      case '[': scene.ramp = (scene.ramp + kRamps - 1) % kRamps; break;
-      case ']': scene.ramp = (scene.ramp + 1) % kRamps; break;
+      case '[': pick_ramp((scene.ramp + kRamps - 1) % kRamps); break;
+      case ']': pick_ramp((scene.ramp + 1) % kRamps); break;
       case 'p': case 'P': show_chart = !show_chart; break;
       case 'e': case 'E': editing = !editing; break;
       default: break;
     }
+  }
+
+  const char* shading_name() const {
+    if (source && !all_shading) return "as in the file";
+    return (source ? *all_shading : scene.shading) == Shading::Flat ? "flat" : "gouraud";
   }
 
   void draw_overlay(double fps, long render_us, const DrawStats& stats) {
@@ -219,7 +274,7 @@ struct Demo {
       std::ostringstream s;
       s << static_cast<int>(fps + 0.5) << " fps  render " << render_us << " us\n"
         << stats.drawn << " drawn  " << stats.culled << " culled\n"
-        << (scene.shading == Shading::Flat ? "flat" : "gouraud") << "  ambient " << scene.ambient
+        << (source && !all_shading ? "file shading" : shading_name()) << "  ambient " << scene.ambient
         << "  ramp " << scene.ramp << (paused ? "  paused" : "");
       platform::draw_text(*frame, 2, 2, s.str(), kInk, kShadow);
     }
@@ -266,17 +321,29 @@ struct Demo {
 
   int run() {
     Warnings warnings;
-    mesh = load_scene_mesh(scene, warnings);
-    print_warnings(warnings);
-    live = std::make_unique<LivePalette>(scene.palette_path);  // as load_scene_palette
-    draw_params(scene, 0);  // an impossible light is a usage error before any window opens
+    if (!scene_path.empty()) {
+      source = std::make_unique<FrameSource>(scene, scene_path, warnings);
+      print_warnings(warnings);
+      const SceneFile& file = source->file();
+      scene.ambient = file.ambient;
+      scene.light_kind = file.light_kind;
+      scene.light = file.light;
+      scene.ramp = file.objects.front().ramp;
+      live = std::make_unique<LivePalette>(file.palette_path);  // as load_scene_file_palette
+    } else {
+      mesh = load_scene_mesh(scene, warnings);
+      print_warnings(warnings);
+      live = std::make_unique<LivePalette>(scene.palette_path);  // as load_scene_palette
+      draw_params(scene, 0);  // an impossible light is a usage error before any window opens
+    }
 
     std::string no_display;
     auto window = platform::Window::open("mode13", 4 * kFrameWidth, 4 * kFrameWidth * 3 / 4, no_display);
     if (!window) {
       std::cerr << "mode13 demo: no display to open a window on (" << no_display << ").\n"
                 << "To render without a display, use mode13 capture, e.g.\n"
-                << "  mode13 capture --frames 120 --out spin.gif\n";
+                << "  mode13 capture " << (scene_path.empty() ? "" : "--scene " + scene_path + " ")
+                << "--frames 120 --out spin.gif\n";
       return kExitBadInput;
     }
     Presenter presenter(window->get_proc());
@@ -288,6 +355,10 @@ struct Demo {
       drag_pitch += dy * kDegreesPerDragPixel;
     };
     window->events.drop = [&](const std::string& path) {
+      if (source) {
+        say("the scene file sets the meshes: dropping an OBJ is off (" + path + ")", false);
+        return;
+      }
       SceneOptions o = scene;
       o.mesh_path = path;
       load_mesh(o);
@@ -303,14 +374,23 @@ struct Demo {
       last = now;
       check_palette(presenter);
 
-      SceneOptions pose = scene;
-      pose.yaw += kSpinYawPerFrame * spin + drag_yaw;
-      pose.pitch += kSpinPitchPerFrame * spin + drag_pitch;
-      const DrawParams params = draw_params(pose, 0);
-      const auto start = std::chrono::steady_clock::now();
-      const DrawStats stats = render_frame(mesh, params, 0, *frame, *depth, work);
-      const long render_us = static_cast<long>(
-          std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start).count());
+      // Render: the integer pipeline alone, after the doubles of the pose are turned into
+      // its parameters.
+      DrawStats stats;
+      std::chrono::steady_clock::time_point start;
+      if (source) {
+        const std::vector<SceneItem> items = source->items(view());
+        start = std::chrono::steady_clock::now();
+        stats = source->render_items(items, *frame, *depth, work);
+      } else {
+        SceneOptions pose = scene;
+        pose.yaw += kSpinYawPerFrame * spin + drag_yaw;
+        pose.pitch += kSpinPitchPerFrame * spin + drag_pitch;
+        const DrawParams params = draw_params(pose, 0);
+        start = std::chrono::steady_clock::now();
+        stats = render_frame(mesh, params, 0, *frame, *depth, work);
+      }
+      const long render_us = microseconds_since(start);
       if (screenshot) {
         screenshot = false;
         const std::string path = free_screenshot_path();
@@ -328,8 +408,12 @@ struct Demo {
       presenter.draw(*frame, width, height, Aspect::Display4x3);
       window->swap_buffers();
       if (first) {
-        std::cout << "mode13 demo: showing " << (scene.mesh_path.empty() ? scene.shape : scene.mesh_path)
-                  << " through " << presenter.renderer() << "; press H for the keys" << std::endl;
+        const std::string what =
+            source ? scene_path + " (" + std::to_string(source->file().objects.size()) +
+                         (source->file().objects.size() == 1 ? " object)" : " objects)")
+                   : scene.mesh_path.empty() ? scene.shape : scene.mesh_path;
+        std::cout << "mode13 demo: showing " << what << " through " << presenter.renderer()
+                  << "; press H for the keys" << std::endl;
         first = false;
       }
       window->poll_events();
@@ -351,6 +435,7 @@ Command add_demo_command(CLI::App& app) {
   auto demo = std::make_shared<Demo>();
   CLI::App* c = app.add_subcommand("demo", "the spinning object in a window (keys: press H)");
   add_scene_options(*c, demo->scene);
+  add_scene_file_option(*c, demo->scene_path, /*positional=*/true);
   c->add_option("--quit-after", demo->quit_after, "quit after this many seconds (for scripted runs)")
       ->check(CLI::Range(0.0, 1e6));
   c->add_flag("--paused", demo->paused, "start with the spin paused (Space resumes it)");
