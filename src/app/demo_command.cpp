@@ -269,10 +269,12 @@ struct Demo {
     return (source ? *all_shading : scene.shading) == Shading::Flat ? "flat" : "gouraud";
   }
 
-  void draw_overlay(double fps, long render_us, const DrawStats& stats) {
+  // `present_us` is the last frame's (draw and glFinish, before the swap).
+  void draw_overlay(double fps, long render_us, long present_us, const DrawStats& stats) {
     if (overlay < 2) {
       std::ostringstream s;
-      s << static_cast<int>(fps + 0.5) << " fps  render " << render_us << " us\n"
+      s << static_cast<int>(fps + 0.5) << " fps  render " << render_us << " us  present " << present_us
+        << " us\n"
         << stats.drawn << " drawn  " << stats.culled << " culled\n"
         << (source && !all_shading ? "file shading" : shading_name()) << "  ambient " << scene.ambient
         << "  ramp " << scene.ramp << (paused ? "  paused" : "");
@@ -366,6 +368,7 @@ struct Demo {
 
     double last = window->time(), fps_since = last, fps = 0;
     int fps_frames = 0;
+    long present_us = 0;
     bool first = true;
     while (!window->should_close()) {
       now = window->time();
@@ -401,11 +404,16 @@ struct Demo {
           say(e.what(), true);
         }
       }
-      draw_overlay(fps, render_us, stats);
+      draw_overlay(fps, render_us, present_us, stats);
 
+      // Present: the presenter's draw and a glFinish, so that the GL's work is counted and
+      // the swap's wait for vsync is not.
       int width = 0, height = 0;
       window->framebuffer_size(width, height);
+      const auto present_start = std::chrono::steady_clock::now();
       presenter.draw(*frame, width, height, Aspect::Display4x3);
+      presenter.finish();
+      present_us = microseconds_since(present_start);
       window->swap_buffers();
       if (first) {
         const std::string what =
