@@ -1,5 +1,6 @@
 // tests/test_bench.cpp — `mode13 bench --quick` runs, and its CSV has every column filled
-// for every scene and setting.
+// for every scene and setting; `mode13 bench --scene` times a scene file's frames with the
+// skips on and off. The structure of the output is checked, never the times.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,4 +48,61 @@ TEST(Bench, UnknownSceneIsAUsageError) {
   const RunResult r = run_mode13({"bench", "--quick", "--scenes", "teapot"});
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("unknown scene"), std::string::npos);
+}
+
+namespace {
+
+std::string scene_path(const std::string& name) {
+  return std::string(MODE13_SOURCE_DIR) + "/assets/scenes/" + name + ".toml";
+}
+
+// The number after `label` at the start of a line of `text`, or -1.
+double number_after(const std::string& text, const std::string& label) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind(label, 0) != 0) continue;
+    std::istringstream rest(line.substr(label.size()));
+    double v = -1;
+    rest >> v;
+    return v;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(Bench, SceneTimesSkipsOnAndOffAndThePresenter) {
+  const std::string path = scene_path("several");
+  const RunResult r = run_mode13({"bench", "--scene", path, "--quick"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("scene " + path + ": 4 objects"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("us/frame"), std::string::npos) << r.out;
+  EXPECT_GT(number_after(r.out, "on "), 0) << r.out;
+  EXPECT_GT(number_after(r.out, "off "), 0) << r.out;
+  EXPECT_GT(number_after(r.out, "off / on "), 0) << r.out;
+  EXPECT_NE(r.out.find("the same both ways: yes"), std::string::npos) << r.out;
+  // The presenter is timed through OSMesa, or the line says why not.
+  EXPECT_TRUE(number_after(r.out, "present ") > 0 || r.out.find("present      not measured") != std::string::npos)
+      << r.out;
+  // Not the quality table of bench without --scene.
+  EXPECT_EQ(r.out.find("Pareto"), std::string::npos);
+}
+
+TEST(Bench, ABadSceneFileIsBadInputNamingItsLine) {
+  TempDir dir;
+  const std::string bad = dir.write("bad.toml", "ambient = 3\n\n[[object]]\nramp = 16\n");
+  const RunResult r = run_mode13({"bench", "--scene", bad, "--quick"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("bad.toml:4"), std::string::npos) << r.err;
+  const RunResult missing = run_mode13({"bench", "--scene", dir / "missing.toml"});
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("missing.toml"), std::string::npos) << missing.err;
+}
+
+TEST(Bench, SceneWithOtherOptionsIsAUsageError) {
+  const std::string path = scene_path("several");
+  EXPECT_EQ(run_mode13({"bench", "--scene", path, "--shape", "torus"}).status, 2);
+  EXPECT_EQ(run_mode13({"bench", "--scene", path, "--scenes", "torus"}).status, 2);
+  EXPECT_EQ(run_mode13({"bench", "--scene", path, "--csv", "x.csv"}).status, 2);
+  EXPECT_EQ(run_mode13({"bench", "--scene", path, "--no-llvmpipe"}).status, 2);
 }

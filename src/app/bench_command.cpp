@@ -2,7 +2,8 @@
 // it times render_frame (clear and draw; single thread, warmed up, the median of repeated
 // runs with their spread) and measures the error against the double-precision reference,
 // prints a table, and optionally writes it as CSV and plots time against error with the
-// Pareto front marked (gnuplot, PNG).
+// Pareto front marked (gnuplot, PNG). With --scene it times the frames of one scene file
+// instead, its skips (SceneSkips) on and off, and the presenter.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "mode13/measure.hpp"
 #include "mode13/present.hpp"
 #include "../platform/llvmpipe_timer.hpp"
+#include "../platform/offscreen.hpp"
 
 #ifndef MODE13_ASSETS_DIR
 #define MODE13_ASSETS_DIR "assets"
@@ -232,6 +234,104 @@ void plot(const std::string& png, const std::vector<Summary>& summary, const std
   std::filesystem::remove_all(dir);
 }
 
+Timing timing_of(std::vector<double> t) {
+  std::sort(t.begin(), t.end());
+  return Timing{t[t.size() / 2], t.front(), t.back()};
+}
+
+double spread_percent(const Timing& t) { return 100 * (t.high - t.low) / t.median; }
+
+// The present size of bench --scene: capture's default, mode 13h's 4:3.
+constexpr int kPresentWidth = 640, kPresentHeight = 480;
+
+// bench --scene: frames 0, 50, 100, ... of a scene file (one a second of the demo's spin),
+// drawn through FrameSource with the skips on and off, runs taking turns; then the
+// presenter (OSMesa, draw + glFinish) on the same frames.
+int bench_scene(const std::string& path, bool quick) {
+  const int poses = quick ? 2 : 8;
+  const int runs = quick ? 3 : 11;
+  const double min_run_ns = quick ? 1e6 : 2e7;
+  Warnings warnings;
+  const SceneOptions no_options;
+  FrameSource source(no_options, path, warnings);
+  print_warnings(warnings);
+  std::vector<std::vector<SceneItem>> frames;
+  for (int i = 0; i < poses; ++i) frames.push_back(source.items(i * kSpinFramesPerSecond));
+
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  Workspace work;
+  using Clock = std::chrono::steady_clock;
+  auto run = [&](bool skips, int repeat) {
+    source.set_skips(skips);
+    const auto start = Clock::now();
+    for (int r = 0; r < repeat; ++r)
+      for (const std::vector<SceneItem>& items : frames) source.render_items(items, *frame, *depth, work);
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
+           (repeat * double(frames.size()));
+  };
+
+  // The skips promise the same bytes; check it on these frames while warming up.
+  bool same = true;
+  auto other = std::make_unique<Frame>();
+  for (const std::vector<SceneItem>& items : frames) {
+    source.set_skips(true);
+    source.render_items(items, *frame, *depth, work);
+    source.set_skips(false);
+    source.render_items(items, *other, *depth, work);
+    same = same && frame->pixels == other->pixels;
+  }
+  run(true, 1);
+  run(false, 1);
+  const double once = std::max(1.0, run(true, 1) * frames.size());
+  const int repeat = std::max(1, static_cast<int>(min_run_ns / once));
+  std::vector<double> on_ns, off_ns;
+  for (int i = 0; i < runs; ++i) {
+    on_ns.push_back(run(true, repeat));
+    off_ns.push_back(run(false, repeat));
+  }
+  const Timing on = timing_of(on_ns), off = timing_of(off_ns);
+
+  const size_t objects = source.file().objects.size();
+  std::string which;
+  for (int i = 0; i < poses; ++i) {
+    if (poses > 3 && i == 2) which += ", ...", i = poses - 1;
+    which += (i == 0 ? "" : ", ") + std::to_string(i * kSpinFramesPerSecond);
+  }
+  std::printf("scene %s: %zu %s, frames %s (a second of spin apart), %d runs taking turns: "
+              "us per frame (median, spread)\n",
+              path.c_str(), objects, objects == 1 ? "object" : "objects", which.c_str(), runs);
+  std::printf("%-12s %10s %8s\n", "skips", "us/frame", "spread");
+  std::printf("%-12s %10.1f %7.1f%%\n", "on", on.median / 1000, spread_percent(on));
+  std::printf("%-12s %10.1f %7.1f%%\n", "off", off.median / 1000, spread_percent(off));
+  std::printf("%-12s %9.2fx   (frames byte for byte the same both ways: %s)\n", "off / on",
+              off.median / on.median, same ? "yes" : "NO");
+
+  // The presenter on the frames just drawn, skips on: one sample per frame and run.
+  try {
+    platform::Offscreen target(kPresentWidth, kPresentHeight);
+    Presenter presenter(target.get_proc());
+    presenter.set_palette(source.palette());
+    source.set_skips(true);
+    std::vector<double> present_ns;
+    for (int i = 0; i <= runs; ++i)
+      for (const std::vector<SceneItem>& items : frames) {
+        source.render_items(items, *frame, *depth, work);
+        const auto start = Clock::now();
+        presenter.draw(*frame, kPresentWidth, kPresentHeight, Aspect::Display4x3);
+        presenter.finish();
+        if (i > 0) present_ns.push_back(std::chrono::duration<double, std::nano>(Clock::now() - start).count());
+      }
+    const Timing present = timing_of(present_ns);
+    std::printf("%-12s %10.1f %7.1f%%   (%dx%d 4:3, draw + glFinish, %zu samples; %s)\n", "present",
+                present.median / 1000, spread_percent(present), kPresentWidth, kPresentHeight,
+                present_ns.size(), presenter.renderer().c_str());
+  } catch (const GlError& e) {
+    std::printf("%-12s not measured: %s\n", "present", e.what());
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 Command add_bench_command(CLI::App& app) {
@@ -239,23 +339,31 @@ Command add_bench_command(CLI::App& app) {
     std::string scenes = "torus,heavy_torus,sphere,cube,l_prism";
     bool quick = false, llvmpipe = true;
     std::string csv, png, assets = MODE13_ASSETS_DIR;
+    std::string scene_file;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand(
       "bench", "run time against error: every quality setting on every scene, against the "
                "double-precision reference");
-  c->add_option("--scenes", state->scenes,
-                "comma-separated: torus, heavy_torus, sphere, cube, l_prism (default: all)");
+  CLI::Option* scenes = c->add_option(
+      "--scenes", state->scenes, "comma-separated: torus, heavy_torus, sphere, cube, l_prism (default: all)");
   c->add_flag("--quick", state->quick, "fewer poses and runs (well under a minute)");
-  c->add_option("--csv", state->csv, "write the table as CSV");
-  c->add_option("--plot", state->png, "plot run time against error as PNG (gnuplot)");
+  CLI::Option* csv = c->add_option("--csv", state->csv, "write the table as CSV");
+  CLI::Option* png = c->add_option("--plot", state->png, "plot run time against error as PNG (gnuplot)");
   c->add_option("--assets", state->assets, "the assets directory (for l_prism.obj)");
-  c->add_flag("!--no-llvmpipe", state->llvmpipe,
-              "skip the side-by-side with Mesa's llvmpipe (OSMesa, one thread)");
+  CLI::Option* llvmpipe = c->add_flag("!--no-llvmpipe", state->llvmpipe,
+                                      "skip the side-by-side with Mesa's llvmpipe (OSMesa, one thread)");
+  c->add_option("--scene", state->scene_file,
+                "time the frames of this TOML scene file instead, skips on and off, and the presenter")
+      ->excludes(scenes)
+      ->excludes(csv)
+      ->excludes(png)
+      ->excludes(llvmpipe);
 
   return [state] {
     State& s = *state;
     return run_reporting("bench", [&] {
+      if (!s.scene_file.empty()) return bench_scene(s.scene_file, s.quick);
       const int poses = s.quick ? 2 : 8;
       const int runs = s.quick ? 3 : 11;
       const double min_run_ns = s.quick ? 1e6 : 2e7;
