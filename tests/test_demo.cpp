@@ -67,6 +67,15 @@ int wait_for(pid_t pid, std::chrono::milliseconds limit) {
   return -1;
 }
 
+// The PID an X server wrote into its lock file (/tmp/.Xn-lock, the PID as text), or -1.
+pid_t lock_pid(const std::string& lock) {
+  try {
+    return static_cast<pid_t>(std::stol(read_file(lock)));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
 // An Xvfb of its own, stopped by its PID when the test ends, however it ends.
 struct Xvfb {
   pid_t pid = -1;
@@ -84,7 +93,9 @@ struct Xvfb {
           break;
         }
       }
-      if (pid != -1 && std::filesystem::exists(socket)) return;
+      // The socket may be another server's, started at the same moment by a test running
+      // beside this one (ctest -j): the display is ours only if the lock holds our PID.
+      if (pid != -1 && std::filesystem::exists(socket) && lock_pid(lock) == pid) return;
       stop();
     }
     display.clear();
