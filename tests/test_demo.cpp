@@ -176,11 +176,13 @@ struct ScreenCheck {
   std::string first_difference;
 };
 
-// Runs `mode13 demo --paused --quit-after 4 ARGS...` on an Xvfb of its own, screenshots it,
-// and compares the window with `mode13 capture --size 640x480 CAPTURE...` (the same scene).
-// Paused, the demo shows spin frame 0, which capture draws too.
+// Runs `mode13 demo --paused --quit-after 4 ARGS...` on an Xvfb of its own, types `keys`
+// into it (xdotool key names), screenshots it, and compares the window with `mode13 capture
+// --size 640x480 CAPTURE...` (the same scene). Paused, the demo shows spin frame 0, which
+// capture draws too. With keys, the bottom text lines (the keys' messages) are not compared.
 ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
-                              const std::vector<std::string>& capture_args, const std::vector<int>& ramps) {
+                              const std::vector<std::string>& capture_args, const std::vector<int>& ramps,
+                              const std::vector<std::string>& keys = {}) {
   ScreenCheck check;
   TempDir dir;
   Xvfb x(dir / "xvfb.log");
@@ -194,6 +196,11 @@ ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (read_file(dir / "demo.log").find("showing") == std::string::npos &&
          std::chrono::steady_clock::now() < deadline && wait_for(demo, 50ms) == -1) {
+  }
+  if (!keys.empty()) {
+    std::vector<std::string> type = {"xdotool", "search", "--name", "^mode13$", "key", "--window", "%1"};
+    type.insert(type.end(), keys.begin(), keys.end());
+    EXPECT_EQ(wait_for(spawn(type, x.display, dir / "xdotool.log"), 20000ms), 0) << read_file(dir / "xdotool.log");
   }
   std::this_thread::sleep_for(500ms);
   const pid_t xwd = spawn({"xwd", "-root", "-silent", "-out", dir / "screen.xwd"}, x.display, dir / "xwd.log");
@@ -234,6 +241,7 @@ ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
     return false;
   };
   constexpr int kBelowText = 80;
+  const int above_messages = keys.empty() ? 480 : 480 - 3 * 24;  // text lines are 24 screen rows
   for (int y = 0; y < shot.height; ++y)
     for (int x = 0; x < shot.width; ++x) {
       const Rgb c = shot.at(x, y);
@@ -245,6 +253,7 @@ ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
         check.text += c == palette.colors[palette_index(0, kMaxShade)];
         continue;
       }
+      if (y >= above_messages) continue;
       const uint8_t* w = &want[(static_cast<size_t>(y) * 640 + x) * 3];
       if (!(c == Rgb{w[0], w[1], w[2]}) && check.differ++ == 0)
         check.first_difference = "first at (" + std::to_string(x) + ", " + std::to_string(y) + "): " +
@@ -277,6 +286,25 @@ TEST(Demo, ShowsASceneFileUnderXvfb) {
   EXPECT_GT(c.object, 20000) << "too little of the objects on the screen";
   EXPECT_EQ(c.outside, 0) << "something outside the window";
   EXPECT_GT(c.text, 100) << "the overlay's text is missing";
+}
+
+// F with a scene file: as in the file -> all flat -> all Gouraud. All Gouraud draws the flat
+// objects Gouraud too (their meshes need vertex normals the loader skips for flat ones):
+// what capture draws of the file with every object Gouraud.
+TEST(Demo, FTurnsEverySceneObjectGouraud) {
+  if (!on_path("Xvfb") || !on_path("xwd") || !on_path("xdotool"))
+    GTEST_SKIP() << "needs Xvfb, xwd and xdotool";
+  TempDir dir;
+  const std::string assets = std::string(MODE13_SOURCE_DIR) + "/assets";
+  std::string text = read_file(assets + "/scenes/several.toml");
+  ASSERT_NE(text.find("\"flat\""), std::string::npos);
+  for (size_t at; (at = text.find("\"flat\"")) != std::string::npos;) text.replace(at, 6, "\"gouraud\"");
+  for (size_t at; (at = text.find("\"../")) != std::string::npos;) text.replace(at, 4, "\"" + assets + "/");
+  const std::string gouraud = dir.write("gouraud.toml", text);
+  const ScreenCheck c = check_demo_screen({assets + "/scenes/several.toml"}, {"--scene", gouraud}, {1, 4, 6, 9},
+                                          {"f", "f"});
+  EXPECT_EQ(c.differ, 0) << "the window differs from the all-Gouraud scene's frame; " << c.first_difference;
+  EXPECT_GT(c.object, 20000) << "too little of the objects on the screen";
 }
 
 // A scene file is read before any window opens, so these need no display.

@@ -50,7 +50,10 @@ struct LiveView {
 // Loading throws LoadError / IoError as the loaders do.
 class FrameSource {
  public:
-  FrameSource(const SceneOptions& options, const std::string& scene_path, Warnings& warnings);
+  // With `any_shading`, every object's mesh gets vertex normals, flat ones too, so that a
+  // LiveView may draw it Gouraud (the demo's F); else only Gouraud objects get them.
+  FrameSource(const SceneOptions& options, const std::string& scene_path, Warnings& warnings,
+              bool any_shading = false);
   // Clears the frame and draws spin frame `frame_index` into it.
   DrawStats render(int frame_index, Frame& frame, DepthBuffer& depth, Workspace& work) const;
   const Palette& palette() const { return palette_; }
@@ -66,6 +69,7 @@ class FrameSource {
   // The objects of spin frame `frame_index` (scene_items).
   std::vector<SceneItem> items(int frame_index) const;
   // The objects as `view` shows them. LoadError for an impossible light (scene_items).
+  // view.shading Gouraud needs the source made with any_shading (std::logic_error if not).
   std::vector<SceneItem> items(const LiveView& view) const;
   // Clears the frame to the file's background and draws `items` with the skips set.
   DrawStats render_items(std::span<const SceneItem> items, Frame& frame, DepthBuffer& depth,

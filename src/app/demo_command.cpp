@@ -324,7 +324,7 @@ struct Demo {
   int run() {
     Warnings warnings;
     if (!scene_path.empty()) {
-      source = std::make_unique<FrameSource>(scene, scene_path, warnings);
+      source = std::make_unique<FrameSource>(scene, scene_path, warnings, /*any_shading=*/true);
       print_warnings(warnings);
       const SceneFile& file = source->file();
       scene.ambient = file.ambient;

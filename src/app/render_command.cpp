@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "mode13/image_io.hpp"
@@ -71,11 +72,15 @@ void add_scene_file_option(CLI::App& c, std::string& path, bool positional) {
     scene->excludes(c.get_option(name));
 }
 
-FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_path, Warnings& warnings)
+FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_path, Warnings& warnings,
+                         bool any_shading)
     : options_(options), from_file_(!scene_path.empty()) {
   if (from_file_) {
     file_ = load_scene_file(scene_path);
-    meshes_ = load_scene_file_meshes(file_, warnings);
+    SceneFile loading = file_;  // the loader skips the vertex normals of flat objects
+    if (any_shading)
+      for (SceneObject& o : loading.objects) o.shading = Shading::Gouraud;
+    meshes_ = load_scene_file_meshes(loading, warnings);
     palette_ = load_scene_file_palette(file_);
     scene_items(file_, meshes_, 0);  // a bad light fails here, before anything is drawn
   } else {
@@ -98,9 +103,13 @@ std::vector<SceneItem> FrameSource::items(const LiveView& view) const {
   live.ambient = view.ambient;
   live.light_kind = view.light_kind;
   live.light = view.light;
-  for (SceneObject& o : live.objects) {
+  for (size_t k = 0; k < live.objects.size(); ++k) {
+    SceneObject& o = live.objects[k];
     for (int a = 0; a < 3; ++a) o.angles[a] = o.angles[a] + o.spin[a] * view.spin + view.turn[a];
     if (view.shading) o.shading = *view.shading;
+    // Gouraud reads a normal per vertex: an object loaded flat has none to read.
+    if (o.shading == Shading::Gouraud && meshes_[k].vertex_normals.empty())
+      throw std::logic_error("object " + std::to_string(k + 1) + " has no vertex normals to draw it Gouraud");
   }
   return scene_items(live, meshes_, 0);
 }
