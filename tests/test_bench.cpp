@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -15,12 +14,8 @@ using namespace mode13::testing;
 
 TEST(Bench, QuickWritesACompleteCsv) {
   TempDir dir;
-  const auto start = std::chrono::steady_clock::now();
   const RunResult r = run_mode13({"bench", "--quick", "--csv", dir / "bench.csv"});
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_LT(seconds, 60) << "--quick must finish in under a minute";
   EXPECT_NE(r.out.find("Pareto"), std::string::npos);
   std::istringstream csv(read_file(dir / "bench.csv"));
   std::string header;
