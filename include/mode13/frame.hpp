@@ -34,37 +34,33 @@ struct Frame {
   void clear(uint8_t index) { pixels.fill(index); }
 };
 
-// The fill marks the columns of each row it may have written (mark), so that clear()
-// zeroes only those: a small object's frame does not pay for clearing 256000 bytes. The
-// buffer's contents are the same as after a full clear. Code that writes `depth` directly
-// marks what it writes, or calls clear_all().
+// The fill marks the rectangle each polygon may write (mark), and clear() zeroes only the
+// union of those rectangles: a small object's frame does not pay for clearing 256000 bytes,
+// and a polygon marks once, not once per row. The buffer's contents are the same as after a
+// full clear. Code that writes `depth` directly marks what it writes, or calls clear_all().
 struct DepthBuffer {
   std::array<int32_t, kFramePixels> depth{};
-  // Row y may hold non-zero keys in columns [dirty_begin[y], dirty_end[y]) only (empty when
-  // dirty_end <= dirty_begin).
-  std::array<int16_t, kFrameHeight> dirty_begin{}, dirty_end{};
+  // Keys may be non-zero only in columns [x_begin, x_end) of rows [y_begin, y_end) (none
+  // when the rectangle is empty).
+  int x_begin = 0, x_end = 0, y_begin = 0, y_end = 0;
 
   int32_t* row(int y) { return depth.data() + y * kFrameWidth; }
-  void mark(int y, int x_begin, int x_end) {
-    if (dirty_end[y] <= dirty_begin[y]) {
-      dirty_begin[y] = static_cast<int16_t>(x_begin);
-      dirty_end[y] = static_cast<int16_t>(x_end);
-    } else {
-      dirty_begin[y] = static_cast<int16_t>(x_begin < dirty_begin[y] ? x_begin : dirty_begin[y]);
-      dirty_end[y] = static_cast<int16_t>(x_end > dirty_end[y] ? x_end : dirty_end[y]);
+  void mark(int x0, int x1, int y0, int y1) {
+    if (x_end <= x_begin || y_end <= y_begin) {
+      x_begin = x0, x_end = x1, y_begin = y0, y_end = y1;
+      return;
     }
+    x_begin = std::min(x_begin, x0), x_end = std::max(x_end, x1);
+    y_begin = std::min(y_begin, y0), y_end = std::max(y_end, y1);
   }
   void clear() {
-    for (int y = 0; y < kFrameHeight; ++y) {
-      if (dirty_end[y] > dirty_begin[y])
-        std::fill(row(y) + dirty_begin[y], row(y) + dirty_end[y], 0);
-      dirty_begin[y] = dirty_end[y] = 0;
-    }
+    if (x_begin < x_end)
+      for (int y = y_begin; y < y_end; ++y) std::fill(row(y) + x_begin, row(y) + x_end, 0);
+    x_begin = x_end = y_begin = y_end = 0;
   }
   void clear_all() {
     depth.fill(0);
-    dirty_begin.fill(0);
-    dirty_end.fill(0);
+    x_begin = x_end = y_begin = y_end = 0;
   }
 };
 

@@ -249,10 +249,7 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       if constexpr (kDepthTest)
         z = {static_cast<int32_t>(plane.at(x_begin * one + half, row * one + half)), z_step};
       int32_t* zrow = nullptr;
-      if constexpr (kDepthTest) {
-        zrow = depth->row(row);
-        depth->mark(row, x_begin, x_end);
-      }
+      if constexpr (kDepthTest) zrow = depth->row(row);
       const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
       const int32_t* threshold = dither.t[row & 3];
       // The span in groups of four pixels aligned to x = 0 mod 4 (the row's 320 pixels are
@@ -330,6 +327,8 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   const int64_t column_begin = std::max<int64_t>(first_centre_at_or_after(v[leftmost].x, sub), 0);
   const int64_t column_end = std::min<int64_t>(first_centre_at_or_after(v[rightmost].x, sub), kFrameWidth);
   if (column_begin >= column_end) return;
+  if (depth != nullptr)
+    depth->mark(static_cast<int>(column_begin), static_cast<int>(column_end), row_begin, row_end);
 
   // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
   Chain left{v, count, +1, top, bottom, sub};
