@@ -170,14 +170,18 @@ struct Demo {
   }
 
   // Reloads the palette when its file changed; a file that does not load leaves the old one.
-  void check_palette(Presenter& presenter) {
-    if (palette_edited) presenter.set_palette(live->palette()), palette_edited = false;
-    if (now - palette_checked < kPaletteCheckSeconds) return;
+  // True when the palette or the message changed (the window must be drawn again).
+  bool check_palette(Presenter& presenter) {
+    bool changed = false;
+    if (palette_edited) presenter.set_palette(live->palette()), palette_edited = false, changed = true;
+    if (now - palette_checked < kPaletteCheckSeconds) return changed;
     palette_checked = now;
     if (const auto change = live->poll()) {
       if (!change->error) presenter.set_palette(live->palette());
       say(change->message, change->error);
+      changed = true;
     }
+    return changed;
   }
 
   // The ramp editor's keys (on the object's ramp); false for a key it does not take.
@@ -350,13 +354,19 @@ struct Demo {
     }
     Presenter presenter(window->get_proc());
     presenter.set_palette(live->palette());
-    window->events.key = [&](Key k, bool alt) { on_key(k, alt, *window); };
-    window->events.text = [&](char32_t c) { on_text(c); };
+    // Paused, with nothing changed since the last frame drawn, the demo neither renders nor
+    // presents: it sleeps until an event (any of these) or the next palette check.
+    bool redraw = true;
+    window->events.key = [&](Key k, bool alt) { redraw = true; on_key(k, alt, *window); };
+    window->events.text = [&](char32_t c) { redraw = true; on_text(c); };
+    window->events.refresh = [&] { redraw = true; };
     window->events.drag = [&](double dx, double dy) {
+      redraw = true;
       drag_yaw += dx * kDegreesPerDragPixel;
       drag_pitch += dy * kDegreesPerDragPixel;
     };
     window->events.drop = [&](const std::string& path) {
+      redraw = true;
       if (source) {
         say("the scene file sets the meshes: dropping an OBJ is off (" + path + ")", false);
         return;
@@ -369,13 +379,27 @@ struct Demo {
     double last = window->time(), fps_since = last, fps = 0;
     int fps_frames = 0;
     long present_us = 0;
-    bool first = true;
+    bool first = true, message_shown = false;
+    int drawn_width = 0, drawn_height = 0;
     while (!window->should_close()) {
       now = window->time();
       if (quit_after > 0 && now >= quit_after) break;
       if (!paused) spin += (now - last) * kSpinFramesPerSecond;
       last = now;
-      check_palette(presenter);
+      if (check_palette(presenter)) redraw = true;
+      int width = 0, height = 0;
+      window->framebuffer_size(width, height);
+      const bool message_showing = now < message_until;
+      if (paused && !redraw && !screenshot && message_showing == message_shown &&
+          width == drawn_width && height == drawn_height) {
+        const double until_quit = quit_after > 0 ? quit_after - now : kPaletteCheckSeconds;
+        window->wait_events(std::max(0.0, std::min(kPaletteCheckSeconds, until_quit)));
+        continue;
+      }
+      redraw = false;
+      message_shown = message_showing;
+      drawn_width = width;
+      drawn_height = height;
 
       // Render: the integer pipeline alone, after the doubles of the pose are turned into
       // its parameters.
@@ -408,8 +432,6 @@ struct Demo {
 
       // Present: the presenter's draw and a glFinish, so that the GL's work is counted and
       // the swap's wait for vsync is not.
-      int width = 0, height = 0;
-      window->framebuffer_size(width, height);
       const auto present_start = std::chrono::steady_clock::now();
       presenter.draw(*frame, width, height, Aspect::Display4x3);
       presenter.finish();

@@ -16,6 +16,7 @@ struct WindowEvents {
   std::function<void(char32_t codepoint)> text;           // typed characters (layout-aware)
   std::function<void(double dx, double dy)> drag;         // left-button drag, screen pixels
   std::function<void(const std::string& path)> drop;      // a file dropped on the window
+  std::function<void()> refresh;                          // the contents must be drawn again
 };
 
 class Window {
@@ -37,6 +38,8 @@ class Window {
   GlGetProc get_proc() const;
   void swap_buffers();
   void poll_events();
+  // Sleeps until an event arrives or `timeout` seconds pass, then handles the events.
+  void wait_events(double timeout);
   double time() const;  // seconds since the window opened
 
   WindowEvents events;

@@ -96,6 +96,10 @@ std::unique_ptr<Window> Window::open(const std::string& title, int width, int he
     auto* win = static_cast<Window*>(glfwGetWindowUserPointer(gw));
     if (count > 0 && win->events.drop) win->events.drop(paths[0]);
   });
+  glfwSetWindowRefreshCallback(w, [](GLFWwindow* gw) {
+    auto* win = static_cast<Window*>(glfwGetWindowUserPointer(gw));
+    if (win->events.refresh) win->events.refresh();
+  });
   return self;
 }
 
@@ -133,6 +137,7 @@ GlGetProc Window::get_proc() const {
 
 void Window::swap_buffers() { glfwSwapBuffers(impl_->window); }
 void Window::poll_events() { glfwPollEvents(); }
+void Window::wait_events(double timeout) { glfwWaitEventsTimeout(timeout); }
 double Window::time() const { return glfwGetTime(); }
 
 }  // namespace mode13::platform
