@@ -67,6 +67,7 @@ target_link_libraries(test_ramp_spec PRIVATE mode13_platform)
 add_dependencies(test_ramp_spec mode13)
 
 # Issue 7: scene files (parsing, messages), frames of several objects sharing one depth
-# buffer, and `mode13 render --scene` end to end against `mode13 render`.
-mode13_test(test_scene test_scene_file.cpp)
+# buffer, and `mode13 render --scene` end to end against `mode13 render`; the light skips
+# (LightMode::Auto's bound, SceneSkips::relight).
+mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp)
 add_dependencies(test_scene mode13)

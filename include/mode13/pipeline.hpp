@@ -19,7 +19,10 @@
 //                     shade = ambient + 15 max(0, n.l), rounded to nearest, clamped to 15;
 //                     Gouraud keeps kShadeBits of fraction per vertex.
 //   Point light       its position in view space; the seed's light vector per object:
-//                     normalise(light - object position), the same for every polygon.
+//                     normalise(light - object position), the same for every polygon, or
+//                     per position / polygon (Quality::light_mode); LightMode::Auto takes it
+//                     per object only where that is provably within half a shade of the
+//                     per-position vector (light_per_object).
 //   Sun               a direction in view space, towards the light.
 //   Quality           DrawParams::quality (quality.hpp) changes formats and rules at run
 //                     time: sub-pixel and Gouraud bits, the sine table's stride, where a point
@@ -71,9 +74,33 @@ struct DrawParams {
 };
 
 struct DrawStats {
-  int drawn = 0;         // polygons that reached the fill
-  int culled = 0;        // back faces (and faces seen exactly edge-on)
-  int clipped_away = 0;  // wholly behind the near plane
+  int drawn = 0;          // polygons that reached the fill
+  int culled = 0;         // back faces (and faces seen exactly edge-on)
+  int clipped_away = 0;   // wholly behind the near plane
+  int shades_reused = 0;  // objects whose Gouraud shades were kept from before (SceneSkips)
+};
+
+// One object's Gouraud shades kept between frames (SceneSkips::relight), with everything
+// they were computed from. Only for the light carried into object space, where neither
+// the normals nor the positions the light is taken at move with the object: the shades are
+// then a function of the key alone. The mesh is named by its address and its arrays'; a
+// caller that changes a mesh in place while a Workspace holds its shades clears
+// Workspace::shade_cache.
+struct ShadeCache {
+  struct Key {
+    const Mesh* mesh = nullptr;  // nullptr: nothing cached
+    const Vec3Pos* positions = nullptr;
+    const Vec3Q12* normals = nullptr;
+    size_t count = 0;
+    Vec3Q12 light;               // the light vector per object (object space)
+    bool per_vertex = false;     // a point light taken at each position, from:
+    int64_t point[3] = {};       //   its position in object space, the mesh's pos_bits
+    int ambient = 0;
+    int shade_bits = 0;
+    friend bool operator==(const Key&, const Key&) = default;
+  };
+  Key key;
+  std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction
 };
 
 // Per-frame scratch space, kept between frames so that a frame allocates nothing.
@@ -82,6 +109,7 @@ struct Workspace {
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
   std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits
   std::vector<uint8_t> outside;         // clip planes each position is outside of
+  std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
 };
 
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params);
@@ -95,6 +123,23 @@ int32_t near_plane_z(int pos_bits);
 // The normal the pipeline dots with the light (Quality::normal_mode): n itself when the
 // light is carried into object space, else R n, rescaled to length 4096 if asked.
 Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode);
+
+// Whether the object is lit by one light vector: a sun, LightMode::PerObject, or
+// LightMode::Auto with the point light at least auto_light_distance(mesh) from the object's
+// centre (as carried into the normals' space). Then, and only then, is the one vector within
+// half a shade of the per-position one at every position and polygon centroid of the
+// object (pipeline.cpp has the proof); otherwise Auto takes it per position (Gouraud) or
+// per polygon centroid (flat), as LightMode::PerVertex does.
+bool light_per_object(const Mesh& mesh, const DrawParams& params);
+
+// LightMode::Auto's least light distance for one vector per object, the mesh's pos_bits:
+// kAutoLightRatio (32) times the mesh's radius widened for rounding (radius (1 + 1/1024) + 8).
+int64_t auto_light_distance(const Mesh& mesh);
+
+// The Gouraud shade of every position (params.quality.shade_bits of fraction, before the
+// fill's rounding) exactly as draw_mesh computes it; empty when the light is taken per
+// polygon (LightMode::PerPolygon), which shades each polygon's corners on their own.
+std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& params);
 
 // The scene's one range limit: mesh.radius + |p| <= kMaxCoord (16384 units) for every
 // component p of object_position(params). Then every view-space component is below
@@ -134,7 +179,9 @@ Bounds object_bounds(const Mesh& mesh, const DrawParams& params);
 
 // The skips render_scene may take; each leaves the frame byte for byte as it was.
 struct SceneSkips {
-  bool bounds = false;  // Bounds::Outside: not drawn; Bounds::Inside: no clip tests
+  bool bounds = false;   // Bounds::Outside: not drawn; Bounds::Inside: no clip tests
+  bool relight = false;  // an object's Gouraud shades are reused from the previous frame of
+                         // the same Workspace while their ShadeCache::Key is unchanged
 };
 
 // One frame of several objects: clears the frame to the background once, the depth buffer

@@ -18,7 +18,11 @@
 //   light_mode      where a point light's vector is taken: PerObject from the object's
 //                   centre (the seed's, default), PerPolygon from each polygon's centroid,
 //                   PerVertex from each position (Gouraud; flat shading takes it per
-//                   polygon). A sun is the same vector everywhere, so it ignores this.
+//                   polygon), Auto as PerVertex unless the light is so far from
+//                   the object (distance >= kAutoLightRatio x its radius, with margins) that
+//                   the per-object vector is provably within half a shade of the per-position
+//                   one everywhere on it: then as PerObject (pipeline.cpp, auto_per_object).
+//                   A sun is the same vector everywhere, so it ignores this.
 //   normal_mode     LightInObjectSpace: the light is turned into object space by R^T and no
 //                   normal is rotated (default). RotateNormals: each normal is turned into
 //                   view space by R (Q12, rounded). RotateAndRenormalize: and rescaled to
@@ -38,7 +42,12 @@ inline constexpr int kMinSineBits = 4;
 inline constexpr int kMinPosBits = 8;
 inline constexpr int kMaxPosBits = 16;
 
-enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex };
+enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex, Auto };
+
+// LightMode::Auto takes one vector per object when the light is at least this many object
+// radii (widened for rounding) from the object's centre: 15 x 1.0002 / 32 < 0.47 shade of
+// geometry, and the rest of half a shade for rounding (pipeline.cpp).
+inline constexpr int kAutoLightRatio = 32;
 enum class NormalMode : uint8_t { LightInObjectSpace, RotateNormals, RotateAndRenormalize };
 
 struct Quality {

@@ -128,9 +128,50 @@ struct Lighting {
   int64_t point[3] = {};     // the point light in the normals' space, the mesh's pos_bits
 };
 
+// LightMode::Auto: whether one vector for the whole object is within half a shade of the
+// vector taken at each position (Gouraud) or centroid (flat), proven from the light's
+// distance P (relative to the object's centre, in the normals' space) and a radius rho
+// of the object. Both are in the mesh's format.
+//
+// Proof. Let q (|q| <= rho) be a position or centroid relative to the centre, u = P/|P| the
+// per-object vector and w = (P - q)/|P - q| the per-position one, theta the angle between
+// them: the angle at the light of the triangle centre, light, q. By the sine rule
+// sin theta = |q| sin(angle at q) / |P| <= rho/|P| =: s, and theta < 90 degrees since
+// (P - q).P >= |P|^2 - rho |P| > 0. The test asks |P| >= 32 rho, so s <= 1/32, and
+//   |u - w| = 2 sin(theta/2) = sin theta / cos(theta/2)
+//           <= s / sqrt((1 + sqrt(1 - s^2)) / 2) <= 1.000123 s <= 1.000123 / 32.
+// max(0, .), the ambient added and the clamp at 15 move no difference up, so the shades
+// differ by at most 15 |n| |u - w| <= 15 (1 + 2^-10) 1.000123 / 32 < 0.4693 shade (|n| is
+// 4096 within a unit per component, turned by R in the view-space normal modes). Rounding
+// adds, at most: the per-object vector's three roundings of 0.87 unit (normalise, turn by
+// R^T, normalise: 2.7 / 4096) and the per-position vector's normalisation (0.87 / 4096):
+// 15 x 3.6 / 4096 < 0.014 shade; the matrix entries'
+// 0.51 / 4096 against an exact rotation, 15 x 3 x 0.51 / 4096 < 0.006 shade; the shade's
+// fraction, 2^-17. In all < 0.49: within half a shade of the per-position vector, the
+// engine's (PerVertex) as well as an exact one. (tests/test_pipeline.cpp checks it on
+// random meshes, poses and lights.)
+// rho: the mesh's radius, widened by 1/1024 for the rotation of the positions (view-space
+// normal modes: positions as turned, within radius (1 + 3.7e-4) + 1), and by 8 units for
+// the centroid's rounding (0.87) and the light's rounding into the mesh's format and by
+// R^T (1.75, which moves the direction as a position 1.75 (32/31) further out would, by
+// the superadditivity of asin). A light inside the object or near it fails the test and is
+// taken per position.
+static_assert(kAutoLightRatio >= 32, "the proof above needs s <= 1/32");
+int64_t auto_radius(const Mesh& mesh) {
+  return int64_t{mesh.radius} + mesh.radius / 1024 + 8;
+}
+
+// |p|^2 >= (kAutoLightRatio rho)^2: components below 2^32, rho below 2^31, in 128 bits.
+bool auto_per_object(const int64_t p[3], const Mesh& mesh) {
+  const Int128 d2 = Int128{p[0]} * p[0] + Int128{p[1]} * p[1] + Int128{p[2]} * p[2];
+  const Int128 least = Int128{kAutoLightRatio} * auto_radius(mesh);
+  return d2 >= least * least;
+}
+
 Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_position,
-                       const Quality& quality, int pos_bits, bool gouraud) {
+                       const Quality& quality, const Mesh& mesh, bool gouraud) {
   const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
+  const int pos_bits = mesh.pos_bits;
   Lighting out;
   if (object_space) {
     out.uniform = object_light(light, r, object_position);
@@ -142,8 +183,6 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
                                 int64_t{light.position.z} - object_position.z);
   }
   if (light.kind != LightKind::Point || quality.light_mode == LightMode::PerObject) return out;
-  out.per_vertex = gouraud && quality.light_mode == LightMode::PerVertex;
-  out.per_polygon = !out.per_vertex;
   // Relative to the object's origin, in the mesh's format; turned into object space by R^T.
   const int64_t d[3] = {to_pos_bits(int64_t{light.position.x} - object_position.x, pos_bits),
                         to_pos_bits(int64_t{light.position.y} - object_position.y, pos_bits),
@@ -157,6 +196,14 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
     out.point[1] = d[1] - to_pos_bits(-int64_t{object_position.y}, pos_bits);
     out.point[2] = d[2] - to_pos_bits(-int64_t{object_position.z}, pos_bits);
   }
+  // Auto: the light relative to the centre as the per-position vectors see it (in object
+  // space the positions are the mesh's own about 0; in view space they are turned about
+  // the origin, from which the light is d).
+  if (quality.light_mode == LightMode::Auto && auto_per_object(object_space ? out.point : d, mesh))
+    return out;
+  const bool vertex_mode = quality.light_mode != LightMode::PerPolygon;  // PerVertex, Auto
+  out.per_vertex = gouraud && vertex_mode;
+  out.per_polygon = !out.per_vertex;
   return out;
 }
 
@@ -166,6 +213,68 @@ Vec3Q12 light_from(const Lighting& lighting, int64_t x, int64_t y, int64_t z) {
   const int64_t dx = lighting.point[0] - x, dy = lighting.point[1] - y, dz = lighting.point[2] - z;
   if (dx == 0 && dy == 0 && dz == 0) return lighting.uniform;
   return normalize_q12(dx, dy, dz);
+}
+
+// The Gouraud shade of every position (shade_bits of fraction) into out[]: the light per
+// object or per position, at positions[] (the normals' space, the mesh's pos_bits).
+void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                     const Lighting& lighting, const Vec3Pos* positions, int32_t* out) {
+  const Quality& quality = params.quality;
+  const size_t count = mesh.positions.size();
+  if (quality.normal_mode == NormalMode::LightInObjectSpace && !lighting.per_vertex) {
+    for (size_t i = 0; i < count; ++i)
+      out[i] = gouraud_shade(dot_q24(mesh.vertex_normals[i], lighting.uniform), params.ambient,
+                             quality.shade_bits);
+    return;
+  }
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3Pos p = positions[i];
+    const Vec3Q12 l = lighting.per_vertex ? light_from(lighting, p.x, p.y, p.z) : lighting.uniform;
+    const Vec3Q12 n = lighting_normal(r, mesh.vertex_normals[i], quality.normal_mode);
+    out[i] = gouraud_shade(dot_q24(n, l), params.ambient, quality.shade_bits);
+  }
+}
+
+// Everything shade_positions reads, for the light carried into object space (the normals
+// and positions then do not move with the object): the mesh, the light vector (and the
+// point light's position when taken per position), the ambient and the shade bits.
+ShadeCache::Key shade_key(const Mesh& mesh, const DrawParams& params, const Lighting& lighting) {
+  ShadeCache::Key key;
+  key.mesh = &mesh;
+  key.positions = mesh.positions.data();
+  key.normals = mesh.vertex_normals.data();
+  key.count = mesh.positions.size();
+  key.light = lighting.uniform;
+  key.per_vertex = lighting.per_vertex;
+  if (lighting.per_vertex)
+    for (int c = 0; c < 3; ++c) key.point[c] = lighting.point[c];
+  key.ambient = params.ambient;
+  key.shade_bits = params.quality.shade_bits;
+  return key;
+}
+
+// The Gouraud shades of every position: computed into work.vertex_shade, or, with a cache
+// and the light in object space, kept in the cache and recomputed only when its key
+// changes (reused tells which).
+const int32_t* vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                             const Lighting& lighting, const Vec3Pos* positions, Workspace& work,
+                             ShadeCache* cache, bool& reused) {
+  reused = false;
+  const size_t count = mesh.positions.size();
+  if (cache == nullptr || params.quality.normal_mode != NormalMode::LightInObjectSpace) {
+    work.vertex_shade.resize(count);
+    shade_positions(mesh, params, r, lighting, positions, work.vertex_shade.data());
+    return work.vertex_shade.data();
+  }
+  const ShadeCache::Key key = shade_key(mesh, params, lighting);
+  if (cache->key == key) {
+    reused = true;
+  } else {
+    cache->shades.resize(count);
+    shade_positions(mesh, params, r, lighting, positions, cache->shades.data());
+    cache->key = key;
+  }
+  return cache->shades.data();
 }
 
 struct ClipVertex {
@@ -266,7 +375,8 @@ bool ball_beyond(int64_t a, int64_t b, int64_t c, Vec3Pos centre, int64_t r) {
 }
 
 DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& frame,
-                            DepthBuffer& depth, Workspace& work, bool all_inside);
+                            DepthBuffer& depth, Workspace& work, bool all_inside,
+                            ShadeCache* cache);
 
 }  // namespace
 
@@ -295,17 +405,50 @@ Bounds object_bounds(const Mesh& mesh, const DrawParams& params) {
   return Bounds::Crossing;
 }
 
+bool light_per_object(const Mesh& mesh, const DrawParams& params) {
+  const Quality& q = params.quality;
+  const Mat3 r = rotation(params.pitch, params.yaw, params.roll, q.sine_bits);
+  const Lighting lighting = make_lighting(params.light, r, object_position(params), q, mesh,
+                                          params.shading == Shading::Gouraud);
+  return !lighting.per_vertex && !lighting.per_polygon;
+}
+
+int64_t auto_light_distance(const Mesh& mesh) { return kAutoLightRatio * auto_radius(mesh); }
+
+std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& params) {
+  assert(mesh.vertex_normals.size() == mesh.positions.size());
+  const Mat3 r = rotation(params.pitch, params.yaw, params.roll, params.quality.sine_bits);
+  const Lighting lighting = make_lighting(params.light, r, object_position(params), params.quality,
+                                          mesh, true);
+  if (lighting.per_polygon) return {};  // shaded per corner: no shade per position
+  std::vector<Vec3Pos> positions = mesh.positions;
+  if (params.quality.normal_mode != NormalMode::LightInObjectSpace) {
+    const Vec3Pos origin = mesh_origin(mesh, params);
+    for (Vec3Pos& p : positions) {
+      p = rotate(r, p);
+      p.x += origin.x;
+      p.y += origin.y;
+      p.z += origin.z;
+    }
+  }
+  std::vector<int32_t> out(positions.size());
+  shade_positions(mesh, params, r, lighting, positions.data(), out.data());
+  return out;
+}
+
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work) {
-  return draw_mesh_checked(mesh, params, frame, depth, work, false);
+  return draw_mesh_checked(mesh, params, frame, depth, work, false, nullptr);
 }
 
 namespace {
 
 // draw_mesh; with all_inside (object_bounds is Inside) the per-position clip tests are
-// skipped, since every one would find the position inside.
+// skipped, since every one would find the position inside; with a cache, the Gouraud shades
+// are kept there and reused while their key holds (SceneSkips::relight).
 DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& frame,
-                            DepthBuffer& depth, Workspace& work, bool all_inside) {
+                            DepthBuffer& depth, Workspace& work, bool all_inside,
+                            ShadeCache* cache) {
   assert(params.ambient >= 0 && params.ambient <= kMaxShade);
   assert(params.ramp >= 0 && params.ramp < kRamps);
   const bool gouraud = params.shading == Shading::Gouraud;
@@ -319,7 +462,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   const Mat3 r = rotation(params.pitch, params.yaw, params.roll, quality.sine_bits);
   const Vec3Pos position = object_position(params);  // kPosBits
   const Vec3Pos origin = mesh_origin(mesh, params);
-  const Lighting lighting = make_lighting(params.light, r, position, quality, mesh.pos_bits, gouraud);
+  const Lighting lighting = make_lighting(params.light, r, position, quality, mesh, gouraud);
   const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
 
   const size_t count = mesh.positions.size();
@@ -352,25 +495,16 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   };
   // Gouraud shades per position, unless the light is taken per polygon (then per corner).
   const bool shade_per_corner = gouraud && lighting.per_polygon;
-  if (gouraud && !shade_per_corner) {
-    work.vertex_shade.resize(count);
-    if (object_space && !lighting.per_vertex) {
-      for (size_t i = 0; i < count; ++i)
-        work.vertex_shade[i] = gouraud_shade(dot_q24(mesh.vertex_normals[i], lighting.uniform),
-                                             params.ambient, quality.shade_bits);
-    } else {
-      for (size_t i = 0; i < count; ++i) {
-        const Vec3Pos p = position_of(static_cast<uint32_t>(i));
-        const Vec3Q12 l = lighting.per_vertex ? light_from(lighting, p.x, p.y, p.z) : lighting.uniform;
-        const Vec3Q12 n = lighting_normal(r, mesh.vertex_normals[i], quality.normal_mode);
-        work.vertex_shade[i] = gouraud_shade(dot_q24(n, l), params.ambient, quality.shade_bits);
-      }
-    }
-  }
+  const int32_t* vertex_shade = nullptr;
+  bool reused = false;
+  if (gouraud && !shade_per_corner)
+    vertex_shade = vertex_shades(mesh, params, r, lighting,
+                                 object_space ? mesh.positions.data() : work.view.data(), work,
+                                 cache, reused);
   std::array<int32_t, kMaxPolygonCorners> shade_of{};
   auto corner_shades = [&](const uint32_t* index, int n) {
     if (!shade_per_corner) {
-      for (int k = 0; k < n; ++k) shade_of[k] = work.vertex_shade[index[k]];
+      for (int k = 0; k < n; ++k) shade_of[k] = vertex_shade[index[k]];
       return;
     }
     const Vec3Q12 l = centroid_light(index, n);
@@ -447,6 +581,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     fill_convex(corners.data(), n, style, frame, depth_buffer);
     ++stats.drawn;
   }
+  stats.shades_reused = reused ? 1 : 0;
   return stats;
 }
 
@@ -471,17 +606,22 @@ DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Fra
   for (const SceneItem& item : items)
     any_depth = any_depth || scene_uses_depth_test(*item.mesh, item.params, items.size());
   if (any_depth) depth.clear();
+  if (skips.relight && work.shade_cache.size() < items.size()) work.shade_cache.resize(items.size());
   DrawStats total;
-  for (const SceneItem& item : items) {
+  for (size_t k = 0; k < items.size(); ++k) {
+    const SceneItem& item = items[k];
     DrawParams params = item.params;
     params.depth_test = scene_uses_depth_test(*item.mesh, params, items.size()) ? DepthTest::On
                                                                                  : DepthTest::Off;
     const Bounds bounds = skips.bounds ? object_bounds(*item.mesh, params) : Bounds::Crossing;
     if (bounds == Bounds::Outside) continue;
-    const DrawStats s = draw_mesh_checked(*item.mesh, params, frame, depth, work, bounds == Bounds::Inside);
+    ShadeCache* cache = skips.relight ? &work.shade_cache[k] : nullptr;
+    const DrawStats s = draw_mesh_checked(*item.mesh, params, frame, depth, work,
+                                          bounds == Bounds::Inside, cache);
     total.drawn += s.drawn;
     total.culled += s.culled;
     total.clipped_away += s.clipped_away;
+    total.shades_reused += s.shades_reused;
   }
   return total;
 }
