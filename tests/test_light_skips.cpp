@@ -16,6 +16,7 @@
 #include "mode13/scene.hpp"
 #include "mode13/scene_file.hpp"
 #include "mode13/shapes.hpp"
+#include "support.hpp"
 
 using namespace mode13;
 
@@ -344,4 +345,22 @@ TEST(Relight, MovingUnderASunReuses) {
     Workspace other;
     EXPECT_EQ(frame, render_items(std::span(&item, 1), 0, other, {})) << i;
   }
+}
+
+// `mode13 render --explain` says where each object's light is taken and whether it is
+// relit; --no-skips turns the relight skip off and draws the same frames.
+TEST(Relight, ExplainSaysWhereTheLightIsTaken) {
+  mode13::testing::TempDir dir;
+  using mode13::testing::run_mode13;
+  mode13::testing::RunResult r = run_mode13(
+      {"render", "--scene", "assets/scenes/static.toml", "--explain", "--frames", "5", "--indices", dir / "a.raw"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("clip tests skipped; light: a sun, one vector per object (exact); relight: skipped "
+                       "while its light in object space is unchanged\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("object 2 (cube): vertex normals skipped (flat)"), std::string::npos) << r.out;
+  r = run_mode13({"render", "--scene", "assets/scenes/static.toml", "--explain", "--no-skips", "--frames", "5",
+                  "--indices", dir / "b.raw"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("relight: every frame (--no-skips)"), std::string::npos) << r.out;
+  EXPECT_EQ(mode13::testing::read_file(dir / "a.raw"), mode13::testing::read_file(dir / "b.raw"));
 }

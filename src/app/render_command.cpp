@@ -19,6 +19,31 @@ const CLI::Validator kVec3{[](std::string& text) {
                            },
                            "X,Y,Z"};
 
+// Where the object's light vector is taken, and why (Quality::light_mode; LightMode::Auto's
+// bound: pipeline.hpp, light_per_object).
+std::string light_choice(const Mesh& mesh, const DrawParams& params) {
+  const Light& light = params.light;
+  if (light.kind == LightKind::Sun) return "a sun, one vector per object (exact)";
+  const LightMode mode = params.quality.light_mode;
+  const Vec3Pos c = object_position(params);
+  const double dx = static_cast<double>(light.position.x) - c.x;
+  const double dy = static_cast<double>(light.position.y) - c.y;
+  const double dz = static_cast<double>(light.position.z) - c.z;
+  const double distance = std::sqrt(dx * dx + dy * dy + dz * dz) / kPosOne;
+  const double least = std::ldexp(static_cast<double>(auto_light_distance(mesh)), -mesh.pos_bits);
+  std::ostringstream out;
+  out.precision(3);
+  if (light_per_object(mesh, params)) {
+    if (mode != LightMode::Auto) return "per object (LightMode::PerObject, the seed's rule)";
+    out << "per object (within half a shade: distance " << distance << " >= " << least << " units)";
+    return out.str();
+  }
+  out << (params.shading == Shading::Gouraud && mode != LightMode::PerPolygon ? "per vertex"
+                                                                               : "per polygon centroid");
+  if (mode == LightMode::Auto) out << " (distance " << distance << " < " << least << " units)";
+  return out.str();
+}
+
 }  // namespace
 
 void print_warnings(const Warnings& warnings) {
@@ -123,6 +148,10 @@ std::string FrameSource::explain() const {
       if (object_bounds(*item.mesh, item.params) != Bounds::Crossing)
         out << (skipping ? "skipped" : "not skipped (--no-skips)");
     }
+    out << "; light: " << light_choice(*item.mesh, item.params);
+    if (gouraud && from_file_ && item.params.quality.normal_mode == NormalMode::LightInObjectSpace)
+      out << "; relight: " << (skips_.relight ? "skipped while its light in object space is unchanged"
+                                              : "every frame (--no-skips)");
     out << '\n';
   }
   out << "z-buffer: " << (any_depth ? "cleared and tested" : "skipped (one closed convex object)") << '\n';
