@@ -363,4 +363,10 @@ TEST(Relight, ExplainSaysWhereTheLightIsTaken) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("relight: every frame (--no-skips)"), std::string::npos) << r.out;
   EXPECT_EQ(mode13::testing::read_file(dir / "a.raw"), mode13::testing::read_file(dir / "b.raw"));
+  // The default light mode is Auto: several.toml's point light is near every object.
+  r = run_mode13({"render", "--scene", "assets/scenes/several.toml", "--explain", "--indices", dir / "c.raw"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("object 1 (torus)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("light: per vertex (distance 6.4 < 44.8 units)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("light: per polygon centroid"), std::string::npos) << r.out;
 }

@@ -135,6 +135,8 @@ TEST(Pipeline, APointLightUsesTheDirectionToTheObject) {
   const Mesh square = polygon_mesh({{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}});
   DrawParams p = facing(3, 0);
   p.light.kind = LightKind::Point;
+  p.quality.light_mode = LightMode::PerObject;  // the seed's rule (the default, Auto, takes a
+                                                // light this near per position)
   // From the object's centre (0, 0, -3) the light at (3, 0, -3 + 3) is 45 degrees off:
   // 15 cos 45 = 10.6 -> 11.
   p.light.position = {3 * kPosOne, 0, 0};

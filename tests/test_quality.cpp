@@ -147,7 +147,7 @@ TEST_F(Knobs, DefaultsAreTheEngineFormats) {
   EXPECT_EQ(q.subpixel_bits, kSubpixelBits);
   EXPECT_EQ(q.shade_bits, kShadeBits);
   EXPECT_EQ(q.sine_bits, kSineTableBits);
-  EXPECT_EQ(q.light_mode, LightMode::PerObject);
+  EXPECT_EQ(q.light_mode, LightMode::Auto);
   EXPECT_EQ(q.normal_mode, NormalMode::LightInObjectSpace);
   EXPECT_FALSE(q.dither);
   EXPECT_EQ(Mesh{}.pos_bits, kPosBits);
@@ -211,20 +211,47 @@ TEST_F(Knobs, FewerPositionBitsRaisePositionError) {
 }
 
 // A point light taken closer to where it shines gets closer to the reference; a sun does
-// not care.
+// not care. The default (LightMode::Auto) takes these near lights per vertex.
 TEST_F(Knobs, PointLightPerVertexBeatsPerPolygonBeatsPerObject) {
   for (const char* name : {"sphere", "l_prism"}) {
     Yardstick& y = scene(name);
-    const double object = y.measure(with([](Quality&) {})).shade.mean;
+    const double object = y.measure(with([](Quality& q) { q.light_mode = LightMode::PerObject; })).shade.mean;
     const double polygon = y.measure(with([](Quality& q) { q.light_mode = LightMode::PerPolygon; })).shade.mean;
     const double vertex = y.measure(with([](Quality& q) { q.light_mode = LightMode::PerVertex; })).shade.mean;
     EXPECT_LT(polygon, object) << name;
     EXPECT_LT(vertex, polygon) << name;
+    EXPECT_EQ(y.measure(with([](Quality&) {})).shade.mean, vertex) << name;
   }
   Yardstick& torus = scene("torus");  // a sun
   const SettingError a = torus.measure(with([](Quality&) {}));
   const SettingError b = torus.measure(with([](Quality& q) { q.light_mode = LightMode::PerVertex; }));
   EXPECT_EQ(a.shade.mean, b.shade.mean);
+}
+
+// The golden frame sphere_point_light (tests/golden/scenes.txt: --shape sphere --light 2,1,1
+// --ambient 2 --pitch 30) changed when LightMode::Auto became the default: its light is
+// 4.6 units from a sphere of radius 1, far inside Auto's bound, so it is now lit per vertex.
+// Against the reference the new frame is the accurate one (shade mean 1.6 -> 0.2).
+TEST(GoldenScenes, SpherePointLightIsMoreAccurateUnderAuto) {
+  MeasureScene scene;
+  scene.name = "sphere_point_light";
+  scene.mesh = make_sphere();
+  scene.light_kind = LightKind::Point;
+  scene.light = {2, 1, 1};
+  scene.ambient = 2;
+  scene.poses = {{0, 30, 0}};
+  Yardstick y(std::move(scene));
+  Setting per_object, automatic;
+  per_object.quality.light_mode = LightMode::PerObject;
+  const SettingError before = y.measure(per_object), after = y.measure(automatic);
+  RecordProperty("shade_mean_per_object", std::to_string(before.shade.mean));
+  RecordProperty("shade_mean_auto", std::to_string(after.shade.mean));
+  RecordProperty("shade_p99_per_object", std::to_string(before.shade.p99));
+  RecordProperty("shade_p99_auto", std::to_string(after.shade.p99));
+  EXPECT_GT(before.shade.mean, 1.0);
+  EXPECT_LT(after.shade.mean, 0.3);
+  EXPECT_LT(after.shade.p99, 0.51);
+  EXPECT_EQ(after.coverage_percent, before.coverage_percent);
 }
 
 // Turning the normals instead of the light changes the arithmetic, not the answer: the

@@ -1,7 +1,8 @@
 #pragma once
 // mode13/quality.hpp — the engine's quality knobs: run-time settings of the one pipeline
 // (never a copy of it per setting). The defaults are the engine's own rules, and frames
-// drawn with Quality{} are the frames the engine always drew; README.md ("Fast and
+// drawn with Quality{} are the frames the engine always drew, except that a point light
+// near an object is now taken per position (LightMode::Auto); README.md ("Fast and
 // accurate") gives the measurements they were chosen from (`mode13 bench`).
 //
 // CONVENTIONS
@@ -16,9 +17,9 @@
 //   Position bits   not here: a property of the Mesh (Mesh::pos_bits, chosen in
 //                   PrepareOptions), since positions are converted once at load.
 //   light_mode      where a point light's vector is taken: PerObject from the object's
-//                   centre (the seed's, default), PerPolygon from each polygon's centroid,
+//                   centre (the seed's), PerPolygon from each polygon's centroid,
 //                   PerVertex from each position (Gouraud; flat shading takes it per
-//                   polygon), Auto as PerVertex unless the light is so far from
+//                   polygon), Auto (default) as PerVertex unless the light is so far from
 //                   the object (distance >= kAutoLightRatio x its radius, with margins) that
 //                   the per-object vector is provably within half a shade of the per-position
 //                   one everywhere on it: then as PerObject (pipeline.cpp, auto_per_object).
@@ -54,7 +55,7 @@ struct Quality {
   int subpixel_bits = 6;  // = kSubpixelBits (raster.hpp)
   int shade_bits = 16;    // = kShadeBits (raster.hpp)
   int sine_bits = 12;     // = kSineTableBits (angle.hpp)
-  LightMode light_mode = LightMode::PerObject;
+  LightMode light_mode = LightMode::Auto;
   NormalMode normal_mode = NormalMode::LightInObjectSpace;
   bool dither = false;
   friend constexpr bool operator==(const Quality&, const Quality&) = default;

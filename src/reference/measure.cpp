@@ -148,7 +148,7 @@ std::vector<Setting> standard_settings() {
   for (int bits : {8, 10, 12}) add("pos=" + std::to_string(bits), same, bits);
   add("light=polygon", [](Quality& q) { q.light_mode = LightMode::PerPolygon; });
   add("light=vertex", [](Quality& q) { q.light_mode = LightMode::PerVertex; });
-  add("light=auto", [](Quality& q) { q.light_mode = LightMode::Auto; });
+  add("light=object", [](Quality& q) { q.light_mode = LightMode::PerObject; });
   add("normals=rotate", [](Quality& q) { q.normal_mode = NormalMode::RotateNormals; });
   add("normals=renorm", [](Quality& q) { q.normal_mode = NormalMode::RotateAndRenormalize; });
   add("dither", [](Quality& q) { q.dither = true; });
