@@ -146,8 +146,9 @@ struct Lighting {
 // adds, at most: the per-object vector's three roundings of 0.87 unit (normalise, turn by
 // R^T, normalise: 2.7 / 4096) and the per-position vector's normalisation (0.87 / 4096):
 // 15 x 3.6 / 4096 < 0.014 shade; the matrix entries'
-// 0.51 / 4096 against an exact rotation, 15 x 3 x 0.51 / 4096 < 0.006 shade; the shade's
-// fraction, 2^-17. In all < 0.49: within half a shade of the per-position vector, the
+// 0.51 / 4096 against an exact rotation, 15 x 3 x 0.51 / 4096 < 0.006 shade; a turned
+// normal's rounding (view-space normal modes), 15 x 0.87 / 4096 < 0.0032 shade; the shade's
+// fraction, 2^-17. In all < 0.493: within half a shade of the per-position vector, the
 // engine's (PerVertex) as well as an exact one. (tests/test_pipeline.cpp checks it on
 // random meshes, poses and lights.)
 // rho: the mesh's radius, widened by 1/1024 for the rotation of the positions (view-space
