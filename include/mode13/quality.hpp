@@ -1,7 +1,8 @@
 #pragma once
 // mode13/quality.hpp — the engine's quality knobs: run-time settings of the one pipeline
 // (never a copy of it per setting). The defaults are the engine's own rules, and frames
-// drawn with Quality{} are the frames the engine always drew; README.md ("Fast and
+// drawn with Quality{} are the frames the engine always drew, except that a point light
+// near an object is now taken per position (LightMode::Auto); README.md ("Fast and
 // accurate") gives the measurements they were chosen from (`mode13 bench`).
 //
 // CONVENTIONS
@@ -16,9 +17,13 @@
 //   Position bits   not here: a property of the Mesh (Mesh::pos_bits, chosen in
 //                   PrepareOptions), since positions are converted once at load.
 //   light_mode      where a point light's vector is taken: PerObject from the object's
-//                   centre (the seed's, default), PerPolygon from each polygon's centroid,
+//                   centre (the seed's), PerPolygon from each polygon's centroid,
 //                   PerVertex from each position (Gouraud; flat shading takes it per
-//                   polygon). A sun is the same vector everywhere, so it ignores this.
+//                   polygon), Auto (default) as PerVertex unless the light is so far from
+//                   the object (distance >= kAutoLightRatio x its radius, with margins) that
+//                   the per-object vector is provably within half a shade of the per-position
+//                   one everywhere on it: then as PerObject (pipeline.cpp, auto_per_object).
+//                   A sun is the same vector everywhere, so it ignores this.
 //   normal_mode     LightInObjectSpace: the light is turned into object space by R^T and no
 //                   normal is rotated (default). RotateNormals: each normal is turned into
 //                   view space by R (Q12, rounded). RotateAndRenormalize: and rescaled to
@@ -38,14 +43,19 @@ inline constexpr int kMinSineBits = 4;
 inline constexpr int kMinPosBits = 8;
 inline constexpr int kMaxPosBits = 16;
 
-enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex };
+enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex, Auto };
+
+// LightMode::Auto takes one vector per object when the light is at least this many object
+// radii (widened for rounding) from the object's centre: 15 x 1.0002 / 32 < 0.47 shade of
+// geometry, and the rest of half a shade for rounding (pipeline.cpp).
+inline constexpr int kAutoLightRatio = 32;
 enum class NormalMode : uint8_t { LightInObjectSpace, RotateNormals, RotateAndRenormalize };
 
 struct Quality {
   int subpixel_bits = 6;  // = kSubpixelBits (raster.hpp)
   int shade_bits = 16;    // = kShadeBits (raster.hpp)
   int sine_bits = 12;     // = kSineTableBits (angle.hpp)
-  LightMode light_mode = LightMode::PerObject;
+  LightMode light_mode = LightMode::Auto;
   NormalMode normal_mode = NormalMode::LightInObjectSpace;
   bool dither = false;
   friend constexpr bool operator==(const Quality&, const Quality&) = default;
