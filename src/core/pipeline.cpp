@@ -552,7 +552,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
         corner_shades(index, n);
         for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
       } else if (gouraud) {
-        for (int k = 0; k < n; ++k) corners[k].shade = work.vertex_shade[index[k]];
+        for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade[index[k]];
       }
     } else {
       if (gouraud) corner_shades(index, n);
