@@ -10,6 +10,8 @@
 //           A plain arithmetic right shift floors (-1 >> 1 == -1, C++20 defines it); C++
 //           division truncates toward zero, so quotients that need a rule go through
 //           div_floor / div_ceil / div_round below, which hold for negative numerators.
+#include <array>
+#include <bit>
 #include <cstdint>
 #include <compare>
 
@@ -65,8 +67,8 @@ class Q12 {
 // Two Q12 values up to 2^31 multiply without overflow in the 64-bit intermediate.
 static_assert(sizeof(int64_t) * 8 >= 2 * 31 + 1);
 
-// floor(sqrt(n)) for any 64-bit n, exact (bit-by-bit, no floating point).
-constexpr uint32_t isqrt(uint64_t n) {
+// floor(sqrt(n)) digit by digit (two bits of n per step): exact, and the seed table's source.
+constexpr uint32_t isqrt_bitwise(uint64_t n) {
   uint64_t root = 0;
   uint64_t bit = uint64_t{1} << 62;
   while (bit > n) bit >>= 2;
@@ -80,6 +82,34 @@ constexpr uint32_t isqrt(uint64_t n) {
     bit >>= 2;
   }
   return static_cast<uint32_t>(root);
+}
+
+// ceil(16 sqrt(t + 1)) for t = 0..255: sqrt of n's top eight bits, from above.
+inline constexpr auto kSqrtSeeds = [] {
+  std::array<uint16_t, 256> seeds{};
+  for (uint32_t t = 0; t < 256; ++t) {
+    const uint32_t square = (t + 1) * 256;
+    const uint32_t root = isqrt_bitwise(square);
+    seeds[t] = static_cast<uint16_t>(root * root == square ? root : root + 1);
+  }
+  return seeds;
+}();
+
+// floor(sqrt(n)) for any 64-bit n, exact, no floating point: Newton's iteration
+// x <- (x + n / x) / 2 from a seed at or above the root falls to floor(sqrt(n)) and stops
+// there (the first step that does not decrease). The seed, from n's top eight bits (n =
+// top 2^s + rest, s even), is within 1.6 % above the root, so three or four steps do (the
+// point-light vectors normalise one vector per position with it).
+constexpr uint32_t isqrt(uint64_t n) {
+  if (n < (uint64_t{1} << 16)) return isqrt_bitwise(n);
+  const int s = (std::bit_width(n) - 8 + 1) & ~1;  // n >> s has 7 or 8 bits; s >= 10
+  // ceil(16 sqrt(top + 1)) 2^(s/2 - 4) >= sqrt((top + 1) 2^s) > sqrt(n)
+  uint64_t x = uint64_t{kSqrtSeeds[n >> s]} << (s / 2 - 4);
+  for (;;) {
+    const uint64_t next = (x + n / x) / 2;
+    if (next >= x) return static_cast<uint32_t>(x);
+    x = next;
+  }
 }
 
 }  // namespace mode13

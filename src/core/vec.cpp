@@ -2,6 +2,7 @@
 
 #include <cassert>
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 
 namespace mode13 {
@@ -69,12 +70,20 @@ Vec3Q12 normalize_q12(int64_t x, int64_t y, int64_t z) {
   // Bring the largest component into [2^28, 2^29]: large enough that the floor of the
   // integer square root costs at most 2^-28 of the length, small enough that the sum of
   // squares (< 3 * 2^58) and the scaled numerators (< 2^42) stay inside 64 bits.
-  int64_t largest = std::max({std::llabs(x), std::llabs(y), std::llabs(z)});
-  while (largest >= (int64_t{1} << 29)) {
-    x /= 2; y /= 2; z /= 2; largest /= 2;
-  }
-  while (largest < (int64_t{1} << 28)) {
-    x *= 2; y *= 2; z *= 2; largest *= 2;
+  // In one shift, by the largest component's bit width: halving k times (each truncating
+  // toward zero) is one truncating division by 2^k.
+  const uint64_t largest = static_cast<uint64_t>(std::max({std::llabs(x), std::llabs(y), std::llabs(z)}));
+  const int width = std::bit_width(largest);
+  if (width > 29) {
+    const int64_t divisor = int64_t{1} << (width - 29);
+    x /= divisor;
+    y /= divisor;
+    z /= divisor;
+  } else if (width < 29) {
+    const int up = 29 - width;
+    x *= int64_t{1} << up;
+    y *= int64_t{1} << up;
+    z *= int64_t{1} << up;
   }
   const int64_t length = isqrt(static_cast<uint64_t>(x * x + y * y + z * z));
   auto unit = [&](int64_t c) {
