@@ -101,6 +101,7 @@ struct ShadeCache {
   };
   Key key;
   std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction
+  std::vector<uint8_t> known;   // a light per position: which shades are there yet (lazy)
 };
 
 // Per-frame scratch space, kept between frames so that a frame allocates nothing.
@@ -108,6 +109,7 @@ struct Workspace {
   std::vector<Vec3Pos> view;            // view-space positions
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
   std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits
+  std::vector<uint8_t> vertex_shade_known;  // which of them are computed (lazy: pipeline.cpp)
   std::vector<uint8_t> outside;         // clip planes each position is outside of
   std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
 };

@@ -219,8 +219,17 @@ Vec3Q12 light_from(const Lighting& lighting, int64_t x, int64_t y, int64_t z) {
   return normalize_q12(dx, dy, dz);
 }
 
-// The Gouraud shade of every position (shade_bits of fraction) into out[]: the light per
-// object or per position, at positions[] (the normals' space, the mesh's pos_bits).
+// The Gouraud shade of position i (shade_bits of fraction): the light per object or per
+// position, at positions[i] (the normals' space, the mesh's pos_bits).
+int32_t shade_position(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                       const Lighting& lighting, const Vec3Pos* positions, size_t i) {
+  const Vec3Pos p = positions[i];
+  const Vec3Q12 l = lighting.per_vertex ? light_from(lighting, p.x, p.y, p.z) : lighting.uniform;
+  const Vec3Q12 n = lighting_normal(r, mesh.vertex_normals[i], params.quality.normal_mode);
+  return gouraud_shade(dot_q24(n, l), params.ambient, params.quality.shade_bits);
+}
+
+// The Gouraud shade of every position into out[] (shade_position).
 void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
                      const Lighting& lighting, const Vec3Pos* positions, int32_t* out) {
   const Quality& quality = params.quality;
@@ -231,12 +240,7 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
                              quality.shade_bits);
     return;
   }
-  for (size_t i = 0; i < count; ++i) {
-    const Vec3Pos p = positions[i];
-    const Vec3Q12 l = lighting.per_vertex ? light_from(lighting, p.x, p.y, p.z) : lighting.uniform;
-    const Vec3Q12 n = lighting_normal(r, mesh.vertex_normals[i], quality.normal_mode);
-    out[i] = gouraud_shade(dot_q24(n, l), params.ambient, quality.shade_bits);
-  }
+  for (size_t i = 0; i < count; ++i) out[i] = shade_position(mesh, params, r, lighting, positions, i);
 }
 
 // Everything shade_positions reads, for the light carried into object space (the normals
@@ -257,28 +261,40 @@ ShadeCache::Key shade_key(const Mesh& mesh, const DrawParams& params, const Ligh
   return key;
 }
 
-// The Gouraud shades of every position: computed into work.vertex_shade, or, with a cache
-// and the light in object space, kept in the cache and recomputed only when its key
-// changes (reused tells which).
-const int32_t* vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                             const Lighting& lighting, const Vec3Pos* positions, Workspace& work,
-                             ShadeCache* cache, bool& reused) {
+// The Gouraud shades of the positions: in work.vertex_shade, or, with a cache and the
+// light in object space, kept in the cache and recomputed only when its key changes
+// (reused tells which). With a light per position (a square root each) they are computed
+// lazily, position by position as drawn polygons ask for them (known[i] != 0 once shade i
+// is there), so that the positions only culled faces use are never lit; else all at once
+// (known is null).
+struct VertexShades {
+  int32_t* shade = nullptr;
+  uint8_t* known = nullptr;
+};
+
+VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                           const Lighting& lighting, const Vec3Pos* positions, Workspace& work,
+                           ShadeCache* cache, bool& reused) {
   reused = false;
   const size_t count = mesh.positions.size();
-  if (cache == nullptr || params.quality.normal_mode != NormalMode::LightInObjectSpace) {
-    work.vertex_shade.resize(count);
-    shade_positions(mesh, params, r, lighting, positions, work.vertex_shade.data());
-    return work.vertex_shade.data();
-  }
-  const ShadeCache::Key key = shade_key(mesh, params, lighting);
-  if (cache->key == key) {
-    reused = true;
-  } else {
-    cache->shades.resize(count);
-    shade_positions(mesh, params, r, lighting, positions, cache->shades.data());
+  const bool lazy = lighting.per_vertex;
+  std::vector<int32_t>* shades = &work.vertex_shade;
+  std::vector<uint8_t>* known = &work.vertex_shade_known;
+  bool fresh = true;
+  if (cache != nullptr && params.quality.normal_mode == NormalMode::LightInObjectSpace) {
+    const ShadeCache::Key key = shade_key(mesh, params, lighting);
+    reused = cache->key == key;
+    fresh = !reused;
     cache->key = key;
+    shades = &cache->shades;
+    known = &cache->known;
   }
-  return cache->shades.data();
+  if (fresh) {
+    shades->resize(count);
+    if (lazy) known->assign(count, 0);
+    else shade_positions(mesh, params, r, lighting, positions, shades->data());
+  }
+  return {shades->data(), lazy ? known->data() : nullptr};
 }
 
 struct ClipVertex {
@@ -499,16 +515,22 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   };
   // Gouraud shades per position, unless the light is taken per polygon (then per corner).
   const bool shade_per_corner = gouraud && lighting.per_polygon;
-  const int32_t* vertex_shade = nullptr;
+  const Vec3Pos* light_positions = object_space ? mesh.positions.data() : work.view.data();
+  VertexShades shades;
   bool reused = false;
   if (gouraud && !shade_per_corner)
-    vertex_shade = vertex_shades(mesh, params, r, lighting,
-                                 object_space ? mesh.positions.data() : work.view.data(), work,
-                                 cache, reused);
+    shades = vertex_shades(mesh, params, r, lighting, light_positions, work, cache, reused);
+  auto vertex_shade = [&](uint32_t i) {
+    if (shades.known != nullptr && !shades.known[i]) {
+      shades.shade[i] = shade_position(mesh, params, r, lighting, light_positions, i);
+      shades.known[i] = 1;
+    }
+    return shades.shade[i];
+  };
   std::array<int32_t, kMaxPolygonCorners> shade_of{};
   auto corner_shades = [&](const uint32_t* index, int n) {
     if (!shade_per_corner) {
-      for (int k = 0; k < n; ++k) shade_of[k] = vertex_shade[index[k]];
+      for (int k = 0; k < n; ++k) shade_of[k] = vertex_shade(index[k]);
       return;
     }
     const Vec3Q12 l = centroid_light(index, n);
@@ -552,7 +574,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
         corner_shades(index, n);
         for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
       } else if (gouraud) {
-        for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade[index[k]];
+        for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade(index[k]);
       }
     } else {
       if (gouraud) corner_shades(index, n);
