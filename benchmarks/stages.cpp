@@ -154,17 +154,20 @@ void BM_Present(benchmark::State& state) {
 }
 BENCHMARK(BM_Present);
 
-// Whole frames (clear and draw, render_frame) of `mode13 bench`'s scenes with the default
-// quality, every pose in turn: the torus, the heavy torus, the sphere, the flat cube and
-// the L-prism, in that order (range 0).
+// Whole frames (clear and draw, render_frame) of `mode13 bench`'s scenes, every pose in
+// turn: the torus, the heavy torus, the sphere, the flat cube and the L-prism, in that
+// order (range 0), with the default quality (range 1 = 0) or with the light taken once per
+// object (range 1 = 1: the seed's rule, the default before LightMode::Auto).
 void BM_Frame(benchmark::State& state) {
   static std::vector<MeasureScene> scenes = standard_scenes(MODE13_ASSETS_DIR, 8);
   MeasureScene& scene = scenes[static_cast<size_t>(state.range(0))];
-  state.SetLabel(scene.name);
+  Quality quality;
+  if (state.range(1) == 1) quality.light_mode = LightMode::PerObject;
+  state.SetLabel(scene.name + (state.range(1) == 1 ? " light=object" : ""));
   Yardstick yard(scene);
   const Mesh& mesh = yard.mesh(kPosBits);
   std::vector<DrawParams> params;
-  for (size_t i = 0; i < scene.poses.size(); ++i) params.push_back(yard.params(i, Quality{}));
+  for (size_t i = 0; i < scene.poses.size(); ++i) params.push_back(yard.params(i, quality));
   auto frame = std::make_unique<Frame>();
   auto depth = std::make_unique<DepthBuffer>();
   Workspace work;
@@ -178,7 +181,7 @@ void BM_Frame(benchmark::State& state) {
       static_cast<double>(state.iterations() * params.size()) * 1e-6,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_Frame)->DenseRange(0, 4);
+BENCHMARK(BM_Frame)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}});
 
 }  // namespace
 }  // namespace mode13
