@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 #include "mode13/present.hpp"
 
@@ -76,6 +77,7 @@ struct Gl {
   decltype(&::glUseProgram) UseProgram = nullptr;
   decltype(&::glGetUniformLocation) GetUniformLocation = nullptr;
   decltype(&::glUniform1i) Uniform1i = nullptr;
+  decltype(&::glUniform2f) Uniform2f = nullptr;
   decltype(&::glUniform4f) Uniform4f = nullptr;
   decltype(&::glVertexAttribPointer) VertexAttribPointer = nullptr;
   decltype(&::glEnableVertexAttribArray) EnableVertexAttribArray = nullptr;
@@ -126,6 +128,7 @@ Gl load_gl(const GlGetProc& get_proc) {
   load(gl.UseProgram, get_proc, "glUseProgram");
   load(gl.GetUniformLocation, get_proc, "glGetUniformLocation");
   load(gl.Uniform1i, get_proc, "glUniform1i");
+  load(gl.Uniform2f, get_proc, "glUniform2f");
   load(gl.Uniform4f, get_proc, "glUniform4f");
   load(gl.VertexAttribPointer, get_proc, "glVertexAttribPointer");
   load(gl.EnableVertexAttribArray, get_proc, "glEnableVertexAttribArray");
@@ -138,21 +141,27 @@ attribute vec2 a_position;
 void main() { gl_Position = vec4(a_position, 0.0, 1.0); }
 )";
 
-// u_rect = (x, y, width, height) of the image in window coordinates (origin bottom left).
-// The frame texel comes from gl_FragCoord, not from an interpolated coordinate, so that the
-// mapping is exactly the rule of present.hpp. (p + 1/2) * 320 is exact in float; the exact
-// quotient (p + 1/2) * 320 / width is an integer or at least 1/width away from one, so
-// adding 1/2 before the division moves both cases 1/(2 width) clear of the step, more than
-// the division's few ulp (an ulp at 320 is 3e-5 of a texel) for any width up to 4096.
+// The frame arrives as a 320x200 RGBA rectangle texture (the palette already applied on the
+// CPU: one fetch a fragment, not an index fetch and a dependent palette fetch, which costs
+// llvmpipe about a third more at 640x480). Rectangle textures take texel coordinates and
+// nearest sampling truncates them, so the shader only maps gl_FragCoord to a texel.
+// u_origin = the image's left and top edge in window coordinates (origin bottom left), so
+// t = distance from those edges = (p + 1/2) for target pixel p of the image, exactly.
+// u_map = (320 / width, 200 / height, 1/2 / width, 1/2 / height), rounded to float.
+// The exact value (320 t + 1/2) / width is an integer k plus 1/(2 width), or at least
+// 1/(2 width) below the next integer (320 t is an integer), so truncating it gives
+// floor((p + 1/2) * 320 / width), the rule of present.hpp. The float result t * u_map.x +
+// u_map.z is off by at most three roundings near 320 (u_map.x's relative 2^-24 times
+// t <= width, the product's and the sum's half ulp: < 6e-5 in all, fused or not), less than
+// 1/(2 width) = 1.2e-4 for any width up to 4096; the same for rows with 200 and the height.
 constexpr const char* kFragmentShader = R"(#version 120
-uniform sampler2D u_frame;
-uniform sampler2D u_palette;
-uniform vec4 u_rect;
+#extension GL_ARB_texture_rectangle : require
+uniform sampler2DRect u_frame;
+uniform vec2 u_origin;
+uniform vec4 u_map;
 void main() {
-  float col = floor(((gl_FragCoord.x - u_rect.x) * 320.0 + 0.5) / u_rect.z);
-  float row = floor(((u_rect.y + u_rect.w - gl_FragCoord.y) * 200.0 + 0.5) / u_rect.w);
-  float index = texture2D(u_frame, vec2((col + 0.5) / 320.0, (row + 0.5) / 200.0)).r;
-  gl_FragColor = vec4(texture2D(u_palette, vec2((index * 255.0 + 0.5) / 256.0, 0.5)).rgb, 1.0);
+  vec2 t = vec2(gl_FragCoord.x - u_origin.x, u_origin.y - gl_FragCoord.y);
+  gl_FragColor = texture2DRect(u_frame, t * u_map.xy + u_map.zw);
 }
 )";
 
@@ -161,8 +170,10 @@ void main() {
 struct Presenter::Impl {
   Gl gl;
   GLuint program = 0;
-  GLuint frame_texture = 0, palette_texture = 0, quad = 0;
-  GLint rect_uniform = -1;
+  GLuint frame_texture = 0, quad = 0;
+  GLint origin_uniform = -1, map_uniform = -1;
+  std::array<uint32_t, 256> colors{};  // the palette as RGBA texels, bytes in memory order
+  std::vector<uint32_t> texels = std::vector<uint32_t>(kFramePixels);  // the frame, expanded
   std::vector<uint8_t> rgba;  // read-back scratch
 
   GLuint compile(GLenum kind, const char* source) {
@@ -210,27 +221,21 @@ Presenter::Presenter(const GlGetProc& get_proc) : impl_(std::make_unique<Impl>()
   }
   gl.UseProgram(m.program);
   gl.Uniform1i(gl.GetUniformLocation(m.program, "u_frame"), 0);
-  gl.Uniform1i(gl.GetUniformLocation(m.program, "u_palette"), 1);
-  m.rect_uniform = gl.GetUniformLocation(m.program, "u_rect");
+  m.origin_uniform = gl.GetUniformLocation(m.program, "u_origin");
+  m.map_uniform = gl.GetUniformLocation(m.program, "u_map");
 
-  // Texture unit 0: the frame, one byte a texel (rows of 320 bytes: no padding needed at
-  // alignment 1). Unit 1: the palette, 256 x 1 RGB.
-  const auto make_texture = [&gl](GLenum unit, GLint internal, GLenum format, int w, int h) {
-    GLuint t = 0;
-    gl.GenTextures(1, &t);
-    gl.ActiveTexture(unit);
-    gl.BindTexture(GL_TEXTURE_2D, t);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl.TexImage2D(GL_TEXTURE_2D, 0, internal, w, h, 0, format, GL_UNSIGNED_BYTE, nullptr);
-    return t;
-  };
+  // Texture unit 0: the frame, 320 x 200 RGBA texels, sampled nearest.
+  gl.GenTextures(1, &m.frame_texture);
+  gl.ActiveTexture(GL_TEXTURE0);
+  gl.BindTexture(GL_TEXTURE_RECTANGLE, m.frame_texture);
+  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.TexImage2D(GL_TEXTURE_RECTANGLE, 0, GL_RGBA8, kFrameWidth, kFrameHeight, 0, GL_RGBA,
+                GL_UNSIGNED_BYTE, nullptr);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  m.frame_texture = make_texture(GL_TEXTURE0, GL_LUMINANCE8, GL_LUMINANCE, kFrameWidth, kFrameHeight);
-  m.palette_texture = make_texture(GL_TEXTURE1, GL_RGB8, GL_RGB, 256, 1);
 
   constexpr std::array<GLfloat, 8> kQuad = {-1, -1, 1, -1, -1, 1, 1, 1};
   gl.GenBuffers(1, &m.quad);
@@ -249,41 +254,39 @@ Presenter::~Presenter() {
   Gl& gl = impl_->gl;
   gl.DeleteBuffers(1, &impl_->quad);
   gl.DeleteTextures(1, &impl_->frame_texture);
-  gl.DeleteTextures(1, &impl_->palette_texture);
   gl.DeleteProgram(impl_->program);
 }
 
 void Presenter::set_palette(const Palette& palette) {
-  std::array<uint8_t, 256 * 3> rgb{};
   for (int i = 0; i < 256; ++i) {
-    rgb[3 * i] = palette.colors[i].r;
-    rgb[3 * i + 1] = palette.colors[i].g;
-    rgb[3 * i + 2] = palette.colors[i].b;
+    const Rgb c = palette.colors[i];
+    const std::array<uint8_t, 4> texel = {c.r, c.g, c.b, 255};
+    std::memcpy(&impl_->colors[i], texel.data(), sizeof(uint32_t));
   }
-  Gl& gl = impl_->gl;
-  gl.ActiveTexture(GL_TEXTURE1);
-  gl.BindTexture(GL_TEXTURE_2D, impl_->palette_texture);
-  gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 256, 1, GL_RGB, GL_UNSIGNED_BYTE, rgb.data());
 }
 
 Rect Presenter::draw(const Frame& frame, int width, int height, Aspect aspect) {
-  Gl& gl = impl_->gl;
+  Impl& m = *impl_;
+  Gl& gl = m.gl;
   const Rect r = letterbox(width, height, aspect);
   gl.Viewport(0, 0, width, height);
   gl.ClearColor(0, 0, 0, 1);
   gl.Clear(GL_COLOR_BUFFER_BIT);
   if (r.width == 0) return r;
+  for (int p = 0; p < kFramePixels; ++p) m.texels[p] = m.colors[frame.pixels[p]];
   gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_2D, impl_->frame_texture);
-  gl.TexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, kFrameWidth, kFrameHeight, GL_LUMINANCE,
-                   GL_UNSIGNED_BYTE, frame.pixels.data());
+  gl.BindTexture(GL_TEXTURE_RECTANGLE, m.frame_texture);
+  gl.TexSubImage2D(GL_TEXTURE_RECTANGLE, 0, 0, 0, kFrameWidth, kFrameHeight, GL_RGBA,
+                   GL_UNSIGNED_BYTE, m.texels.data());
   // GL's window origin is the bottom left; Rect's is the top left.
   const int gl_y = height - r.y - r.height;
   gl.Viewport(r.x, gl_y, r.width, r.height);
-  gl.Uniform4f(impl_->rect_uniform, static_cast<GLfloat>(r.x), static_cast<GLfloat>(gl_y),
-               static_cast<GLfloat>(r.width), static_cast<GLfloat>(r.height));
+  gl.Uniform2f(m.origin_uniform, static_cast<GLfloat>(r.x), static_cast<GLfloat>(gl_y + r.height));
+  gl.Uniform4f(m.map_uniform, static_cast<GLfloat>(kFrameWidth) / static_cast<GLfloat>(r.width),
+               static_cast<GLfloat>(kFrameHeight) / static_cast<GLfloat>(r.height),
+               0.5F / static_cast<GLfloat>(r.width), 0.5F / static_cast<GLfloat>(r.height));
   gl.DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-  impl_->check("present");
+  m.check("present");
   return r;
 }
 
