@@ -174,6 +174,10 @@ struct Presenter::Impl {
   GLint origin_uniform = -1, map_uniform = -1;
   std::array<uint32_t, 256> colors{};  // the palette as RGBA texels, bytes in memory order
   std::vector<uint32_t> texels = std::vector<uint32_t>(kFramePixels);  // the frame, expanded
+  // The indices and palette the texture holds (uploaded is false until the first draw and
+  // after set_palette): an unchanged frame is neither expanded nor uploaded again.
+  std::vector<uint8_t> uploaded_indices = std::vector<uint8_t>(kFramePixels);
+  bool uploaded = false;
   std::vector<uint8_t> rgba;  // read-back scratch
 
   GLuint compile(GLenum kind, const char* source) {
@@ -263,6 +267,7 @@ void Presenter::set_palette(const Palette& palette) {
     const std::array<uint8_t, 4> texel = {c.r, c.g, c.b, 255};
     std::memcpy(&impl_->colors[i], texel.data(), sizeof(uint32_t));
   }
+  impl_->uploaded = false;
 }
 
 Rect Presenter::draw(const Frame& frame, int width, int height, Aspect aspect) {
@@ -273,11 +278,15 @@ Rect Presenter::draw(const Frame& frame, int width, int height, Aspect aspect) {
   gl.ClearColor(0, 0, 0, 1);
   gl.Clear(GL_COLOR_BUFFER_BIT);
   if (r.width == 0) return r;
-  for (int p = 0; p < kFramePixels; ++p) m.texels[p] = m.colors[frame.pixels[p]];
-  gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_RECTANGLE, m.frame_texture);
-  gl.TexSubImage2D(GL_TEXTURE_RECTANGLE, 0, 0, 0, kFrameWidth, kFrameHeight, GL_RGBA,
-                   GL_UNSIGNED_BYTE, m.texels.data());
+  if (!m.uploaded || std::memcmp(m.uploaded_indices.data(), frame.pixels.data(), kFramePixels) != 0) {
+    for (int p = 0; p < kFramePixels; ++p) m.texels[p] = m.colors[frame.pixels[p]];
+    gl.ActiveTexture(GL_TEXTURE0);
+    gl.BindTexture(GL_TEXTURE_RECTANGLE, m.frame_texture);
+    gl.TexSubImage2D(GL_TEXTURE_RECTANGLE, 0, 0, 0, kFrameWidth, kFrameHeight, GL_RGBA,
+                     GL_UNSIGNED_BYTE, m.texels.data());
+    std::memcpy(m.uploaded_indices.data(), frame.pixels.data(), kFramePixels);
+    m.uploaded = true;
+  }
   // GL's window origin is the bottom left; Rect's is the top left.
   const int gl_y = height - r.y - r.height;
   gl.Viewport(r.x, gl_y, r.width, r.height);
