@@ -80,7 +80,7 @@ Command add_capture_command(CLI::App& app) {
   c->add_option("--aspect", state->aspect, "4:3 (mode 13h's display, default) or square (1:1 pixels)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, Aspect>{{"4:3", Aspect::Display4x3}, {"square", Aspect::Square}}));
-  c->add_flag("--timing", state->timing, "print the median time of present + read-back");
+  c->add_flag("--timing", state->timing, "print the median times of present (draw calls, glFinish) and read-back");
   c->add_flag("--explain", state->explain, "print what the scene's analysis skips, per object (as render)");
   c->add_flag("--no-skips", state->no_skips, "with --scene: draw every object fully (the frames are the same)");
 
@@ -114,13 +114,16 @@ Command add_capture_command(CLI::App& app) {
       auto depth = std::make_unique<DepthBuffer>();
       Workspace work;
       std::vector<uint8_t> indices(static_cast<size_t>(width) * height);
-      std::vector<double> present_us, read_us;  // --timing
+      std::vector<double> present_us, calls_us, finish_us, read_us;  // --timing
       for (int i = 0; i < s.frames; ++i) {
         source.render(i, *frame, *depth, work);
         const auto start = std::chrono::steady_clock::now();
         presenter.draw(*frame, width, height, s.aspect);
+        const auto called = std::chrono::steady_clock::now();
         presenter.finish();
         const auto drawn = std::chrono::steady_clock::now();
+        calls_us.push_back(std::chrono::duration<double, std::micro>(called - start).count());
+        finish_us.push_back(std::chrono::duration<double, std::micro>(drawn - called).count());
         const RgbImage image = presenter.read_rgb(width, height);
         present_us.push_back(std::chrono::duration<double, std::micro>(drawn - start).count());
         read_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - drawn).count());
@@ -139,7 +142,8 @@ Command add_capture_command(CLI::App& app) {
         for (size_t i = 0; i < total.size(); ++i) total[i] = present_us[i] + read_us[i];
         std::cout << "present + read-back at " << width << "x" << height << ", median of "
                   << total.size() << " frames: " << median(total) << " us (present " << median(present_us)
-                  << " us, read-back " << median(read_us) << " us; " << presenter.renderer() << ")\n";
+                  << " us, read-back " << median(read_us) << " us; of present: draw calls " << median(calls_us)
+                  << " us, glFinish " << median(finish_us) << " us; " << presenter.renderer() << ")\n";
       }
       return kExitOk;
     });
