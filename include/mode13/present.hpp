@@ -3,9 +3,9 @@
 // GLFW window or an OSMesa offscreen buffer (two targets, one presenter).
 //
 // CONVENTIONS
-//   The frame is an 8-bit texture, the palette a 256x1 RGB texture, and a fragment shader
-//   looks each index up; both textures are sampled nearest, so every output pixel is
-//   exactly one palette colour.
+//   The CPU looks each index up in the palette into a 320x200 RGBA texture, which a
+//   fragment shader samples nearest, so every output pixel is exactly one palette colour.
+//   A frame equal to the last one drawn (same palette) is not uploaded again.
 //   Aspect    Display4x3: mode 13h's display, pixels 1.2x taller than wide, the image 4:3.
 //             Square: square pixels, the image 16:10 (320x200 at 1:1).
 //   Letterbox the image is the largest rectangle of the aspect that fits the target,
@@ -67,6 +67,7 @@ class Presenter {
   Presenter(const Presenter&) = delete;
   Presenter& operator=(const Presenter&) = delete;
 
+  // Takes effect at the next draw (no GL call).
   void set_palette(const Palette& palette);
 
   // Clears the width x height framebuffer to black and draws the frame letterboxed.
