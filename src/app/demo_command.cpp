@@ -273,7 +273,8 @@ struct Demo {
     return (source ? *all_shading : scene.shading) == Shading::Flat ? "flat" : "gouraud";
   }
 
-  // `present_us` is the last frame's (draw and glFinish, before the swap).
+  // render_us and present_us (draw and glFinish, before the swap) are the means over the
+  // last fps window, as fps is: a single frame's present jumps with llvmpipe's threads.
   void draw_overlay(double fps, long render_us, long present_us, const DrawStats& stats) {
     if (overlay < 2) {
       std::ostringstream s;
@@ -378,7 +379,8 @@ struct Demo {
 
     double last = window->time(), fps_since = last, fps = 0;
     int fps_frames = 0;
-    long present_us = 0;
+    long render_us = 0, present_us = 0;                 // shown: means over the last window
+    long render_sum_us = 0, present_sum_us = 0, present_samples = 0;
     bool first = true, message_shown = false;
     int drawn_width = 0, drawn_height = 0;
     while (!window->should_close()) {
@@ -417,7 +419,8 @@ struct Demo {
         start = std::chrono::steady_clock::now();
         stats = render_frame(mesh, params, 0, *frame, *depth, work);
       }
-      const long render_us = microseconds_since(start);
+      render_sum_us += microseconds_since(start);
+      if (fps == 0) render_us = render_sum_us / (fps_frames + 1);  // until the first window ends
       if (screenshot) {
         screenshot = false;
         const std::string path = free_screenshot_path();
@@ -435,7 +438,9 @@ struct Demo {
       const auto present_start = std::chrono::steady_clock::now();
       presenter.draw(*frame, width, height, Aspect::Display4x3);
       presenter.finish();
-      present_us = microseconds_since(present_start);
+      present_sum_us += microseconds_since(present_start);
+      ++present_samples;
+      if (fps == 0) present_us = present_sum_us / present_samples;
       window->swap_buffers();
       if (first) {
         const std::string what =
@@ -451,6 +456,9 @@ struct Demo {
       ++fps_frames;
       if (now - fps_since >= kFpsWindowSeconds) {
         fps = fps_frames / (now - fps_since);
+        render_us = render_sum_us / fps_frames;
+        present_us = present_samples > 0 ? present_sum_us / present_samples : 0;
+        render_sum_us = present_sum_us = present_samples = 0;
         fps_frames = 0;
         fps_since = now;
       }
