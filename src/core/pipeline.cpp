@@ -458,7 +458,10 @@ std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& p
 
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work) {
-  return draw_mesh_checked(mesh, params, frame, depth, work, false, nullptr);
+  // An object whose bounding sphere is inside every clip plane needs no clip test (the
+  // standard torus, most objects); the frame and the stats are the same either way.
+  const bool inside = object_bounds(mesh, params) == Bounds::Inside;
+  return draw_mesh_checked(mesh, params, frame, depth, work, inside, nullptr);
 }
 
 namespace {
@@ -554,10 +557,12 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   for (const Polygon& polygon : mesh.polygons) {
     const uint32_t* index = mesh.corners.data() + polygon.first;
     const int n_in = static_cast<int>(polygon.count);
-    uint8_t any_out = 0, all_out = 0xff;
-    for (int k = 0; k < n_in; ++k) {
-      any_out |= work.outside[index[k]];
-      all_out &= work.outside[index[k]];
+    uint8_t any_out = 0, all_out = all_inside ? 0 : 0xff;
+    if (!all_inside) {
+      for (int k = 0; k < n_in; ++k) {
+        any_out |= work.outside[index[k]];
+        all_out &= work.outside[index[k]];
+      }
     }
     if (all_out != 0) {  // wholly outside one plane
       ++stats.clipped_away;
