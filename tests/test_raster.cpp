@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "mode13/quality.hpp"
 #include "mode13/raster.hpp"
 
 using namespace mode13;
@@ -310,4 +311,53 @@ TEST(Raster, TheDepthTestKeepsTheNearerPolygonWhateverTheOrder) {
     EXPECT_EQ(frame->at(60, 100), 17) << order;   // only the near one
     EXPECT_EQ(depth->depth[100 * kFrameWidth + 150], 5000000);
   }
+}
+
+// The depth keys come from the polygon's plane through three corners; the other corners'
+// keys need not lie on it (they are rounded, or, here, arbitrary), and slivers have huge
+// gradients. Whatever the corners, every key written stays within their range, at every
+// sub-pixel precision and out to the coordinate limit (a wrapped or extrapolated key would
+// punch through nearer polygons or leave a hole).
+TEST(Raster, DepthKeysStayWithinTheCornersRange) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int32_t> key(1, kDepthNear);
+  std::uniform_real_distribution<double> u(0, 1);
+  int checked = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int sub = kMinSubpixelBits + trial % (kMaxSubpixelBits - kMinSubpixelBits + 1);
+    const double reach = trial % 3 == 0 ? kMaxScreenPixels * 0.99 : 400.0;
+    const double cx = 160 + (u(rng) - 0.5) * 200, cy = 100 + (u(rng) - 0.5) * 140;
+    std::vector<ScreenVertex> v;
+    if (trial % 2 == 0) {
+      v = random_convex(rng, cx, cy, 1 + u(rng) * 150, 3 + trial % 6);
+    } else {  // a sliver: a long thin triangle or quad
+      const double a = u(rng) * 6.283185307179586, len = 20 + u(rng) * reach;
+      const double dx = std::cos(a) * len, dy = std::sin(a) * len, w = 0.02 + u(rng) * 0.5;
+      v = {at(cx - dx, cy - dy), at(cx + dx + w, cy + dy - w), at(cx + dx, cy + dy)};
+      if (signed_area2(v.data(), 3) <= 0) std::swap(v[1], v[2]);
+    }
+    // To `sub` sub-pixel bits, clamped inside the fill's limit.
+    const int32_t limit = (kMaxScreenPixels << sub) - 1;
+    for (ScreenVertex& c : v) {
+      c.x = std::clamp<int32_t>(static_cast<int32_t>(std::lround(double(c.x) / kSubpixelOne * (1 << sub))), -limit, limit);
+      c.y = std::clamp<int32_t>(static_cast<int32_t>(std::lround(double(c.y) / kSubpixelOne * (1 << sub))), -limit, limit);
+      c.depth = key(rng);
+    }
+    if (signed_area2(v.data(), static_cast<int>(v.size())) <= 0) continue;
+    auto frame = std::make_unique<Frame>();
+    auto depth = std::make_unique<DepthBuffer>();
+    depth->clear_all();
+    FillStyle style{Shading::Flat, 16, 5};
+    style.subpixel_bits = sub;
+    fill_convex(v.data(), static_cast<int>(v.size()), style, *frame, depth.get());
+    int32_t low = v[0].depth, high = v[0].depth;
+    for (const ScreenVertex& c : v) low = std::min(low, c.depth), high = std::max(high, c.depth);
+    for (int p = 0; p < kFramePixels; ++p) {
+      if (depth->depth[p] == 0) continue;
+      ++checked;
+      ASSERT_GE(depth->depth[p], low) << "trial " << trial << " pixel " << p;
+      ASSERT_LE(depth->depth[p], high) << "trial " << trial << " pixel " << p;
+    }
+  }
+  EXPECT_GT(checked, 100000);
 }

@@ -18,6 +18,8 @@
 namespace mode13 {
 namespace {
 
+__extension__ typedef __int128 Int128;
+
 // Four lanes of the span loop (GCC vector extensions: SSE2 on x86-64, plain code elsewhere).
 typedef int32_t I32x4 __attribute__((vector_size(16)));
 typedef uint32_t U32x4 __attribute__((vector_size(16)));
@@ -174,22 +176,31 @@ Thresholds thresholds(int shade_bits) {
 }
 
 // The depth key over the polygon's plane: key(X, Y) = key0 + (gx (X - x0) + gy (Y - y0)) /
-// 2^kPlaneBits at sub-pixel point (X, Y), through corner 0 and the fan triangle (0, i, i+1)
-// of largest area (the corners' keys are rounded, so any three define the plane to within
-// that rounding; the largest triangle is the best conditioned). The gradients carry
-// kPlaneBits fraction bits: |d key| < 2^29 and |d X|, |d Y| < 2^21 keep the numerators below
-// 2^51 << 11 < 2^63, and every product gx dX below 2^61.
-constexpr int kPlaneBits = 11;
-
+// 2^bits at sub-pixel point (X, Y), through corner 0 and the fan triangle (0, i, i+1) of
+// largest area (the corners' keys are rounded, so any three define the plane to within that
+// rounding; the largest triangle is the best conditioned). Ranges: keys are in [0, 2^29]
+// and corner differences below 2^(15 + sub) (|x|, |y| < kMaxScreenPixels 2^sub), so with
+// bits = 17 - sub fraction bits on the gradients the numerators stay below
+// 2 2^29 2^(15 + sub) 2^(17 - sub) = 2^62. A sliver's gradient can still be huge, so the key
+// at a point is taken in 128 bits and kept to the corners' range, [low, high]; each span
+// is then kept to that range from its first pixel to its last (span_key): interpolated
+// keys never leave the corners' range, as with stepping along the edges.
 struct DepthPlane {
+  int bits = 0;
   int64_t x0 = 0, y0 = 0, key0 = 0;
   int64_t gx = 0, gy = 0;
+  int64_t low = 0, high = 0;
+  int32_t step = 0;  // per pixel, truncated, within +-(high - low)
 
   DepthPlane() = default;
-  DepthPlane(const ScreenVertex* v, int count) {
+  DepthPlane(const ScreenVertex* v, int count, int sub) : bits(17 - sub) {
     int best = 1;
     int64_t best_area = 0;
-    for (int i = 1; i + 1 < count; ++i) {
+    low = high = v[0].depth;
+    for (int i = 1; i < count; ++i) {
+      low = std::min<int64_t>(low, v[i].depth);
+      high = std::max<int64_t>(high, v[i].depth);
+      if (i + 1 == count) break;
       const int64_t area = (int64_t{v[i].x} - v[0].x) * (int64_t{v[i + 1].y} - v[0].y) -
                            (int64_t{v[i + 1].x} - v[0].x) * (int64_t{v[i].y} - v[0].y);
       if (std::abs(area) > std::abs(best_area)) {
@@ -205,13 +216,28 @@ struct DepthPlane {
     const ScreenVertex& c = v[best + 1];
     const int64_t bx = b.x - x0, by = b.y - y0, bk = b.depth - key0;
     const int64_t cx = c.x - x0, cy = c.y - y0, ck = c.depth - key0;
-    gx = ((bk * cy - ck * by) << kPlaneBits) / best_area;
-    gy = ((ck * bx - bk * cx) << kPlaneBits) / best_area;
+    gx = ((bk * cy - ck * by) << bits) / best_area;
+    gy = ((ck * bx - bk * cx) << bits) / best_area;
+    const Int128 scaled = Int128{gx} << sub;  // truncated toward zero by 2^bits:
+    const Int128 per_pixel = (scaled + (scaled < 0 ? (Int128{1} << bits) - 1 : 0)) >> bits;
+    step = static_cast<int32_t>(std::clamp<Int128>(per_pixel, low - high, high - low));
   }
 
-  // The key at sub-pixel point (X, Y), rounded to nearest.
+  // The key at sub-pixel point (X, Y), rounded to nearest, kept to [low, high].
   int64_t at(int64_t x, int64_t y) const {
-    return key0 + shift_round(gx * (x - x0) + gy * (y - y0), kPlaneBits);
+    const Int128 offset = Int128{gx} * (x - x0) + Int128{gy} * (y - y0);
+    const Int128 key = key0 + ((offset + (Int128{1} << (bits - 1))) >> bits);
+    return static_cast<int64_t>(std::clamp<Int128>(key, low, high));
+  }
+
+  // A span of `pixels` pixels from `first`: the start and the step per pixel, the step
+  // shortened (rarely: only where the plane leaves the corners' range) so that the last
+  // pixel's key stays in [low, high] too.
+  SpanValue span_key(int64_t first, int pixels) const {
+    const int64_t last = first + int64_t{step} * (pixels - 1);
+    if (pixels < 2 || (last >= low && last <= high)) return {static_cast<int32_t>(first), step};
+    const int64_t kept = std::clamp(last, low, high);
+    return {static_cast<int32_t>(first), static_cast<int32_t>((kept - first) / (pixels - 1))};
   }
 };
 
@@ -224,9 +250,6 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
   const int shade_bits = style.shade_bits;
   const int32_t shade_one = int32_t{1} << shade_bits;
   const int64_t one = int64_t{1} << style.subpixel_bits, half = one / 2;
-  // The key's step per pixel, truncated like the shade's: a span of w pixels ends within w
-  // units of the plane (units of 2^-29 of the near plane's key).
-  const int32_t z_step = static_cast<int32_t>((plane.gx * one) / (int64_t{1} << kPlaneBits));
   Thresholds dither{};
   if constexpr (kDither) dither = thresholds(shade_bits);
   for (; row < row_end; ++row) {
@@ -247,7 +270,7 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       if constexpr (kShading == Shading::Gouraud)
         shade = span_value(l.shade, r.shade, width, prestep);
       if constexpr (kDepthTest)
-        z = {static_cast<int32_t>(plane.at(x_begin * one + half, row * one + half)), z_step};
+        z = plane.span_key(plane.at(x_begin * one + half, row * one + half), x_end - x_begin);
       int32_t* zrow = nullptr;
       if constexpr (kDepthTest) zrow = depth->row(row);
       const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
@@ -336,7 +359,7 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   if (!left.seek(row_begin) || !right.seek(row_begin)) return;
 
   const bool gouraud = style.shading == Shading::Gouraud;
-  const DepthPlane plane = depth != nullptr ? DepthPlane(v, count) : DepthPlane();
+  const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
   auto rows = [&]<Shading kShading, bool kDepthTest>() {
     if (style.dither)
       fill_rows<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane);
