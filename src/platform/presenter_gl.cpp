@@ -144,16 +144,19 @@ void main() { gl_Position = vec4(a_position, 0.0, 1.0); }
 // The frame arrives as a 320x200 RGBA rectangle texture (the palette already applied on the
 // CPU: one fetch a fragment, not an index fetch and a dependent palette fetch, which costs
 // llvmpipe about a third more at 640x480). Rectangle textures take texel coordinates and
-// nearest sampling truncates them, so the shader only maps gl_FragCoord to a texel.
+// nearest sampling picks the texel a coordinate falls in; the shader maps gl_FragCoord to a
+// texel index and samples that texel's centre, so that no texture unit's own coordinate
+// rounding (often 8 fraction bits) can move the choice.
 // u_origin = the image's left and top edge in window coordinates (origin bottom left), so
 // t = distance from those edges = (p + 1/2) for target pixel p of the image, exactly.
 // u_map = (320 / width, 200 / height, 1/2 / width, 1/2 / height), rounded to float.
 // The exact value (320 t + 1/2) / width is an integer k plus 1/(2 width), or at least
-// 1/(2 width) below the next integer (320 t is an integer), so truncating it gives
+// 1/(2 width) below the next integer (320 t is an integer), so its floor is
 // floor((p + 1/2) * 320 / width), the rule of present.hpp. The float result t * u_map.x +
 // u_map.z is off by at most three roundings near 320 (u_map.x's relative 2^-24 times
 // t <= width, the product's and the sum's half ulp: < 6e-5 in all, fused or not), less than
 // 1/(2 width) = 1.2e-4 for any width up to 4096; the same for rows with 200 and the height.
+// The floor is taken in the shader, and the texel's centre (floor + 1/2) sampled.
 constexpr const char* kFragmentShader = R"(#version 120
 #extension GL_ARB_texture_rectangle : require
 uniform sampler2DRect u_frame;
@@ -161,7 +164,7 @@ uniform vec2 u_origin;
 uniform vec4 u_map;
 void main() {
   vec2 t = vec2(gl_FragCoord.x - u_origin.x, u_origin.y - gl_FragCoord.y);
-  gl_FragColor = texture2DRect(u_frame, t * u_map.xy + u_map.zw);
+  gl_FragColor = texture2DRect(u_frame, floor(t * u_map.xy + u_map.zw) + 0.5);
 }
 )";
 
