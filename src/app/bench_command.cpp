@@ -317,6 +317,10 @@ int bench_scene(const std::string& path, bool quick) {
     for (int i = 0; i <= runs; ++i)
       for (const std::vector<SceneItem>& items : frames) {
         source.render_items(items, *frame, *depth, work);
+        // A frame the presenter already holds is not uploaded again (a static scene's
+        // frames are all one): setting the palette makes every sample a whole present, as a
+        // spinning demo's frames are.
+        presenter.set_palette(source.palette());
         const auto start = Clock::now();
         presenter.draw(*frame, kPresentWidth, kPresentHeight, Aspect::Display4x3);
         presenter.finish();

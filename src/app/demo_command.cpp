@@ -394,8 +394,14 @@ struct Demo {
       const bool message_showing = now < message_until;
       if (paused && !redraw && !screenshot && message_showing == message_shown &&
           width == drawn_width && height == drawn_height) {
-        const double until_quit = quit_after > 0 ? quit_after - now : kPaletteCheckSeconds;
-        window->wait_events(std::max(0.0, std::min(kPaletteCheckSeconds, until_quit)));
+        double wait = kPaletteCheckSeconds;
+        if (quit_after > 0) wait = std::min(wait, quit_after - now);
+        if (message_showing) wait = std::min(wait, message_until - now);  // to take it down
+        window->wait_events(std::max(0.0, wait));
+        // Idle time is no frame time: the fps window starts again when drawing resumes.
+        fps_since = window->time();
+        fps_frames = 0;
+        render_sum_us = present_sum_us = present_samples = 0;
         continue;
       }
       redraw = false;
