@@ -34,6 +34,14 @@ struct Timing {
   double median = 0, low = 0, high = 0;  // ns per frame: median, fastest and slowest run
 };
 
+Timing timing_of(std::vector<double> t) {
+  std::sort(t.begin(), t.end());
+  return Timing{t[t.size() / 2], t.front(), t.back()};
+}
+
+// Slowest minus fastest run, over the median.
+double spread_percent(const Timing& t) { return 100 * (t.high - t.low) / t.median; }
+
 struct Row {
   std::string scene, setting;
   Timing time;
@@ -69,10 +77,7 @@ std::vector<Timing> time_settings(Yardstick& yard, const std::vector<Setting>& s
   for (int i = 0; i < runs; ++i)
     for (size_t k = 0; k < settings.size(); ++k) per_frame[k].push_back(run(k, repeat));
   std::vector<Timing> out;
-  for (std::vector<double>& t : per_frame) {
-    std::sort(t.begin(), t.end());
-    out.push_back({t[t.size() / 2], t.front(), t.back()});
-  }
+  for (const std::vector<double>& t : per_frame) out.push_back(timing_of(t));
   return out;
 }
 
@@ -117,12 +122,8 @@ SideBySide time_against_llvmpipe(Yardstick& yard, int runs, double min_run_ns) {
     t13.push_back(run_mode13(repeat13));
     tgl.push_back(gl.run(repeat_gl));
   }
-  auto timing = [](std::vector<double>& t) {
-    std::sort(t.begin(), t.end());
-    return Timing{t[t.size() / 2], t.front(), t.back()};
-  };
   if (gl.covered_pixels() == 0) throw GlError("llvmpipe drew nothing");
-  return {scene.name, gl.renderer(), timing(t13), timing(tgl)};
+  return {scene.name, gl.renderer(), timing_of(t13), timing_of(tgl)};
 }
 
 // Aggregate of one setting over the scenes measured: the sum of the median times (one frame
@@ -184,7 +185,7 @@ void print_table(const std::vector<Row>& rows) {
               "setting", "us/frame", "spread", "cover%", "mean", "p99", "max", "box", "boxp99",
               "pos_px", "posmax", "n_deg", "nmax");
   for (const Row& r : rows) {
-    const double spread = 100.0 * (r.time.high - r.time.low) / r.time.median;
+    const double spread = spread_percent(r.time);
     std::printf("%-12s %-24s %10.1f %6.1f%% %7.3f %6.3f %6.3f %6.3f %6.3f %6.3f %7.4f %7.4f %6.3f %6.3f\n",
                 r.scene.c_str(), r.setting.c_str(), r.time.median / 1000, spread,
                 r.error.coverage_percent, r.error.shade.mean, r.error.shade.p99, r.error.shade.max,
@@ -233,13 +234,6 @@ void plot(const std::string& png, const std::vector<Summary>& summary, const std
     throw IoError(png + ": gnuplot failed (is gnuplot installed? tools/setup installs gnuplot-nox)");
   std::filesystem::remove_all(dir);
 }
-
-Timing timing_of(std::vector<double> t) {
-  std::sort(t.begin(), t.end());
-  return Timing{t[t.size() / 2], t.front(), t.back()};
-}
-
-double spread_percent(const Timing& t) { return 100 * (t.high - t.low) / t.median; }
 
 // The present size of bench --scene: capture's default, mode 13h's 4:3.
 constexpr int kPresentWidth = 640, kPresentHeight = 480;
@@ -458,10 +452,8 @@ Command add_bench_command(CLI::App& app) {
                     "spread", "ratio");
         for (const SideBySide& v : versus)
           std::printf("%-12s %10.1f %7.1f%% %10.1f %7.1f%% %7.2fx\n", v.scene.c_str(),
-                      v.mode13.median / 1000, 100 * (v.mode13.high - v.mode13.low) / v.mode13.median,
-                      v.llvmpipe.median / 1000,
-                      100 * (v.llvmpipe.high - v.llvmpipe.low) / v.llvmpipe.median,
-                      v.llvmpipe.median / v.mode13.median);
+                      v.mode13.median / 1000, spread_percent(v.mode13), v.llvmpipe.median / 1000,
+                      spread_percent(v.llvmpipe), v.llvmpipe.median / v.mode13.median);
       }
 
       if (!s.csv.empty()) {

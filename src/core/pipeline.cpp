@@ -152,7 +152,7 @@ struct Lighting {
 // 0.51 / 4096 against an exact rotation, 15 x 3 x 0.51 / 4096 < 0.006 shade; a turned
 // normal's rounding (view-space normal modes), 15 x 0.87 / 4096 < 0.0032 shade; the shade's
 // fraction, 2^-17. In all < 0.493: within half a shade of the per-position vector, the
-// engine's (PerVertex) as well as an exact one. (tests/test_pipeline.cpp checks it on
+// engine's (PerVertex) as well as an exact one. (tests/test_light_skips.cpp checks it on
 // random meshes, poses and lights.)
 // rho: the mesh's radius, widened by 1/1024 for the rotation of the positions (view-space
 // normal modes: positions as turned, within radius (1 + 3.7e-4) + 1), and by 8 units for
