@@ -134,6 +134,25 @@ TEST(Presenter, PaletteChangesTakeEffect) {
   EXPECT_EQ(presenter.read_rgb(16, 10).rgb[1], 2);
 }
 
+// The presenter keeps the last frame it uploaded and skips an equal one: a frame that
+// differs in one pixel only must still show that pixel, and drawing the same frame again
+// must show it unchanged.
+TEST(Presenter, AFrameThatChangedInOnePixelIsShownAnew) {
+  auto frame = pattern_frame();
+  const Palette palette = test_palette();
+  platform::Offscreen target(320, 200);
+  Presenter presenter(target.get_proc());
+  presenter.set_palette(palette);
+  presenter.draw(*frame, 320, 200, Aspect::Square);
+  EXPECT_TRUE(same_image(expected_image(*frame, palette, 320, 200, Aspect::Square), presenter.read_rgb(320, 200)));
+  const int x = 123, y = 77;
+  frame->pixels[y * kFrameWidth + x] = static_cast<uint8_t>(frame->at(x, y) + 1);
+  presenter.draw(*frame, 320, 200, Aspect::Square);
+  EXPECT_TRUE(same_image(expected_image(*frame, palette, 320, 200, Aspect::Square), presenter.read_rgb(320, 200)));
+  presenter.draw(*frame, 320, 200, Aspect::Square);  // unchanged: not uploaded, still shown
+  EXPECT_TRUE(same_image(expected_image(*frame, palette, 320, 200, Aspect::Square), presenter.read_rgb(320, 200)));
+}
+
 TEST(Overlay, EveryPrintableGlyphHasInkButSpace) {
   for (int c = platform::kFontFirst; c <= platform::kFontLast; ++c) {
     int ink = 0;
