@@ -5,7 +5,7 @@
 //   ScreenVertex.x, .y   sub-pixel screen coordinates, kSubpixelBits fraction bits, y down,
 //                        pixel (i, j) centred at (i + 1/2, j + 1/2).
 //   ScreenVertex.shade   Gouraud shade with kShadeBits fraction bits, 0..15 (unused flat).
-//   ScreenVertex.depth   the depth key of frame.hpp (unused without a depth test).
+//   ScreenVertex.depth   the depth key of frame.hpp, 0..kDepthNear (unused without a depth test).
 //   Winding              a front face runs clockwise in the screen's frame (x right, y
 //                        down): the seed's convention. That frame is the mirror image of
 //                        the y-up plane, so a person watching the display, who sees the face

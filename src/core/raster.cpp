@@ -18,8 +18,6 @@
 namespace mode13 {
 namespace {
 
-__extension__ typedef __int128 Int128;
-
 // Four lanes of the span loop (GCC vector extensions: SSE2 on x86-64, plain code elsewhere).
 typedef int32_t I32x4 __attribute__((vector_size(16)));
 typedef uint32_t U32x4 __attribute__((vector_size(16)));
@@ -181,10 +179,14 @@ Thresholds thresholds(int shade_bits) {
 // rounding; the largest triangle is the best conditioned). Ranges: keys are in [0, 2^29]
 // and corner differences below 2^(15 + sub) (|x|, |y| < kMaxScreenPixels 2^sub), so with
 // bits = 17 - sub fraction bits on the gradients the numerators stay below
-// 2 2^29 2^(15 + sub) 2^(17 - sub) = 2^62. A sliver's gradient can still be huge, so the key
-// at a point is taken in 128 bits and kept to the corners' range, [low, high]; each span
-// is then kept to that range from its first pixel to its last (span_key): interpolated
-// keys never leave the corners' range, as with stepping along the edges.
+// 2 2^29 2^(15 + sub) 2^(17 - sub) = 2^62. Gradients below kMaxGradient keep each product
+// gx dX below 2^39 2^23 = 2^62 (|dX| < 2^(15 + sub) <= 2^23), so their sum fits; a steeper one, which
+// crosses the corners' whole key range within a sub-pixel, belongs to a sliver whose plane
+// means nothing, which takes its nearest corner's key throughout. The key at a point is
+// kept to the corners' range, [low, high], and so is each span from its first pixel to its
+// last (span_key): interpolated keys never leave the corners' range, as with stepping
+// along the edges.
+constexpr int64_t kMaxGradient = int64_t{1} << 39;
 struct DepthPlane {
   int bits = 0;
   int64_t x0 = 0, y0 = 0, key0 = 0;
@@ -198,6 +200,7 @@ struct DepthPlane {
     int64_t best_area = 0;
     low = high = v[0].depth;
     for (int i = 1; i < count; ++i) {
+      assert(v[i].depth >= 0 && v[i].depth <= kDepthNear);
       low = std::min<int64_t>(low, v[i].depth);
       high = std::max<int64_t>(high, v[i].depth);
       if (i + 1 == count) break;
@@ -218,16 +221,18 @@ struct DepthPlane {
     const int64_t cx = c.x - x0, cy = c.y - y0, ck = c.depth - key0;
     gx = ((bk * cy - ck * by) << bits) / best_area;
     gy = ((ck * bx - bk * cx) << bits) / best_area;
-    const Int128 scaled = Int128{gx} << sub;  // truncated toward zero by 2^bits:
-    const Int128 per_pixel = (scaled + (scaled < 0 ? (Int128{1} << bits) - 1 : 0)) >> bits;
-    step = static_cast<int32_t>(std::clamp<Int128>(per_pixel, low - high, high - low));
+    if (std::abs(gx) >= kMaxGradient || std::abs(gy) >= kMaxGradient) {
+      gx = gy = 0;
+      key0 = high;
+      return;
+    }
+    // Per pixel, truncated toward zero (|gx 2^sub| < 2^47), within +-(high - low).
+    step = static_cast<int32_t>(std::clamp((gx * (int64_t{1} << sub)) / (int64_t{1} << bits), low - high, high - low));
   }
 
   // The key at sub-pixel point (X, Y), rounded to nearest, kept to [low, high].
   int64_t at(int64_t x, int64_t y) const {
-    const Int128 offset = Int128{gx} * (x - x0) + Int128{gy} * (y - y0);
-    const Int128 key = key0 + ((offset + (Int128{1} << (bits - 1))) >> bits);
-    return static_cast<int64_t>(std::clamp<Int128>(key, low, high));
+    return std::clamp(key0 + shift_round(gx * (x - x0) + gy * (y - y0), bits), low, high);
   }
 
   // A span of `pixels` pixels from `first`: the start and the step per pixel, the step
