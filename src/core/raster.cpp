@@ -292,12 +292,17 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       U32x4 z4 = static_cast<uint32_t>(z.start) + (ramp - (x_begin - x0)) * static_cast<uint32_t>(z.step);
       const I32x4 add4 = kDither ? I32x4{threshold[0], threshold[1], threshold[2], threshold[3]}
                                  : I32x4{} + shade_one / 2;
+      // Which lanes are pixels of the span: lane - x_begin < width as unsigned numbers, one
+      // signed compare after adding 2^31 to both sides (SSE2 compares signed only).
+      constexpr uint32_t kBias = 0x80000000u;
+      const I32x4 width4 = reinterpret_cast<I32x4>(U32x4{} + (static_cast<uint32_t>(x_end - x_begin) + kBias));
+      U32x4 offset4 = ramp - static_cast<uint32_t>(x_begin - x0) + kBias;
       if constexpr (!kDepthTest && !kPerPixelShade) {
         for (int x = x_begin; x < x_end; ++x) pixels[x] = flat;
       } else {
         for (int x = x0; x < x_end; x += 4) {
-          const I32x4 lane = x + I32x4{0, 1, 2, 3};
-          I32x4 draw = (lane >= x_begin) & (lane < x_end);  // -1: a pixel of the span
+          I32x4 draw = width4 > reinterpret_cast<I32x4>(offset4);  // -1: a pixel of the span
+          offset4 += 4u;
           if constexpr (kDepthTest) {
             I32x4 old;
             std::memcpy(&old, zrow + x, sizeof old);
