@@ -230,10 +230,14 @@ struct DepthPlane {
     step = static_cast<int32_t>(std::clamp((gx * (int64_t{1} << sub)) / (int64_t{1} << bits), low - high, high - low));
   }
 
-  // The key at sub-pixel point (X, Y), rounded to nearest, kept to [low, high].
-  int64_t at(int64_t x, int64_t y) const {
-    return std::clamp(key0 + shift_round(gx * (x - x0) + gy * (y - y0), bits), low, high);
+  // The key at sub-pixel point (X, Y), rounded to nearest, kept to [low, high], stepped
+  // along a row: start_row(Y) is (gx (X - x0) + gy (Y - y0)) 2^bits at X = 0's pixel centre
+  // with the rounding's half added, the key at column c is key_at(that + c gx one); each
+  // partial sum is a part of one within the bound above.
+  int64_t start_row(int64_t y, int64_t half) const {
+    return gx * (half - x0) + gy * (y - y0) + (int64_t{1} << (bits - 1));
   }
+  int64_t key_at(int64_t offset) const { return std::clamp(key0 + (offset >> bits), low, high); }
 
   // A span of `pixels` pixels from `first`: the start and the step per pixel, the step
   // shortened (rarely: only where the plane leaves the corners' range) so that the last
@@ -254,9 +258,14 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
   constexpr bool kPerPixelShade = kShading == Shading::Gouraud || kDither;
   const int shade_bits = style.shade_bits;
   const int32_t shade_one = int32_t{1} << shade_bits;
-  const int64_t one = int64_t{1} << style.subpixel_bits, half = one / 2;
+  const int64_t one = int64_t{1} << style.subpixel_bits;
   Thresholds dither{};
   if constexpr (kDither) dither = thresholds(shade_bits);
+  const U32x4 ramp = {0, 1, 2, 3};
+  // The depth key along this row's centre line, and the lanes of a group of the plane's step.
+  int64_t z_row = plane.start_row(row * one + one / 2, one / 2);
+  const int64_t z_row_step = plane.gy * one, z_column_step = plane.gx * one;
+  const U32x4 z_lanes = ramp * static_cast<uint32_t>(plane.step);
   for (; row < row_end; ++row) {
     if (row >= left.end_row && !left.seek(row)) return;
     if (row >= right.end_row && !right.seek(row)) return;
@@ -275,7 +284,7 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       if constexpr (kShading == Shading::Gouraud)
         shade = span_value(l.shade, r.shade, width, prestep);
       if constexpr (kDepthTest)
-        z = plane.span_key(plane.at(x_begin * one + half, row * one + half), x_end - x_begin);
+        z = plane.span_key(plane.key_at(z_row + z_column_step * x_begin), x_end - x_begin);
       int32_t* zrow = nullptr;
       if constexpr (kDepthTest) zrow = depth->row(row);
       const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
@@ -285,11 +294,12 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       // what they read. Lane k of a group at x holds value + (x + k - x_begin) step, which is
       // what x + k - x_begin single steps reach (uint32 lanes: wrap-around adds).
       const int x0 = x_begin & ~3;
-      const U32x4 ramp = {0, 1, 2, 3};
       const U32x4 s_step4 = U32x4{} + 4u * static_cast<uint32_t>(shade.step);
       const U32x4 z_step4 = U32x4{} + 4u * static_cast<uint32_t>(z.step);
       U32x4 s4 = static_cast<uint32_t>(shade.start) + (ramp - (x_begin - x0)) * static_cast<uint32_t>(shade.step);
-      U32x4 z4 = static_cast<uint32_t>(z.start) + (ramp - (x_begin - x0)) * static_cast<uint32_t>(z.step);
+      // (lane - (x_begin - x0)) step + start, with the plane's lanes unless span_key shortened it.
+      U32x4 z4 = (z.step == plane.step ? z_lanes : ramp * static_cast<uint32_t>(z.step)) +
+                 (static_cast<uint32_t>(z.start) - static_cast<uint32_t>(x_begin - x0) * static_cast<uint32_t>(z.step));
       const I32x4 add4 = kDither ? I32x4{threshold[0], threshold[1], threshold[2], threshold[3]}
                                  : I32x4{} + shade_one / 2;
       // Which lanes are pixels of the span: lane - x_begin < width as unsigned numbers, one
@@ -329,6 +339,7 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
     }
     left.edge.step();
     right.edge.step();
+    if constexpr (kDepthTest) z_row += z_row_step;
   }
 }
 
