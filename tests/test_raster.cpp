@@ -101,6 +101,22 @@ TEST(Raster, FrontFacesHavePositiveArea) {
   EXPECT_EQ(signed_area2(cw.data(), 4), 2 * 100 * kSubpixelOne * kSubpixelOne);
 }
 
+// The cull's form (corners through an index list; quads by their diagonals) is the same
+// sum as the plain one, for any corners up to the coordinate limit.
+TEST(Raster, SignedAreaThroughIndicesIsThePlainSum) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int32_t> coordinate(-(kMaxScreenCoord - 1), kMaxScreenCoord - 1);
+  std::vector<ScreenVertex> pool(64);
+  for (int trial = 0; trial < 20000; ++trial) {
+    for (ScreenVertex& p : pool) p = {coordinate(rng), coordinate(rng), 0, 0};
+    const int n = 3 + trial % 6;
+    std::vector<uint32_t> index(n);
+    std::vector<ScreenVertex> corners(n);
+    for (int k = 0; k < n; ++k) corners[k] = pool[index[k] = static_cast<uint32_t>(rng() % pool.size())];
+    ASSERT_EQ(signed_area2(pool.data(), index.data(), n), signed_area2(corners.data(), n)) << trial;
+  }
+}
+
 TEST(Raster, CentresOnLeftAndTopEdgesAreInsideRightAndBottomOutside) {
   // Edges exactly through pixel centres: x = 2.5 and 6.5, y = 3.5 and 7.5.
   const auto written = coverage({at(2.5, 3.5), at(2.5, 7.5), at(6.5, 7.5), at(6.5, 3.5)});

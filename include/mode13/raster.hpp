@@ -58,6 +58,10 @@ inline int64_t signed_area2(const ScreenVertex* v, int count) {
 }
 
 inline int64_t signed_area2(const ScreenVertex* v, const uint32_t* index, int count) {
+  if (count == 4) {  // the same sum, as the cross product of the diagonals: two products
+    const ScreenVertex &a = v[index[0]], &b = v[index[1]], &c = v[index[2]], &d = v[index[3]];
+    return (int64_t{c.y} - a.y) * (int64_t{d.x} - b.x) - (int64_t{c.x} - a.x) * (int64_t{d.y} - b.y);
+  }
   int64_t sum = 0;
   for (int i = 0, j = count - 1; i < count; j = i++)
     sum += int64_t{v[index[i]].x} * v[index[j]].y - int64_t{v[index[j]].x} * v[index[i]].y;
