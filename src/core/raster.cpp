@@ -188,7 +188,7 @@ Thresholds thresholds(int shade_bits) {
 // along the edges.
 constexpr int64_t kMaxGradient = int64_t{1} << 39;
 struct DepthPlane {
-  int bits = 0;
+  int bits = 1;  // (a default plane, no depth test: never read, but its shifts stay defined)
   int64_t x0 = 0, y0 = 0, key0 = 0;
   int64_t gx = 0, gy = 0;
   int64_t low = 0, high = 0;
@@ -263,7 +263,8 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
   if constexpr (kDither) dither = thresholds(shade_bits);
   const U32x4 ramp = {0, 1, 2, 3};
   // The depth key along this row's centre line, and the lanes of a group of the plane's step.
-  int64_t z_row = plane.start_row(row * one + one / 2, one / 2);
+  int64_t z_row = 0;
+  if constexpr (kDepthTest) z_row = plane.start_row(row * one + one / 2, one / 2);
   const int64_t z_row_step = plane.gy * one, z_column_step = plane.gx * one;
   const U32x4 z_lanes = ramp * static_cast<uint32_t>(plane.step);
   for (; row < row_end; ++row) {
