@@ -51,6 +51,15 @@ constexpr const char* kHelp =
     "P palette  E ramp editor  [ ] ramp\n"
     "editor: r/R g/G b/B less/more colour\n"
     "D dark/lit end  c/C gamma  W write";
+// With a scene file: the keys that act on every object, without those that are off there.
+constexpr const char* kSceneHelp =
+    "F file/flat/gouraud  arrows move light\n"
+    "+/- ambient  R [ ] ramp to edit\n"
+    "Space pause  S screenshot  H overlay\n"
+    "drag: turn  F11/Alt+Enter fullscreen\n"
+    "P palette  E ramp editor  Esc quit\n"
+    "editor: r/R g/G b/B less/more colour\n"
+    "D dark/lit end  c/C gamma  W write";
 
 // Breaks a message into lines of the overlay's width, at spaces where it can.
 std::string wrap(const std::string& text) {
@@ -278,7 +287,8 @@ struct Demo {
   void draw_overlay(double fps, long render_us, long present_us, const DrawStats& stats) {
     if (overlay < 2) {
       std::ostringstream s;
-      s << static_cast<int>(fps + 0.5) << " fps  render " << render_us << " us  present " << present_us
+      // No fps yet (a paused demo draws only when something changes): a dash.
+      s << (fps > 0 ? std::to_string(static_cast<int>(fps + 0.5)) : std::string("-")) << " fps  render " << render_us << " us  present " << present_us
         << " us\n"
         << stats.drawn << " drawn  " << stats.culled << " culled\n"
         << (source && !all_shading ? "file shading" : shading_name()) << "  ambient " << scene.ambient
@@ -286,7 +296,7 @@ struct Demo {
       platform::draw_text(*frame, 2, 2, s.str(), kInk, kShadow);
     }
     if (overlay == 1) {
-      platform::draw_text(*frame, 2, 4 * platform::kTextLineHeight, kHelp, kInk, kShadow);
+      platform::draw_text(*frame, 2, 4 * platform::kTextLineHeight, source ? kSceneHelp : kHelp, kInk, kShadow);
     } else {
       if (show_chart)
         platform::draw_palette_chart(*frame, 0, 4 * platform::kTextLineHeight,
