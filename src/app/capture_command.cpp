@@ -57,7 +57,7 @@ Command add_capture_command(CLI::App& app) {
     std::string size = "640x480";
     Aspect aspect = Aspect::Display4x3;
     bool timing = false;
-    bool explain = false, no_skips = false;
+    SkipOptions skips;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand(
@@ -81,8 +81,7 @@ Command add_capture_command(CLI::App& app) {
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, Aspect>{{"4:3", Aspect::Display4x3}, {"square", Aspect::Square}}));
   c->add_flag("--timing", state->timing, "print the median times of present (draw calls, glFinish) and read-back");
-  c->add_flag("--explain", state->explain, "print what the scene's analysis skips, per object (as render)");
-  c->add_flag("--no-skips", state->no_skips, "with --scene: draw every object fully (the frames are the same)");
+  add_skip_options(*c, state->skips);
 
   return [state] {
     State& s = *state;
@@ -93,8 +92,7 @@ Command add_capture_command(CLI::App& app) {
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
-      source.set_skips(!s.no_skips);
-      if (s.explain) std::cout << source.explain();
+      apply_skip_options(source, s.skips);
       const Palette& palette = source.palette();
       if (!gif) {
         std::error_code e;

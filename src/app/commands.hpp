@@ -84,6 +84,15 @@ class FrameSource {
   Palette palette_;
 };
 
+// --explain and --no-skips, for the subcommands that draw through a FrameSource.
+struct SkipOptions {
+  bool explain = false;   // print what the scene's analysis skips
+  bool no_skips = false;  // draw every object fully (the frames are the same)
+};
+void add_skip_options(CLI::App& command, SkipOptions& options);
+// Sets the source's skips from the options and prints its explain() text when asked.
+void apply_skip_options(FrameSource& source, const SkipOptions& options);
+
 Command add_render_command(CLI::App& app);
 Command add_capture_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);

@@ -188,20 +188,29 @@ std::string FrameSource::explain() const {
   return out.str();
 }
 
+void add_skip_options(CLI::App& c, SkipOptions& options) {
+  c.add_flag("--explain", options.explain, "print what the scene's analysis skips, per object");
+  c.add_flag("--no-skips", options.no_skips, "with --scene: draw every object fully (the frames are the same)");
+}
+
+void apply_skip_options(FrameSource& source, const SkipOptions& options) {
+  source.set_skips(!options.no_skips);
+  if (options.explain) std::cout << source.explain();
+}
+
 Command add_render_command(CLI::App& app) {
   struct State {
     SceneOptions scene;
     int frames = 1;
     std::string out, indices;
     std::string scene_file;
-    bool explain = false, no_skips = false;
+    SkipOptions skips;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand("render", "draw frames offscreen; write the last as PNG and/or raw indices");
   add_scene_options(*c, state->scene);
   add_scene_file_option(*c, state->scene_file);
-  c->add_flag("--explain", state->explain, "print what the scene's analysis skips, per object");
-  c->add_flag("--no-skips", state->no_skips, "with --scene: draw every object fully (the frames are the same)");
+  add_skip_options(*c, state->skips);
   c->add_option("--frames", state->frames, "frames of the spin to draw; the last is written (default: 1)")
       ->check(CLI::Range(1, 10000000));
   c->add_option("--out", state->out, "PNG file for the frame (default: mode13.png when no --indices)");
@@ -213,8 +222,7 @@ Command add_render_command(CLI::App& app) {
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
-      source.set_skips(!s.no_skips);
-      if (s.explain) std::cout << source.explain();
+      apply_skip_options(source, s.skips);
       const Palette& palette = source.palette();
       auto frame = std::make_unique<Frame>();
       auto depth = std::make_unique<DepthBuffer>();
