@@ -18,10 +18,12 @@
 //                        neither leave a gap nor draw a pixel twice. Which pixels are drawn
 //                        is decided in exact integer arithmetic; the screen edges clip
 //                        exactly (a span or row outside the frame is cut, not moved).
-//   Interpolation        shade and depth run along each edge to the row's pixel centre and
-//                        then across the span, prestepped to the first pixel centre; shade
-//                        is rounded to nearest at each pixel. Interpolated values stay
-//                        within the range of the corners' values.
+//   Interpolation        shade runs along each edge to the row's pixel centre and then
+//                        across the span, prestepped to the first pixel centre, and is
+//                        rounded to nearest at each pixel; the depth key (affine on the
+//                        screen) comes from the polygon's plane at each span's first pixel
+//                        centre. Interpolated values stay within the range of the corners'
+//                        values.
 #include <cstdint>
 
 #include "mode13/frame.hpp"
