@@ -11,6 +11,7 @@
 #include "mode13/palette.hpp"
 #include "mode13/pipeline.hpp"
 #include "mode13/prepare.hpp"
+#include "mode13/raster.hpp"
 #include "mode13/scene.hpp"
 #include "mode13/shapes.hpp"
 
@@ -163,7 +164,10 @@ void BM_Frame(benchmark::State& state) {
   MeasureScene& scene = scenes[static_cast<size_t>(state.range(0))];
   Quality quality;
   if (state.range(1) == 1) quality.light_mode = LightMode::PerObject;
-  state.SetLabel(scene.name + (state.range(1) == 1 ? " light=object" : ""));
+  // Third argument: the span loop's lanes (raster.hpp), 0 for the widest the processor has.
+  const int lanes = state.range(2) == 0 ? widest_span_lanes() : static_cast<int>(state.range(2));
+  set_span_lanes(lanes);
+  state.SetLabel(scene.name + (state.range(1) == 1 ? " light=object" : "") + " lanes=" + std::to_string(lanes));
   Yardstick yard(scene);
   const Mesh& mesh = yard.mesh(kPosBits);
   std::vector<DrawParams> params;
@@ -175,13 +179,14 @@ void BM_Frame(benchmark::State& state) {
     for (const DrawParams& p : params) render_frame(mesh, p, 0, *frame, *depth, work);
     benchmark::ClobberMemory();
   }
+  set_span_lanes(widest_span_lanes());
   // Time per frame: one iteration draws every pose.
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(params.size()));
   state.counters["us_per_frame"] = benchmark::Counter(
       static_cast<double>(state.iterations() * params.size()) * 1e-6,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_Frame)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}});
+BENCHMARK(BM_Frame)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}, {0}})->ArgsProduct({{0, 1, 2, 3, 4}, {0}, {4}});
 
 }  // namespace
 }  // namespace mode13

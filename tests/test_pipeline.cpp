@@ -9,6 +9,7 @@
 
 #include "mode13/pipeline.hpp"
 #include "mode13/prepare.hpp"
+#include "mode13/raster.hpp"
 #include "mode13/scene.hpp"
 #include "mode13/shapes.hpp"
 
@@ -251,4 +252,28 @@ TEST(Pipeline, EveryPolygonIsCountedOnce) {
   EXPECT_EQ(s.drawn + s.culled + s.clipped_away, 512);
   EXPECT_GT(s.drawn, 150);
   EXPECT_GT(s.culled, 150);
+}
+
+// Whole frames through both copies of the span loop (raster.hpp): the standard torus, a
+// sphere and a cube turning through many poses, flat and Gouraud, with and without dither.
+TEST(Pipeline, FourAndEightLaneSpansDrawTheSameFrames) {
+  if (widest_span_lanes() == 4) GTEST_SKIP() << "this processor runs only the four-lane copy";
+  for (const char* shape : {"torus", "sphere", "cube"}) {
+    const Mesh mesh = prepare_mesh(builtin_shape(shape));
+    for (int i = 0; i < 48; ++i) {
+      DrawParams p = facing(2.5 + (i % 5) * 0.5);
+      p.shading = i % 2 == 0 ? Shading::Gouraud : Shading::Flat;
+      p.quality.dither = i % 3 == 0;
+      p.yaw = angle_from_degrees(7.5 * i);
+      p.pitch = angle_from_degrees(11.0 * i);
+      p.roll = angle_from_degrees(3.0 * i);
+      Target four, eight;
+      set_span_lanes(4);
+      four.draw(mesh, p);
+      set_span_lanes(widest_span_lanes());
+      eight.draw(mesh, p);
+      ASSERT_GT(covered(*four.frame), 1000) << shape << " pose " << i;
+      ASSERT_TRUE(four.frame->pixels == eight.frame->pixels) << shape << " pose " << i;
+    }
+  }
 }

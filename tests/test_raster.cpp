@@ -377,3 +377,56 @@ TEST(Raster, DepthKeysStayWithinTheCornersRange) {
   }
   EXPECT_GT(checked, 100000);
 }
+
+// The span loop's four- and eight-lane copies (raster.hpp) draw the same pixels and leave the
+// same depth keys, for every fill style: overlapping random polygons, some beyond the
+// screen's edges, flat and Gouraud, dithered or not, with and without the depth test, at
+// every sub-pixel and shade precision.
+TEST(Raster, FourAndEightLaneSpansDrawTheSame) {
+  if (widest_span_lanes() == 4) GTEST_SKIP() << "this processor runs only the four-lane copy";
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(0, 1);
+  int drawn = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    FillStyle style;
+    style.shading = trial % 2 == 0 ? Shading::Gouraud : Shading::Flat;
+    style.dither = trial % 3 == 0;
+    style.base = 32;
+    style.flat_shade = static_cast<uint8_t>(trial % 16);
+    style.subpixel_bits = kMinSubpixelBits + trial % (kMaxSubpixelBits - kMinSubpixelBits + 1);
+    style.shade_bits = kMinShadeBits + trial % (kMaxShadeBits - kMinShadeBits + 1);
+    style.flat_value = static_cast<int32_t>(u(rng) * (kMaxShade << style.shade_bits));
+    const bool depth_test = trial % 4 != 1;
+    std::vector<std::vector<ScreenVertex>> polygons;
+    std::uniform_int_distribution<int32_t> key(1, kDepthNear), shade(0, kMaxShade << style.shade_bits);
+    for (int k = 0; k < 12; ++k) {
+      std::vector<ScreenVertex> v =
+          random_convex(rng, -40 + u(rng) * 400, -30 + u(rng) * 260, 1 + u(rng) * 60, 3 + k % 5);
+      for (ScreenVertex& c : v) {
+        c.x = static_cast<int32_t>(std::lround(double(c.x) / kSubpixelOne * (1 << style.subpixel_bits)));
+        c.y = static_cast<int32_t>(std::lround(double(c.y) / kSubpixelOne * (1 << style.subpixel_bits)));
+        c.shade = shade(rng);
+        c.depth = key(rng);
+      }
+      if (signed_area2(v.data(), static_cast<int>(v.size())) > 0) polygons.push_back(v);
+    }
+    auto draw = [&](int lanes, Frame& frame, DepthBuffer& depth) {
+      set_span_lanes(lanes);
+      frame.clear(7);
+      depth.clear_all();
+      for (const auto& v : polygons)
+        fill_convex(v.data(), static_cast<int>(v.size()), style, frame, depth_test ? &depth : nullptr);
+    };
+    auto frame4 = std::make_unique<Frame>(), frame8 = std::make_unique<Frame>();
+    auto depth4 = std::make_unique<DepthBuffer>(), depth8 = std::make_unique<DepthBuffer>();
+    draw(4, *frame4, *depth4);
+    draw(widest_span_lanes(), *frame8, *depth8);
+    ASSERT_EQ(span_lanes(), 8);
+    for (int p = 0; p < kFramePixels; ++p) {
+      drawn += frame4->pixels[p] != 7;
+      ASSERT_EQ(frame4->pixels[p], frame8->pixels[p]) << "trial " << trial << " pixel " << p;
+      ASSERT_EQ(depth4->depth[p], depth8->depth[p]) << "trial " << trial << " pixel " << p;
+    }
+  }
+  EXPECT_GT(drawn, 400 * 2000);
+}

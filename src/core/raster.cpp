@@ -8,9 +8,12 @@
 #include <cassert>
 #include <cstdlib>
 #include <cstring>
-#if defined(__SSE2__)
-#include <emmintrin.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
 #endif
+// Eight-lane values cross no call outside AVX2 code (fill_rows is inlined into its AVX2
+// copy), so the ABI note GCC gives for them does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 #include "mode13/fixed.hpp"
 #include "mode13/quality.hpp"
@@ -18,34 +21,72 @@
 namespace mode13 {
 namespace {
 
-// Four lanes of the span loop (GCC vector extensions: SSE2 on x86-64, plain code elsewhere).
-typedef int32_t I32x4 __attribute__((vector_size(16)));
-typedef uint32_t U32x4 __attribute__((vector_size(16)));
+// The span loop's lanes (GCC vector extensions): four on SSE2, eight where AVX2 is there
+// to run them (fill_convex picks at run time), plain code elsewhere.
+template <int kLanes>
+struct LaneTypes {
+  typedef int32_t I32 __attribute__((vector_size(4 * kLanes)));
+  typedef uint32_t U32 __attribute__((vector_size(4 * kLanes)));
+};
+template <int kLanes>
+using I32v = typename LaneTypes<kLanes>::I32;
+template <int kLanes>
+using U32v = typename LaneTypes<kLanes>::U32;
 
-// Four pixels of a row widened to lanes (0..255), and lanes (0..255) narrowed back to four
-// pixels: two SSE2 unpacks or packs on x86-64 (where a vector conversion would go lane by
-// lane), plain code elsewhere.
-I32x4 load_pixels(const uint8_t* p) {
+// kLanes pixels of a row widened to lanes (0..255), and lanes (0..255) narrowed back.
+template <int kLanes>
+I32v<kLanes> load_pixels(const uint8_t* p) {
+  I32v<kLanes> v;
+  for (int k = 0; k < kLanes; ++k) v[k] = p[k];
+  return v;
+}
+template <int kLanes>
+void store_pixels(uint8_t* p, I32v<kLanes> v) {
+  for (int k = 0; k < kLanes; ++k) p[k] = static_cast<uint8_t>(v[k]);
+}
 #if defined(__SSE2__)
+// Two SSE2 unpacks or packs, where a vector conversion would go lane by lane.
+template <>
+I32v<4> load_pixels<4>(const uint8_t* p) {
   int32_t word;
   std::memcpy(&word, p, sizeof word);
   const __m128i zero = _mm_setzero_si128();
-  return reinterpret_cast<I32x4>(
+  return reinterpret_cast<I32v<4>>(
       _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero));
-#else
-  return I32x4{p[0], p[1], p[2], p[3]};
-#endif
 }
-
-void store_pixels(uint8_t* p, I32x4 v) {
-#if defined(__SSE2__)
+template <>
+void store_pixels<4>(uint8_t* p, I32v<4> v) {
   const __m128i halves = _mm_packs_epi32(reinterpret_cast<__m128i>(v), reinterpret_cast<__m128i>(v));
   const int32_t word = _mm_cvtsi128_si32(_mm_packus_epi16(halves, halves));
   std::memcpy(p, &word, sizeof word);
-#else
-  for (int k = 0; k < 4; ++k) p[k] = static_cast<uint8_t>(v[k]);
-#endif
 }
+#endif
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) I32v<8> load_pixels_avx2(const uint8_t* p) {
+  int64_t word;
+  std::memcpy(&word, p, sizeof word);
+  return reinterpret_cast<I32v<8>>(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128(word)));
+}
+__attribute__((target("avx2"))) void store_pixels_avx2(uint8_t* p, I32v<8> v) {
+  const __m256i w = reinterpret_cast<__m256i>(v);
+  const __m128i halves = _mm_packus_epi32(_mm256_castsi256_si128(w), _mm256_extracti128_si256(w, 1));
+  const int64_t word = _mm_cvtsi128_si64(_mm_packus_epi16(halves, halves));
+  std::memcpy(p, &word, sizeof word);
+}
+#endif
+
+template <int kLanes>
+struct Pixels {
+  static I32v<kLanes> load(const uint8_t* p) { return load_pixels<kLanes>(p); }
+  static void store(uint8_t* p, I32v<kLanes> v) { store_pixels<kLanes>(p, v); }
+};
+#if defined(__x86_64__)
+template <>
+struct Pixels<8> {
+  __attribute__((target("avx2"))) static I32v<8> load(const uint8_t* p) { return load_pixels_avx2(p); }
+  __attribute__((target("avx2"))) static void store(uint8_t* p, I32v<8> v) { store_pixels_avx2(p, v); }
+};
+#endif
 
 constexpr int kXFracBits = 16;                    // x of an edge for interpolation: Q16 pixels
 constexpr int64_t kXOne = int64_t{1} << kXFracBits;
@@ -251,22 +292,27 @@ struct DepthPlane {
 };
 
 // kShading picks the per-pixel work at compile time; kDither makes Flat take the Gouraud
-// path with a constant shade, and both add the pixel's threshold before the shift.
-template <Shading kShading, bool kDepthTest, bool kDither>
-void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
-               DepthBuffer* depth, const DepthPlane& plane) {
+// path with a constant shade, and both add the pixel's threshold before the shift. kLanes
+// pixels go at a time; the loop is inlined into each copy below, compiled for its lanes.
+template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
+[[gnu::always_inline]] inline void fill_rows(Chain& left, Chain& right, int row, int row_end,
+                                             FillStyle style, Frame& frame, DepthBuffer* depth,
+                                             const DepthPlane& plane) {
   constexpr bool kPerPixelShade = kShading == Shading::Gouraud || kDither;
   const int shade_bits = style.shade_bits;
   const int32_t shade_one = int32_t{1} << shade_bits;
   const int64_t one = int64_t{1} << style.subpixel_bits;
   Thresholds dither{};
   if constexpr (kDither) dither = thresholds(shade_bits);
-  const U32x4 ramp = {0, 1, 2, 3};
+  using I32 = I32v<kLanes>;
+  using U32 = U32v<kLanes>;
+  U32 ramp;
+  for (int k = 0; k < kLanes; ++k) ramp[k] = static_cast<uint32_t>(k);
   // The depth key along this row's centre line, and the lanes of a group of the plane's step.
   int64_t z_row = 0;
   if constexpr (kDepthTest) z_row = plane.start_row(row * one + one / 2, one / 2);
   const int64_t z_row_step = plane.gy * one, z_column_step = plane.gx * one;
-  const U32x4 z_lanes = ramp * static_cast<uint32_t>(plane.step);
+  const U32 z_lanes = ramp * static_cast<uint32_t>(plane.step);
   for (; row < row_end; ++row) {
     if (row >= left.end_row && !left.seek(row)) return;
     if (row >= right.end_row && !right.seek(row)) return;
@@ -290,51 +336,52 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
       if constexpr (kDepthTest) zrow = depth->row(row);
       const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
       const int32_t* threshold = dither.t[row & 3];
-      // The span in groups of four pixels aligned to x = 0 mod 4 (the row's 320 pixels are
+      // The span in groups of kLanes pixels aligned to x = 0 mod kLanes (the row's 320 pixels are
       // whole groups, so no group leaves the row); lanes outside [x_begin, x_end) write back
       // what they read. Lane k of a group at x holds value + (x + k - x_begin) step, which is
       // what x + k - x_begin single steps reach (uint32 lanes: wrap-around adds).
-      const int x0 = x_begin & ~3;
-      const U32x4 s_step4 = U32x4{} + 4u * static_cast<uint32_t>(shade.step);
-      const U32x4 z_step4 = U32x4{} + 4u * static_cast<uint32_t>(z.step);
-      U32x4 s4 = static_cast<uint32_t>(shade.start) + (ramp - (x_begin - x0)) * static_cast<uint32_t>(shade.step);
+      const int x0 = x_begin & ~(kLanes - 1);
+      const U32 s_group_step = U32{} + kLanes * static_cast<uint32_t>(shade.step);
+      const U32 z_group_step = U32{} + kLanes * static_cast<uint32_t>(z.step);
+      U32 s_group = static_cast<uint32_t>(shade.start) + (ramp - (x_begin - x0)) * static_cast<uint32_t>(shade.step);
       // (lane - (x_begin - x0)) step + start, with the plane's lanes unless span_key shortened it.
-      U32x4 z4 = (z.step == plane.step ? z_lanes : ramp * static_cast<uint32_t>(z.step)) +
+      U32 z_group = (z.step == plane.step ? z_lanes : ramp * static_cast<uint32_t>(z.step)) +
                  (static_cast<uint32_t>(z.start) - static_cast<uint32_t>(x_begin - x0) * static_cast<uint32_t>(z.step));
-      const I32x4 add4 = kDither ? I32x4{threshold[0], threshold[1], threshold[2], threshold[3]}
-                                 : I32x4{} + shade_one / 2;
+      I32 add = I32{} + shade_one / 2;
+      if constexpr (kDither)
+        for (int k = 0; k < kLanes; ++k) add[k] = threshold[k & 3];
       // Which lanes are pixels of the span: lane - x_begin < width as unsigned numbers, one
       // signed compare after adding 2^31 to both sides (SSE2 compares signed only).
       constexpr uint32_t kBias = 0x80000000u;
-      const I32x4 width4 = reinterpret_cast<I32x4>(U32x4{} + (static_cast<uint32_t>(x_end - x_begin) + kBias));
-      U32x4 offset4 = ramp - static_cast<uint32_t>(x_begin - x0) + kBias;
+      const I32 width_lanes = reinterpret_cast<I32>(U32{} + (static_cast<uint32_t>(x_end - x_begin) + kBias));
+      U32 offset = ramp - static_cast<uint32_t>(x_begin - x0) + kBias;
       if constexpr (!kDepthTest && !kPerPixelShade) {
         for (int x = x_begin; x < x_end; ++x) pixels[x] = flat;
       } else {
-        for (int x = x0; x < x_end; x += 4) {
-          I32x4 draw = width4 > reinterpret_cast<I32x4>(offset4);  // -1: a pixel of the span
-          offset4 += 4u;
+        for (int x = x0; x < x_end; x += kLanes) {
+          I32 draw = width_lanes > reinterpret_cast<I32>(offset);  // -1: a pixel of the span
+          offset += kLanes;
           if constexpr (kDepthTest) {
-            I32x4 old;
+            I32 old;
             std::memcpy(&old, zrow + x, sizeof old);
-            const I32x4 d = reinterpret_cast<I32x4>(z4);
+            const I32 d = reinterpret_cast<I32>(z_group);
             draw &= d > old;
-            const I32x4 kept = draw ? d : old;
+            const I32 kept = draw ? d : old;
             std::memcpy(zrow + x, &kept, sizeof kept);
-            z4 += z_step4;
+            z_group += z_group_step;
           }
-          I32x4 color = I32x4{} + flat;
+          I32 color = I32{} + flat;
           if constexpr (kPerPixelShade) {
             // Rounded to nearest (threshold 1/2), or dithered; kept to 0..15 either way.
-            I32x4 level = (reinterpret_cast<I32x4>(s4) + add4) >> shade_bits;
+            I32 level = (reinterpret_cast<I32>(s_group) + add) >> shade_bits;
             if constexpr (kDither) {
               level = level < 0 ? 0 : level;
               level = level > kMaxShade ? kMaxShade : level;
             }
             color = level + style.base;
-            s4 += s_step4;
+            s_group += s_group_step;
           }
-          store_pixels(pixels + x, draw ? color : load_pixels(pixels + x));
+          Pixels<kLanes>::store(pixels + x, draw ? color : Pixels<kLanes>::load(pixels + x));
         }
       }
     }
@@ -344,7 +391,40 @@ void fill_rows(Chain& left, Chain& right, int row, int row_end, FillStyle style,
   }
 }
 
+// The rows in groups of four lanes, for any x86-64 (SSE2) or other machine, or of eight
+// in a copy compiled for AVX2, which fill_convex takes where the processor has it. Both
+// compute the same values lane for lane, so the frames are identical.
+template <Shading kShading, bool kDepthTest, bool kDither>
+void fill_rows_4(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
+                 DepthBuffer* depth, const DepthPlane& plane) {
+  fill_rows<kShading, kDepthTest, kDither, 4>(left, right, row, row_end, style, frame, depth, plane);
+}
+#if defined(__x86_64__)
+template <Shading kShading, bool kDepthTest, bool kDither>
+__attribute__((target("avx2"))) void fill_rows_8(Chain& left, Chain& right, int row, int row_end,
+                                                FillStyle style, Frame& frame, DepthBuffer* depth,
+                                                const DepthPlane& plane) {
+  fill_rows<kShading, kDepthTest, kDither, 8>(left, right, row, row_end, style, frame, depth, plane);
+}
+// (At static initialisation, before main, the processor's features must be read first.)
+bool processor_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+const bool kHaveAvx2 = processor_has_avx2();
+#else
+constexpr bool kHaveAvx2 = false;
+#endif
+bool use_eight_lanes = kHaveAvx2;
+
 }  // namespace
+
+int span_lanes() { return use_eight_lanes ? 8 : 4; }
+int widest_span_lanes() { return kHaveAvx2 ? 8 : 4; }
+void set_span_lanes(int lanes) {
+  assert(lanes == 4 || lanes == widest_span_lanes());
+  use_eight_lanes = lanes == 8 && kHaveAvx2;
+}
 
 void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth) {
@@ -383,10 +463,19 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   const bool gouraud = style.shading == Shading::Gouraud;
   const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
   auto rows = [&]<Shading kShading, bool kDepthTest>() {
+#if defined(__x86_64__)
+    if (use_eight_lanes) {
+      if (style.dither)
+        fill_rows_8<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane);
+      else
+        fill_rows_8<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+      return;
+    }
+#endif
     if (style.dither)
-      fill_rows<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane);
+      fill_rows_4<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane);
     else
-      fill_rows<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+      fill_rows_4<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
   };
   if (depth != nullptr) {
     if (gouraud) rows.template operator()<Shading::Gouraud, true>();
