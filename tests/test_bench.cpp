@@ -8,8 +8,10 @@
 #include <sstream>
 #include <vector>
 
+#include "mode13/raster.hpp"
 #include "support.hpp"
 
+using namespace mode13;
 using namespace mode13::testing;
 
 TEST(Bench, QuickWritesACompleteCsv) {
@@ -37,6 +39,18 @@ TEST(Bench, QuickWritesACompleteCsv) {
   }
   EXPECT_EQ(scenes, (std::set<std::string>{"torus", "heavy_torus", "sphere", "cube", "l_prism"}));
   EXPECT_GE(rows, 5 * 10);
+}
+
+// --lanes picks the span loop's copy (raster.hpp); the output says which ran.
+TEST(Bench, LanesPicksTheSpanLoop) {
+  const RunResult four = run_mode13({"bench", "--quick", "--scenes", "cube", "--no-llvmpipe", "--lanes", "4"});
+  ASSERT_EQ(four.status, 0) << four.err;
+  EXPECT_NE(four.out.find("span loop: 4 lanes\n"), std::string::npos) << four.out;
+  const RunResult widest = run_mode13({"bench", "--quick", "--scenes", "cube", "--no-llvmpipe"});
+  ASSERT_EQ(widest.status, 0) << widest.err;
+  EXPECT_NE(widest.out.find("span loop: " + std::to_string(widest_span_lanes()) + " lanes"), std::string::npos)
+      << widest.out;
+  EXPECT_EQ(run_mode13({"bench", "--quick", "--lanes", "5"}).status, 2);
 }
 
 TEST(Bench, UnknownSceneIsAUsageError) {

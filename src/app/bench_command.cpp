@@ -20,6 +20,7 @@
 #include "mode13/files.hpp"
 #include "mode13/measure.hpp"
 #include "mode13/present.hpp"
+#include "mode13/raster.hpp"
 #include "../platform/llvmpipe_timer.hpp"
 #include "../platform/offscreen.hpp"
 
@@ -338,6 +339,7 @@ Command add_bench_command(CLI::App& app) {
     bool quick = false, llvmpipe = true;
     std::string csv, png, assets = MODE13_ASSETS_DIR;
     std::string scene_file;
+    int lanes = 0;  // 0: the widest span loop the processor runs
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand(
@@ -351,6 +353,9 @@ Command add_bench_command(CLI::App& app) {
   c->add_option("--assets", state->assets, "the assets directory (for l_prism.obj)");
   CLI::Option* llvmpipe = c->add_flag("!--no-llvmpipe", state->llvmpipe,
                                       "skip the side-by-side with Mesa's llvmpipe (OSMesa, one thread)");
+  c->add_option("--lanes", state->lanes,
+                "the span loop's lanes: 4 (SSE2) or 8 (AVX2); default the widest this processor runs")
+      ->check(CLI::IsMember({4, 8}));
   c->add_option("--scene", state->scene_file,
                 "time the frames of this TOML scene file instead, skips on and off, and the presenter")
       ->excludes(scenes)
@@ -361,6 +366,12 @@ Command add_bench_command(CLI::App& app) {
   return [state] {
     State& s = *state;
     return run_reporting("bench", [&] {
+      if (s.lanes == 8 && widest_span_lanes() < 8) {
+        std::cerr << "mode13 bench: --lanes 8 needs AVX2, which this processor does not have\n";
+        return kExitUsage;
+      }
+      set_span_lanes(s.lanes == 0 ? widest_span_lanes() : s.lanes);
+      std::printf("span loop: %d lanes%s\n", span_lanes(), span_lanes() == 8 ? " (AVX2)" : "");
       if (!s.scene_file.empty()) return bench_scene(s.scene_file, s.quick);
       const int poses = s.quick ? 2 : 8;
       const int runs = s.quick ? 3 : 11;
