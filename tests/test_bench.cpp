@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -14,11 +15,13 @@
 using namespace mode13;
 using namespace mode13::testing;
 
-TEST(Bench, QuickWritesACompleteCsv) {
+TEST(Bench, QuickWritesACompleteCsvAndAPlot) {
   TempDir dir;
-  const RunResult r = run_mode13({"bench", "--quick", "--csv", dir / "bench.csv"});
+  const RunResult r = run_mode13({"bench", "--quick", "--csv", dir / "bench.csv", "--plot", dir / "bench.png"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("Pareto"), std::string::npos);
+  EXPECT_EQ(read_file(dir / "bench.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "bench.png.plot.d")) << "the plot's working files are left behind";
   std::istringstream csv(read_file(dir / "bench.csv"));
   std::string header;
   std::getline(csv, header);

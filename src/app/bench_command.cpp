@@ -6,6 +6,7 @@
 // instead, its skips (SceneSkips) on and off, and the presenter.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -197,6 +198,52 @@ void print_table(const std::vector<Row>& rows) {
 
 // Two panels, per-pixel and 4x4-box shade error against the summed run time; the Pareto
 // front (mark_pareto) drawn as a line through its points, every point labelled.
+// The names a panel of the plot prints, one per setting ("" for none), so that no two
+// overprint. Each name is a box to the right of its point, in fractions of the panel
+// (a character of the 8-point font is about 1 % of its width, a line 3 % of its height);
+// taking the default first, then the Pareto front, then the rest, a name is printed only
+// where its box meets no box already printed, and that one then says how many it hides
+// ("default +9"; every setting is in the table and the CSV).
+std::vector<std::string> plot_labels(const std::vector<Summary>& s, double Summary::*error) {
+  auto [t_low, t_high] = std::minmax_element(s.begin(), s.end(), [](const Summary& a, const Summary& b) {
+    return a.time_ns < b.time_ns;
+  });
+  auto [e_low, e_high] = std::minmax_element(s.begin(), s.end(), [&](const Summary& a, const Summary& b) {
+    return a.*error < b.*error;
+  });
+  const double t_range = 1.3 * std::max(t_high->time_ns - t_low->time_ns, 1.0);
+  const double e_range = 1.15 * std::max((*e_high).*error - (*e_low).*error, 1e-9);
+  struct Box {
+    double x0, x1, y0, y1;
+  };
+  auto box_of = [&](size_t i, size_t chars) {
+    const double x = (s[i].time_ns - t_low->time_ns) / t_range, y = (s[i].*error - (*e_low).*error) / e_range;
+    return Box{x, x + 0.0095 * (chars + 4), y, y + 0.03};
+  };
+  std::vector<size_t> order(s.size());
+  for (size_t i = 0; i < s.size(); ++i) order[i] = i;
+  auto rank = [&](size_t i) { return s[i].setting == "default" ? 0 : s[i].pareto ? 1 : 2; };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rank(a) < rank(b); });
+  std::vector<size_t> printed;
+  std::vector<int> hidden(s.size(), 0);
+  for (size_t i : order) {
+    const Box mine = box_of(i, s[i].setting.size());
+    bool clear = true;
+    for (size_t j : printed) {
+      const Box other = box_of(j, s[j].setting.size());
+      if (mine.x0 < other.x1 && other.x0 < mine.x1 && mine.y0 < other.y1 && other.y0 < mine.y1) {
+        ++hidden[j];
+        clear = false;
+        break;
+      }
+    }
+    if (clear) printed.push_back(i);
+  }
+  std::vector<std::string> labels(s.size());
+  for (size_t i : printed) labels[i] = s[i].setting + (hidden[i] > 0 ? " +" + std::to_string(hidden[i]) : "");
+  return labels;
+}
+
 void plot(const std::string& png, const std::vector<Summary>& summary, const std::string& title) {
   const std::string dir = png + ".plot.d";
   std::filesystem::create_directories(dir);
@@ -205,9 +252,12 @@ void plot(const std::string& png, const std::vector<Summary>& summary, const std
     std::vector<Summary> sorted = summary;
     std::sort(sorted.begin(), sorted.end(),
               [](const Summary& a, const Summary& b) { return a.time_ns < b.time_ns; });
-    for (const Summary& s : sorted) {
+    const std::vector<std::string> shade_labels = plot_labels(sorted, &Summary::shade);
+    const std::vector<std::string> box_labels = plot_labels(sorted, &Summary::box);
+    for (size_t i = 0; i < sorted.size(); ++i) {
+      const Summary& s = sorted[i];
       all << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << ' ' << s.coverage << " \""
-          << s.setting << "\"\n";
+          << shade_labels[i] << "\" \"" << box_labels[i] << "\"\n";
       if (s.pareto)
         front << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << " \"" << s.setting << "\"\n";
     }
@@ -216,7 +266,7 @@ void plot(const std::string& png, const std::vector<Summary>& summary, const std
   script << "set terminal pngcairo size 1400,700 font ',10' noenhanced\n"
          << "set output '" << png << "'\n"
          << "set multiplot layout 1,2 title '" << title << "'\n"
-         << "set grid\nset key top right\n"
+         << "set grid\nset key top right\nset offsets 0, graph 0.12, 0, 0\n"
          << "set xlabel 'run time: one frame of each scene, us (median)'\n"
          << "set ylabel 'shade error, mean over pixels both cover'\n"
          << "set title 'per pixel'\n"
@@ -226,7 +276,7 @@ void plot(const std::string& png, const std::vector<Summary>& summary, const std
          << "set ylabel 'shade error after a 4x4 box filter, mean'\n"
          << "set title 'after a 4x4 box filter'\n"
          << "plot '" << dir << "/all.dat' using 1:3 with points pt 7 ps 1 lc rgb '#4060c0' title 'setting', \\\n"
-         << "  '' using 1:3:5 with labels offset 0.8,0.4 left font ',8' notitle, \\\n"
+         << "  '' using 1:3:6 with labels offset 0.8,0.4 left font ',8' notitle, \\\n"
          << "  '" << dir << "/front.dat' using 1:3 with linespoints pt 6 ps 2.2 lw 2 lc rgb '#d02020' title 'Pareto front (per-pixel)'\n"
          << "unset multiplot\n";
   script.close();
