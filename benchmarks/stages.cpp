@@ -13,6 +13,7 @@
 #include "mode13/prepare.hpp"
 #include "mode13/raster.hpp"
 #include "mode13/scene.hpp"
+#include "mode13/scene_file.hpp"
 #include "mode13/shapes.hpp"
 
 namespace mode13 {
@@ -187,6 +188,30 @@ void BM_Frame(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_Frame)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}, {0}})->ArgsProduct({{0, 1, 2, 3, 4}, {0}, {4}});
+
+// assets/scenes/backdrop.toml (a wall fills the view behind a torus), frames 0..7 in turn
+// with one Workspace: SceneSkips::background off (0) or on (1), the other skips on.
+void BM_Backdrop(benchmark::State& state) {
+  static const SceneFile scene = load_scene_file(std::string(MODE13_ASSETS_DIR) + "/scenes/backdrop.toml");
+  static const std::vector<Mesh> meshes = [] {
+    Warnings warnings;
+    return load_scene_file_meshes(scene, warnings);
+  }();
+  std::vector<std::vector<SceneItem>> frames;
+  for (int i = 0; i < 8; ++i) frames.push_back(scene_items(scene, meshes, i));
+  const SceneSkips skips{.bounds = true, .relight = true, .background = state.range(0) == 1};
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  Workspace work;
+  for (auto _ : state) {
+    for (const auto& items : frames) render_scene(items, 0, *frame, *depth, work, skips);
+    benchmark::ClobberMemory();
+  }
+  state.counters["us_per_frame"] = benchmark::Counter(
+      static_cast<double>(state.iterations() * frames.size()) * 1e-6,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Backdrop)->Arg(0)->Arg(1);
 
 }  // namespace
 }  // namespace mode13

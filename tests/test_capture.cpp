@@ -68,7 +68,7 @@ TEST(Capture, SquareAt320x200EqualsRenderPixelForPixel) {
 // render --scene --frames k, frame for frame.
 TEST(Capture, SceneFilesAt320x200EqualRenderPixelForPixel) {
   constexpr int kFrames = 3;
-  for (const char* name : {"one_torus", "several", "static", "off_screen", "near_plane"}) {
+  for (const char* name : {"one_torus", "several", "static", "off_screen", "near_plane", "backdrop"}) {
     TempDir dir;
     const std::vector<std::string> scene = {"--scene", std::string(MODE13_SOURCE_DIR) + "/assets/scenes/" + name + ".toml"};
     const RunResult r = capture({"--frames", std::to_string(kFrames), "--size", "320x200", "--aspect", "square",

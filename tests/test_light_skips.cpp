@@ -100,7 +100,7 @@ std::string render_one(const Mesh& mesh, const DrawParams& p) {
   return render_items(std::span(&item, 1), 0, work, {});
 }
 
-const char* const kExampleScenes[] = {"one_torus", "several", "static", "off_screen", "near_plane"};
+const char* const kExampleScenes[] = {"one_torus", "several", "static", "off_screen", "near_plane", "backdrop"};
 
 SceneFile example_scene(const std::string& name) {
   return load_scene_file(std::string(MODE13_SOURCE_DIR) + "/assets/scenes/" + name + ".toml");

@@ -430,3 +430,56 @@ TEST(Raster, FourAndEightLaneSpansDrawTheSame) {
   }
   EXPECT_GT(drawn, 400 * 2000);
 }
+
+// fill_convex says it covered the whole frame only when it did: big polygons around the
+// frame, some covering it, some missing a corner pixel by a hair, slightly non-convex ones,
+// with and without the depth test (keys of 0 included). Whenever it says so, every pixel of
+// a frame full of another index has been drawn.
+TEST(Raster, AWholeFrameCoverIsReportedOnlyWhenEveryPixelIsDrawn) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  int covers = 0, misses = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    // Corners on an ellipse around the frame's centre, large enough to reach past its
+    // corners in most trials (radius 185..215 against the corners' 188.7), some jittered
+    // a hair inwards.
+    const int n = 3 + trial % 6;
+    std::vector<ScreenVertex> v;
+    const double spin = u(rng) * 6.283185307179586;
+    const double r = (trial % 3 == 0 ? 188 + u(rng) * 2 : 185 + u(rng) * 30) * (n == 3 ? 2.1 : n == 4 ? 1.45 : 1.2);
+    for (int k = 0; k < n; ++k) {
+      const double a = spin - 6.283185307179586 * k / n;
+      v.push_back(at(160 + r * 1.7 * std::cos(a) / 1.7, 100 + r * 0.62 * std::sin(a)));
+    }
+    if (trial % 7 == 0) v[0].x += static_cast<int32_t>(u(rng) * 3 * kSubpixelOne);  // perhaps a dent
+    if (signed_area2(v.data(), n) <= 0) continue;
+    const bool depth_test = trial % 2 == 0;
+    for (ScreenVertex& c : v) c.depth = trial % 5 == 0 ? static_cast<int32_t>(rng() % 3) : 1000;
+    frame->clear(7);
+    depth->clear_all();
+    const bool said = fill_convex(v.data(), n, {Shading::Flat, 16, 5}, *frame, depth_test ? depth.get() : nullptr);
+    int undrawn = 0;
+    for (uint8_t p : frame->pixels) undrawn += p == 7;
+    if (said) {
+      ++covers;
+      ASSERT_EQ(undrawn, 0) << "trial " << trial;
+    } else {
+      misses += undrawn > 0;
+    }
+  }
+  EXPECT_GT(covers, 300);
+  EXPECT_GT(misses, 300);
+  // A rectangle on the frame's outline covers it (every centre strictly inside); one whose
+  // left edge runs through column 0's centres is not reported (a centre on an edge), nor
+  // one a pixel short of the right edge.
+  auto rect = [](double x0, double y0, double x1, double y1) {
+    return std::vector<ScreenVertex>{at(x0, y0), at(x0, y1), at(x1, y1), at(x1, y0)};  // a front face
+  };
+  for (const auto& [v, want] : {std::pair{rect(0, 0, 320, 200), true}, std::pair{rect(0.5, 0, 320, 200), false},
+                                std::pair{rect(0, 0, 319, 200), false}, std::pair{rect(-90, -50, 500, 260), true}}) {
+    frame->clear(7);
+    EXPECT_EQ(fill_convex(v.data(), 4, {Shading::Flat, 16, 5}, *frame, nullptr), want);
+  }
+}

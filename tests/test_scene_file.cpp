@@ -50,7 +50,7 @@ std::string render_frame_of(const SceneFile& scene, int frame_index, bool skips 
   return render_items(scene_items(scene, meshes, frame_index), static_cast<uint8_t>(scene.background), skips);
 }
 
-const char* const kExampleScenes[] = {"one_torus", "several", "static", "off_screen", "near_plane"};
+const char* const kExampleScenes[] = {"one_torus", "several", "static", "off_screen", "near_plane", "backdrop"};
 
 SceneFile example_scene(const std::string& name) {
   return load_scene_file(std::string(MODE13_SOURCE_DIR) + "/assets/scenes/" + name + ".toml");
@@ -199,7 +199,11 @@ TEST(SceneRender, EveryExampleSceneDrawsEachOfItsObjects) {
       ++per_ramp[index >> 4];
     }
     EXPECT_GT(covered, 2000) << name;
-    EXPECT_LT(covered, 64000) << name;
+    if (name == "backdrop") {
+      EXPECT_EQ(covered, 64000) << "the wall fills the frame";
+    } else {
+      EXPECT_LT(covered, 64000) << name;
+    }
     int expected_total = 0;
     // Every object in view shows; those the analysis finds outside it (off_screen.toml has
     // two, on ramps of their own) show nothing.
@@ -364,4 +368,72 @@ TEST(SceneSkips, ExplainSaysWhatIsSkipped) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("depth test off (closed convex: culling alone is exact)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("z-buffer: skipped (one closed convex object)"), std::string::npos) << r.out;
+}
+
+// ---- SceneSkips::background -------------------------------------------------------------
+
+namespace {
+
+// Frames 0..count-1 of a scene drawn in turn with one Workspace, with the background skip
+// on or off. Before each frame the frame buffer is filled with noise, so that a clear that
+// was skipped where it was needed would show.
+struct BackgroundRun {
+  std::vector<std::string> frames;
+  int skipped = 0, redrawn = 0;
+};
+BackgroundRun run_background(const SceneFile& scene, int count, bool skip) {
+  Warnings warnings;
+  const std::vector<Mesh> meshes = load_scene_file_meshes(scene, warnings);
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  Workspace work;
+  std::mt19937 rng(5);
+  BackgroundRun run;
+  for (int i = 0; i < count; ++i) {
+    for (uint8_t& p : frame->pixels) p = static_cast<uint8_t>(rng());
+    const std::vector<SceneItem> items = scene_items(scene, meshes, i);
+    const DrawStats s = render_scene(items, static_cast<uint8_t>(scene.background), *frame, *depth, work,
+                                     {.bounds = true, .relight = true, .background = skip});
+    run.frames.emplace_back(frame->pixels.begin(), frame->pixels.end());
+    run.skipped += s.clear_skipped;
+    run.redrawn += s.redrawn;
+  }
+  return run;
+}
+
+}  // namespace
+
+// Every example scene draws the same frames with the skip on and off; the backdrop's wall
+// covers every frame, so after the first the clear is skipped every time.
+TEST(BackgroundSkip, ExampleScenesDrawTheSameFramesWithAndWithout) {
+  for (const std::string name : kExampleScenes) {
+    const SceneFile scene = example_scene(name);
+    const BackgroundRun on = run_background(scene, 60, true), off = run_background(scene, 60, false);
+    for (size_t i = 0; i < on.frames.size(); ++i) ASSERT_EQ(on.frames[i], off.frames[i]) << name << " frame " << i;
+    EXPECT_EQ(off.skipped, 0);
+    EXPECT_EQ(on.redrawn, 0) << name;
+    EXPECT_EQ(on.skipped, name == "backdrop" ? 59 : 0) << name;
+  }
+}
+
+// A wall that turns (3 degrees a frame): it covers the frame while it faces the camera, then
+// no longer, then is culled, then covers again. The frame where the cover ends was drawn without a clear on the
+// last frame's word and is drawn again, cleared; every frame equals the unskipped one.
+TEST(BackgroundSkip, AWallThatTurnsAwayIsDrawnAgainWhereTheCoverEnds) {
+  const SceneFile scene = parse_scene_file(R"(
+[[object]]
+mesh = ")" + std::string(MODE13_SOURCE_DIR) + R"(/assets/wall.obj"
+fit = false
+shading = "flat"
+position = [0, 0, -10]
+spin = [3, 0, 0]
+
+[[object]]
+shape = "sphere"
+position = [0, 0, -4]
+)", "turning.toml");
+  const BackgroundRun on = run_background(scene, 240, true), off = run_background(scene, 240, false);
+  for (size_t i = 0; i < on.frames.size(); ++i) ASSERT_EQ(on.frames[i], off.frames[i]) << "frame " << i;
+  EXPECT_EQ(on.redrawn, 2) << "the cover ends once a turn, and 240 frames are two turns";
+  EXPECT_GT(on.skipped, 20);
 }

@@ -78,6 +78,9 @@ struct DrawStats {
   int culled = 0;         // back faces (and faces seen exactly edge-on)
   int clipped_away = 0;   // wholly behind the near plane
   int shades_reused = 0;  // objects whose Gouraud shades were kept from before (SceneSkips)
+  bool covered = false;   // a polygon covered the whole frame (fill_convex, raster.hpp)
+  bool clear_skipped = false;  // render_scene drew without clearing the frame (SceneSkips)
+  bool redrawn = false;        // ... found the frame not covered, and drew it again cleared
 };
 
 // One object's Gouraud shades kept between frames (SceneSkips::relight), with everything
@@ -112,6 +115,7 @@ struct Workspace {
   std::vector<uint8_t> vertex_shade_known;  // which of them are computed (lazy: pipeline.cpp)
   std::vector<uint8_t> outside;         // clip planes each position is outside of
   std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
+  bool last_frame_covered = false;      // render_scene's last frame (SceneSkips::background)
 };
 
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params);
@@ -184,6 +188,11 @@ struct SceneSkips {
   bool bounds = false;   // Bounds::Outside: not drawn; Bounds::Inside: no clip tests
   bool relight = false;  // an object's Gouraud shades are reused from the previous frame of
                          // the same Workspace while their ShadeCache::Key is unchanged
+  // The frame is not cleared to the background when the Workspace's last frame was wholly
+  // covered by one polygon (DrawStats::covered: a wall or floor filling the view). The
+  // frame is then checked: when no polygon covered it this time, it is cleared and drawn
+  // again, so the skip never shows (it costs a second draw on the frame where the cover ends).
+  bool background = false;
 };
 
 // One frame of several objects: clears the frame to the background once, the depth buffer

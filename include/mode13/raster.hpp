@@ -88,7 +88,13 @@ struct FillStyle {
 // Fills a convex front-facing polygon of 3..kMaxFillCorners corners. With depth != nullptr,
 // a pixel is drawn only where its depth key is greater than the buffer's, which it then
 // takes.
-void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+// Returns whether the polygon covers the whole frame: it is convex, every pixel centre of
+// the frame lies strictly inside it, and with a depth test no corner's key is 0. Then
+// every pixel holds a value drawn in this frame after the fill — the polygon's, or, where
+// the depth test failed, a nearer one drawn before it (the buffer held 0, "nothing drawn",
+// at the frame's start) — so the frame's background was nowhere needed
+// (SceneSkips::background).
+bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth);
 
 inline constexpr int kMaxFillCorners = 80;

@@ -58,7 +58,7 @@ class FrameSource {
   DrawStats render(int frame_index, Frame& frame, DepthBuffer& depth, Workspace& work) const;
   const Palette& palette() const { return palette_; }
   // Scene files only: the skips of SceneSkips (on unless turned off).
-  void set_skips(bool on) { skips_.bounds = skips_.relight = on; }
+  void set_skips(bool on) { skips_.bounds = skips_.relight = skips_.background = on; }
   // What the analysis of the scene can skip, one line each (the --explain text).
   std::string explain() const;
 
@@ -76,7 +76,7 @@ class FrameSource {
                          Workspace& work) const;
 
  private:
-  SceneSkips skips_{.bounds = true, .relight = true};
+  SceneSkips skips_{.bounds = true, .relight = true, .background = true};
   const SceneOptions& options_;
   bool from_file_ = false;
   SceneFile file_;

@@ -185,6 +185,18 @@ std::string FrameSource::explain() const {
     out << '\n';
   }
   out << "z-buffer: " << (any_depth ? "cleared and tested" : "skipped (one closed convex object)") << '\n';
+  if (from_file_) {
+    // Frame 0 drawn to see whether one polygon covers it (SceneSkips::background).
+    auto frame = std::make_unique<Frame>();
+    auto depth = std::make_unique<DepthBuffer>();
+    Workspace work;
+    const bool covered = render_items(items, *frame, *depth, work).covered;
+    out << "background clear: ";
+    if (!skips_.background) out << "every frame (--no-skips)";
+    else if (covered) out << "skipped while one polygon covers the whole frame (frame 0: one does)";
+    else out << "done (frame 0: no one polygon covers the whole frame)";
+    out << '\n';
+  }
   return out.str();
 }
 

@@ -611,7 +611,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       style.flat_shade = static_cast<uint8_t>(flat_shade(n_dot_l, params.ambient));
       if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, params.ambient, quality.shade_bits);
     }
-    fill_convex(corners.data(), n, style, frame, depth_buffer);
+    if (fill_convex(corners.data(), n, style, frame, depth_buffer)) stats.covered = true;
     ++stats.drawn;
   }
   stats.shades_reused = reused ? 1 : 0;
@@ -632,9 +632,12 @@ bool scene_uses_depth_test(const Mesh& mesh, const DrawParams& params, size_t ob
   return uses_depth_test(mesh, params);
 }
 
-DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Frame& frame,
-                       DepthBuffer& depth, Workspace& work, const SceneSkips& skips) {
-  frame.clear(background);
+namespace {
+
+// render_scene's drawing, over whatever the frame holds (the depth buffer cleared first
+// when any object uses it).
+DrawStats draw_scene(std::span<const SceneItem> items, Frame& frame, DepthBuffer& depth,
+                     Workspace& work, const SceneSkips& skips) {
   bool any_depth = false;
   for (const SceneItem& item : items)
     any_depth = any_depth || scene_uses_depth_test(*item.mesh, item.params, items.size());
@@ -655,8 +658,26 @@ DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Fra
     total.culled += s.culled;
     total.clipped_away += s.clipped_away;
     total.shades_reused += s.shades_reused;
+    total.covered = total.covered || s.covered;
   }
   return total;
+}
+
+}  // namespace
+
+DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Frame& frame,
+                       DepthBuffer& depth, Workspace& work, const SceneSkips& skips) {
+  const bool skip_clear = skips.background && work.last_frame_covered;
+  if (!skip_clear) frame.clear(background);
+  DrawStats stats = draw_scene(items, frame, depth, work, skips);
+  if (skip_clear && !stats.covered) {  // the guess was wrong: draw the frame again, cleared
+    frame.clear(background);
+    stats = draw_scene(items, frame, depth, work, skips);
+    stats.redrawn = true;
+  }
+  stats.clear_skipped = skip_clear && !stats.redrawn;
+  work.last_frame_covered = stats.covered;
+  return stats;
 }
 
 }  // namespace mode13

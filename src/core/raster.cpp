@@ -417,6 +417,31 @@ constexpr bool kHaveAvx2 = false;
 #endif
 bool use_eight_lanes = kHaveAvx2;
 
+// fill_convex's whole-frame test (raster.hpp), for a polygon whose extent already reaches
+// every edge of the frame: convex (no corner turns the wrong way), and the centres of the
+// frame's four corner pixels strictly inside every edge (then so is every pixel centre, in
+// their convex hull), and, with a depth test, every corner's key above 0 (interpolated keys
+// stay within the corners' range).
+bool covers_frame(const ScreenVertex* v, int count, int sub, bool depth_test) {
+  for (int i = 0; i < count; ++i) {
+    const ScreenVertex &a = v[i], &b = v[(i + 1) % count], &c = v[(i + 2) % count];
+    const int64_t turn = (int64_t{b.x} - a.x) * (int64_t{c.y} - b.y) - (int64_t{b.y} - a.y) * (int64_t{c.x} - b.x);
+    if (turn > 0 || (depth_test && a.depth <= 0)) return false;
+  }
+  const int64_t half = int64_t{1} << (sub - 1);
+  const int64_t xs[2] = {half, (int64_t{kFrameWidth} << sub) - half};
+  const int64_t ys[2] = {half, (int64_t{kFrameHeight} << sub) - half};
+  for (int i = 0; i < count; ++i) {
+    const ScreenVertex &a = v[i], &b = v[(i + 1) % count];
+    const int64_t ex = int64_t{b.x} - a.x, ey = int64_t{b.y} - a.y;
+    if (ex == 0 && ey == 0) continue;  // a repeated corner is no edge
+    for (const int64_t px : xs)
+      for (const int64_t py : ys)
+        if (ex * (py - a.y) - ey * (px - a.x) >= 0) return false;  // outside, or on the edge
+  }
+  return true;
+}
+
 }  // namespace
 
 int span_lanes() { return use_eight_lanes ? 8 : 4; }
@@ -426,7 +451,7 @@ void set_span_lanes(int lanes) {
   use_eight_lanes = lanes == 8 && kHaveAvx2;
 }
 
-void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);
   int top = 0, bottom = 0, leftmost = 0, rightmost = 0;
@@ -446,19 +471,21 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
       static_cast<int>(std::max<int64_t>(first_centre_at_or_after(v[top].y, sub), 0));
   const int row_end = static_cast<int>(
       std::min<int64_t>(first_centre_at_or_after(v[bottom].y, sub), kFrameHeight));
-  if (row_begin >= row_end) return;
+  if (row_begin >= row_end) return false;
   // Nor a column (small polygons often fall between pixel centres): the same rule sideways,
   // a centre on the rightmost corner or edge being outside as on a right edge.
   const int64_t column_begin = std::max<int64_t>(first_centre_at_or_after(v[leftmost].x, sub), 0);
   const int64_t column_end = std::min<int64_t>(first_centre_at_or_after(v[rightmost].x, sub), kFrameWidth);
-  if (column_begin >= column_end) return;
+  if (column_begin >= column_end) return false;
+  const bool whole_frame = row_begin == 0 && row_end == kFrameHeight && column_begin == 0 &&
+                           column_end == kFrameWidth && covers_frame(v, count, sub, depth != nullptr);
   if (depth != nullptr)
     depth->mark(static_cast<int>(column_begin), static_cast<int>(column_end), row_begin, row_end);
 
   // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
   Chain left{v, count, +1, top, bottom, sub};
   Chain right{v, count, -1, top, bottom, sub};
-  if (!left.seek(row_begin) || !right.seek(row_begin)) return;
+  if (!left.seek(row_begin) || !right.seek(row_begin)) return false;
 
   const bool gouraud = style.shading == Shading::Gouraud;
   const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
@@ -484,6 +511,7 @@ void fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
     if (gouraud) rows.template operator()<Shading::Gouraud, false>();
     else rows.template operator()<Shading::Flat, false>();
   }
+  return whole_frame;
 }
 
 }  // namespace mode13
