@@ -398,7 +398,12 @@ TEST(Raster, FourAndEightLaneSpansDrawTheSame) {
     style.flat_value = static_cast<int32_t>(u(rng) * (kMaxShade << style.shade_bits));
     const bool depth_test = trial % 4 != 1;
     std::vector<std::vector<ScreenVertex>> polygons;
-    std::uniform_int_distribution<int32_t> key(1, kDepthNear), shade(0, kMaxShade << style.shade_bits);
+    // Now and then Gouraud shades far beyond 0..15 (no valid input has them), levels
+    // beyond 16 bits: the copies keep the pixel to 0..255 alike.
+    const bool wild = trial % 10 == 8;
+    if (wild) style.shade_bits = kMinShadeBits;
+    const int32_t shade_top = wild ? int32_t{1} << 30 : kMaxShade << style.shade_bits;
+    std::uniform_int_distribution<int32_t> key(1, kDepthNear), shade(wild ? -shade_top : 0, shade_top);
     for (int k = 0; k < 12; ++k) {
       std::vector<ScreenVertex> v =
           random_convex(rng, -40 + u(rng) * 400, -30 + u(rng) * 260, 1 + u(rng) * 60, 3 + k % 5);
@@ -451,7 +456,7 @@ TEST(Raster, AWholeFrameCoverIsReportedOnlyWhenEveryPixelIsDrawn) {
     const double r = (trial % 3 == 0 ? 188 + u(rng) * 2 : 185 + u(rng) * 30) * (n == 3 ? 2.1 : n == 4 ? 1.45 : 1.2);
     for (int k = 0; k < n; ++k) {
       const double a = spin - 6.283185307179586 * k / n;
-      v.push_back(at(160 + r * 1.7 * std::cos(a) / 1.7, 100 + r * 0.62 * std::sin(a)));
+      v.push_back(at(160 + r * std::cos(a), 100 + r * 0.62 * std::sin(a)));
     }
     if (trial % 7 == 0) v[0].x += static_cast<int32_t>(u(rng) * 3 * kSubpixelOne);  // perhaps a dent
     if (signed_area2(v.data(), n) <= 0) continue;
@@ -459,6 +464,14 @@ TEST(Raster, AWholeFrameCoverIsReportedOnlyWhenEveryPixelIsDrawn) {
     for (ScreenVertex& c : v) c.depth = trial % 5 == 0 ? static_cast<int32_t>(rng() % 3) : 1000;
     frame->clear(7);
     depth->clear_all();
+    // Now and then a nearer polygon first: where the cover then fails the depth test, the
+    // pixel still holds what was drawn in this frame.
+    if (depth_test && trial % 3 == 1) {
+      const std::vector<ScreenVertex> near = random_convex(rng, 40 + u(rng) * 240, 30 + u(rng) * 140, 5 + u(rng) * 60, 5);
+      std::vector<ScreenVertex> keyed = near;
+      for (ScreenVertex& c : keyed) c.depth = 5000;
+      if (signed_area2(keyed.data(), 5) > 0) fill_convex(keyed.data(), 5, {Shading::Flat, 48, 5}, *frame, depth.get());
+    }
     const bool said = fill_convex(v.data(), n, {Shading::Flat, 16, 5}, *frame, depth_test ? depth.get() : nullptr);
     int undrawn = 0;
     for (uint8_t p : frame->pixels) undrawn += p == 7;

@@ -360,9 +360,17 @@ TEST(SceneSkips, ExplainSaysWhatIsSkipped) {
   EXPECT_NE(r.out.find("object 2 (sphere): vertex normals skipped (flat)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("clip tests skipped"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("z-buffer: cleared and tested"), std::string::npos) << r.out;
-  ASSERT_EQ(run_mode13({"render", "--scene", "assets/scenes/off_screen.toml", "--no-skips", "--explain",
-                        "--indices", dir / "b.raw"}).status, 0);
+  EXPECT_NE(r.out.find("background clear: cleared (frame 0 has no polygon covering the whole frame; "
+                       "each frame is checked)"), std::string::npos) << r.out;
+  r = run_mode13({"render", "--scene", "assets/scenes/off_screen.toml", "--no-skips", "--explain",
+                  "--indices", dir / "b.raw"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("background clear: every frame (--no-skips)"), std::string::npos) << r.out;
   EXPECT_EQ(read_file(dir / "a.raw"), read_file(dir / "b.raw"));
+  r = run_mode13({"render", "--scene", "assets/scenes/backdrop.toml", "--explain", "--indices", dir / "d.raw"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("background clear: skipped while one polygon covers the whole frame (frame 0: one does)"),
+            std::string::npos) << r.out;
 
   r = run_mode13({"render", "--shape", "cube", "--explain", "--indices", dir / "c.raw"});
   ASSERT_EQ(r.status, 0) << r.err;

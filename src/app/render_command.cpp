@@ -194,7 +194,7 @@ std::string FrameSource::explain() const {
     out << "background clear: ";
     if (!skips_.background) out << "every frame (--no-skips)";
     else if (covered) out << "skipped while one polygon covers the whole frame (frame 0: one does)";
-    else out << "done (frame 0: no one polygon covers the whole frame)";
+    else out << "cleared (frame 0 has no polygon covering the whole frame; each frame is checked)";
     out << '\n';
   }
   return out.str();

@@ -672,7 +672,9 @@ DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Fra
   DrawStats stats = draw_scene(items, frame, depth, work, skips);
   if (skip_clear && !stats.covered) {  // the guess was wrong: draw the frame again, cleared
     frame.clear(background);
+    const int reused = stats.shades_reused;  // (the second draw reuses the first's shades)
     stats = draw_scene(items, frame, depth, work, skips);
+    stats.shades_reused = reused;
     stats.redrawn = true;
   }
   stats.clear_skipped = skip_clear && !stats.redrawn;

@@ -5,15 +5,15 @@
 #include "mode13/raster.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cstdlib>
 #include <cstring>
 #if defined(__x86_64__)
 #include <immintrin.h>
+#elif defined(__SSE2__)
+#include <emmintrin.h>
 #endif
-// Eight-lane values cross no call outside AVX2 code (fill_rows is inlined into its AVX2
-// copy), so the ABI note GCC gives for them does not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
 
 #include "mode13/fixed.hpp"
 #include "mode13/quality.hpp"
@@ -21,71 +21,68 @@
 namespace mode13 {
 namespace {
 
-// The span loop's lanes (GCC vector extensions): four on SSE2, eight where AVX2 is there
-// to run them (fill_convex picks at run time), plain code elsewhere.
+// The span loop's lanes (GCC and Clang vector extensions): four, on SSE2 or in plain code,
+// or eight in the copy compiled for AVX2, which fill_convex picks at run time.
 template <int kLanes>
 struct LaneTypes {
   typedef int32_t I32 __attribute__((vector_size(4 * kLanes)));
   typedef uint32_t U32 __attribute__((vector_size(4 * kLanes)));
+  typedef uint8_t U8 __attribute__((vector_size(kLanes)));
 };
 template <int kLanes>
 using I32v = typename LaneTypes<kLanes>::I32;
 template <int kLanes>
 using U32v = typename LaneTypes<kLanes>::U32;
 
-// kLanes pixels of a row widened to lanes (0..255), and lanes (0..255) narrowed back.
+// kLanes pixels of a row widened to lanes, and lanes narrowed back to pixels, each kept to
+// 0..255 (lanes hold 0..255 for any valid input; keeping to it makes every copy agree
+// whatever they hold). The vectors go by reference: a 32-byte vector passed by value to or
+// from code compiled without AVX would change the calling convention (Clang refuses it).
 template <int kLanes>
-I32v<kLanes> load_pixels(const uint8_t* p) {
-  I32v<kLanes> v;
-  for (int k = 0; k < kLanes; ++k) v[k] = p[k];
-  return v;
+void load_pixels(const uint8_t* p, I32v<kLanes>& out) {  // plain code
+  typename LaneTypes<kLanes>::U8 bytes;
+  std::memcpy(&bytes, p, sizeof bytes);
+  out = __builtin_convertvector(bytes, I32v<kLanes>);
 }
 template <int kLanes>
-void store_pixels(uint8_t* p, I32v<kLanes> v) {
-  for (int k = 0; k < kLanes; ++k) p[k] = static_cast<uint8_t>(v[k]);
+void store_pixels(uint8_t* p, const I32v<kLanes>& v) {
+  I32v<kLanes> kept = v < 0 ? 0 : v;
+  kept = kept > 255 ? 255 : kept;
+  const auto bytes = __builtin_convertvector(kept, typename LaneTypes<kLanes>::U8);
+  std::memcpy(p, &bytes, sizeof bytes);
 }
 #if defined(__SSE2__)
-// Two SSE2 unpacks or packs, where a vector conversion would go lane by lane.
+// SSE2 unpacks and packs (signed to 16 bits, then unsigned to 8: 0..255), where a vector
+// conversion would go lane by lane.
 template <>
-I32v<4> load_pixels<4>(const uint8_t* p) {
+inline void load_pixels<4>(const uint8_t* p, I32v<4>& out) {
   int32_t word;
   std::memcpy(&word, p, sizeof word);
   const __m128i zero = _mm_setzero_si128();
-  return reinterpret_cast<I32v<4>>(
-      _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero));
+  out = reinterpret_cast<I32v<4>>(_mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero));
 }
 template <>
-void store_pixels<4>(uint8_t* p, I32v<4> v) {
+inline void store_pixels<4>(uint8_t* p, const I32v<4>& v) {
   const __m128i halves = _mm_packs_epi32(reinterpret_cast<__m128i>(v), reinterpret_cast<__m128i>(v));
   const int32_t word = _mm_cvtsi128_si32(_mm_packus_epi16(halves, halves));
   std::memcpy(p, &word, sizeof word);
 }
 #endif
 #if defined(__x86_64__)
-__attribute__((target("avx2"))) I32v<8> load_pixels_avx2(const uint8_t* p) {
+// Eight lanes, for the AVX2 copy: one widening load; the same two packs as SSE2's.
+template <>
+__attribute__((target("avx2"))) inline void load_pixels<8>(const uint8_t* p, I32v<8>& out) {
   int64_t word;
   std::memcpy(&word, p, sizeof word);
-  return reinterpret_cast<I32v<8>>(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128(word)));
+  out = reinterpret_cast<I32v<8>>(_mm256_cvtepu8_epi32(_mm_cvtsi64_si128(word)));
 }
-__attribute__((target("avx2"))) void store_pixels_avx2(uint8_t* p, I32v<8> v) {
+template <>
+__attribute__((target("avx2"))) inline void store_pixels<8>(uint8_t* p, const I32v<8>& v) {
   const __m256i w = reinterpret_cast<__m256i>(v);
-  const __m128i halves = _mm_packus_epi32(_mm256_castsi256_si128(w), _mm256_extracti128_si256(w, 1));
+  const __m128i halves = _mm_packs_epi32(_mm256_castsi256_si128(w), _mm256_extracti128_si256(w, 1));
   const int64_t word = _mm_cvtsi128_si64(_mm_packus_epi16(halves, halves));
   std::memcpy(p, &word, sizeof word);
 }
-#endif
-
-template <int kLanes>
-struct Pixels {
-  static I32v<kLanes> load(const uint8_t* p) { return load_pixels<kLanes>(p); }
-  static void store(uint8_t* p, I32v<kLanes> v) { store_pixels<kLanes>(p, v); }
-};
-#if defined(__x86_64__)
-template <>
-struct Pixels<8> {
-  __attribute__((target("avx2"))) static I32v<8> load(const uint8_t* p) { return load_pixels_avx2(p); }
-  __attribute__((target("avx2"))) static void store(uint8_t* p, I32v<8> v) { store_pixels_avx2(p, v); }
-};
 #endif
 
 constexpr int kXFracBits = 16;                    // x of an edge for interpolation: Q16 pixels
@@ -294,8 +291,10 @@ struct DepthPlane {
 // kShading picks the per-pixel work at compile time; kDither makes Flat take the Gouraud
 // path with a constant shade, and both add the pixel's threshold before the shift. kLanes
 // pixels go at a time; the loop is inlined into each copy below, compiled for its lanes.
+// False when a chain ran out of edges before row_end (a polygon made slightly non-convex
+// by rounding), and the rows below were left undrawn.
 template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
-[[gnu::always_inline]] inline void fill_rows(Chain& left, Chain& right, int row, int row_end,
+[[gnu::always_inline]] inline bool fill_rows(Chain& left, Chain& right, int row, int row_end,
                                              FillStyle style, Frame& frame, DepthBuffer* depth,
                                              const DepthPlane& plane) {
   constexpr bool kPerPixelShade = kShading == Shading::Gouraud || kDither;
@@ -314,8 +313,8 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
   const int64_t z_row_step = plane.gy * one, z_column_step = plane.gx * one;
   const U32 z_lanes = ramp * static_cast<uint32_t>(plane.step);
   for (; row < row_end; ++row) {
-    if (row >= left.end_row && !left.seek(row)) return;
-    if (row >= right.end_row && !right.seek(row)) return;
+    if (row >= left.end_row && !left.seek(row)) return false;
+    if (row >= right.end_row && !right.seek(row)) return false;
     const EdgeWalker& l = left.edge;
     const EdgeWalker& r = right.edge;
     const int x_begin = std::max<int32_t>(l.column, 0);
@@ -373,7 +372,9 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
           I32 color = I32{} + flat;
           if constexpr (kPerPixelShade) {
             // Rounded to nearest (threshold 1/2), or dithered; kept to 0..15 either way.
-            I32 level = (reinterpret_cast<I32>(s_group) + add) >> shade_bits;
+            // (The add in uint32 lanes, which wrap: the lanes beyond the span's ends hold
+            // values stepped past them.)
+            I32 level = reinterpret_cast<I32>(s_group + reinterpret_cast<U32>(add)) >> shade_bits;
             if constexpr (kDither) {
               level = level < 0 ? 0 : level;
               level = level > kMaxShade ? kMaxShade : level;
@@ -381,7 +382,9 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
             color = level + style.base;
             s_group += s_group_step;
           }
-          Pixels<kLanes>::store(pixels + x, draw ? color : Pixels<kLanes>::load(pixels + x));
+          I32 old_pixels;
+          load_pixels<kLanes>(pixels + x, old_pixels);
+          store_pixels<kLanes>(pixels + x, draw ? color : old_pixels);
         }
       }
     }
@@ -389,45 +392,56 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
     right.edge.step();
     if constexpr (kDepthTest) z_row += z_row_step;
   }
+  return true;
 }
 
 // The rows in groups of four lanes, for any x86-64 (SSE2) or other machine, or of eight
 // in a copy compiled for AVX2, which fill_convex takes where the processor has it. Both
 // compute the same values lane for lane, so the frames are identical.
 template <Shading kShading, bool kDepthTest, bool kDither>
-void fill_rows_4(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
+bool fill_rows_4(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
                  DepthBuffer* depth, const DepthPlane& plane) {
-  fill_rows<kShading, kDepthTest, kDither, 4>(left, right, row, row_end, style, frame, depth, plane);
+  return fill_rows<kShading, kDepthTest, kDither, 4>(left, right, row, row_end, style, frame, depth, plane);
 }
 #if defined(__x86_64__)
 template <Shading kShading, bool kDepthTest, bool kDither>
-__attribute__((target("avx2"))) void fill_rows_8(Chain& left, Chain& right, int row, int row_end,
+__attribute__((target("avx2"))) bool fill_rows_8(Chain& left, Chain& right, int row, int row_end,
                                                 FillStyle style, Frame& frame, DepthBuffer* depth,
                                                 const DepthPlane& plane) {
-  fill_rows<kShading, kDepthTest, kDither, 8>(left, right, row, row_end, style, frame, depth, plane);
+  return fill_rows<kShading, kDepthTest, kDither, 8>(left, right, row, row_end, style, frame, depth, plane);
 }
-// (At static initialisation, before main, the processor's features must be read first.)
-bool processor_has_avx2() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx2");
-}
-const bool kHaveAvx2 = processor_has_avx2();
-#else
-constexpr bool kHaveAvx2 = false;
 #endif
-bool use_eight_lanes = kHaveAvx2;
+
+// Whether the processor runs the AVX2 copy: read once, on first use (libgcc's
+// __builtin_cpu_supports also checks that the system saves the AVX registers).
+bool processor_has_avx2() {
+#if defined(__x86_64__)
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+#else
+  return false;
+#endif
+}
+
+// The copy set_span_lanes asked for, 0 for the widest (the default). Constant-initialised,
+// so no static initialiser elsewhere can see it unset; atomic, so that a fill on another
+// thread is no data race (each polygon reads it once).
+std::atomic<int> chosen_lanes{0};
 
 // fill_convex's whole-frame test (raster.hpp), for a polygon whose extent already reaches
-// every edge of the frame: convex (no corner turns the wrong way), and the centres of the
-// frame's four corner pixels strictly inside every edge (then so is every pixel centre, in
-// their convex hull), and, with a depth test, every corner's key above 0 (interpolated keys
-// stay within the corners' range).
+// every edge of the frame: the centres of the frame's four corner pixels strictly inside
+// every edge (then so is every pixel centre, in their convex hull: each row's span reaches
+// from the left edge of the frame to its right, whatever chain edge bounds it), and, with a
+// depth test, every corner's key above 0 (interpolated keys stay within the corners' range,
+// so each is above the 0 of a pixel nothing has been drawn on). fill_convex adds that the
+// chains reached the last row.
 bool covers_frame(const ScreenVertex* v, int count, int sub, bool depth_test) {
-  for (int i = 0; i < count; ++i) {
-    const ScreenVertex &a = v[i], &b = v[(i + 1) % count], &c = v[(i + 2) % count];
-    const int64_t turn = (int64_t{b.x} - a.x) * (int64_t{c.y} - b.y) - (int64_t{b.y} - a.y) * (int64_t{c.x} - b.x);
-    if (turn > 0 || (depth_test && a.depth <= 0)) return false;
-  }
+  if (depth_test)
+    for (int i = 0; i < count; ++i)
+      if (v[i].depth <= 0) return false;
   const int64_t half = int64_t{1} << (sub - 1);
   const int64_t xs[2] = {half, (int64_t{kFrameWidth} << sub) - half};
   const int64_t ys[2] = {half, (int64_t{kFrameHeight} << sub) - half};
@@ -444,11 +458,14 @@ bool covers_frame(const ScreenVertex* v, int count, int sub, bool depth_test) {
 
 }  // namespace
 
-int span_lanes() { return use_eight_lanes ? 8 : 4; }
-int widest_span_lanes() { return kHaveAvx2 ? 8 : 4; }
+int widest_span_lanes() { return processor_has_avx2() ? 8 : 4; }
+int span_lanes() {
+  const int chosen = chosen_lanes.load(std::memory_order_relaxed);
+  return chosen != 0 ? chosen : widest_span_lanes();
+}
 void set_span_lanes(int lanes) {
   assert(lanes == 4 || lanes == widest_span_lanes());
-  use_eight_lanes = lanes == 8 && kHaveAvx2;
+  chosen_lanes.store(lanes == 8 && !processor_has_avx2() ? 4 : lanes, std::memory_order_relaxed);
 }
 
 bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
@@ -489,29 +506,26 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
 
   const bool gouraud = style.shading == Shading::Gouraud;
   const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
+  const bool eight_lanes = span_lanes() == 8;
   auto rows = [&]<Shading kShading, bool kDepthTest>() {
 #if defined(__x86_64__)
-    if (use_eight_lanes) {
-      if (style.dither)
-        fill_rows_8<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane);
-      else
-        fill_rows_8<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
-      return;
-    }
+    if (eight_lanes)
+      return style.dither
+                 ? fill_rows_8<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
+                 : fill_rows_8<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
 #endif
-    if (style.dither)
-      fill_rows_4<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane);
-    else
-      fill_rows_4<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+    return style.dither
+               ? fill_rows_4<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
+               : fill_rows_4<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
   };
-  if (depth != nullptr) {
-    if (gouraud) rows.template operator()<Shading::Gouraud, true>();
-    else rows.template operator()<Shading::Flat, true>();
-  } else {
-    if (gouraud) rows.template operator()<Shading::Gouraud, false>();
-    else rows.template operator()<Shading::Flat, false>();
-  }
-  return whole_frame;
+  bool finished;
+  if (depth != nullptr)
+    finished = gouraud ? rows.template operator()<Shading::Gouraud, true>()
+                       : rows.template operator()<Shading::Flat, true>();
+  else
+    finished = gouraud ? rows.template operator()<Shading::Gouraud, false>()
+                       : rows.template operator()<Shading::Flat, false>();
+  return whole_frame && finished;
 }
 
 }  // namespace mode13

@@ -17,7 +17,6 @@
 namespace mode13 {
 namespace {
 
-constexpr int kColors = kRamps * kShadesPerRamp;
 constexpr int kDac6Max = 63;  // the VGA DAC's 6-bit channel range 0..63
 
 struct Resolved {
