@@ -88,8 +88,9 @@ struct FillStyle {
 // Fills a convex front-facing polygon of 3..kMaxFillCorners corners. With depth != nullptr,
 // a pixel is drawn only where its depth key is greater than the buffer's, which it then
 // takes.
-// Returns whether the polygon covers the whole frame: it is convex, every pixel centre of
-// the frame lies strictly inside it, and with a depth test no corner's key is 0. Then
+// Returns whether the polygon covers the whole frame: every pixel centre of the frame lies
+// strictly inside each of its edges, its rows were filled to the last, and with a depth
+// test no corner's key is 0. Then
 // every pixel holds a value drawn in this frame after the fill — the polygon's, or, where
 // the depth test failed, a nearer one drawn before it (the buffer held 0, "nothing drawn",
 // at the frame's start) — so the frame's background was nowhere needed
