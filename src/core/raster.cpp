@@ -312,11 +312,18 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
   if constexpr (kDepthTest) z_row = plane.start_row(row * one + one / 2, one / 2);
   const int64_t z_row_step = plane.gy * one, z_column_step = plane.gx * one;
   const U32 z_lanes = ramp * static_cast<uint32_t>(plane.step);
+  // The two edges walked in locals, which no pixel store can alias, so they may stay in
+  // registers; a chain's seek (a new edge) starts it in the chain, copied from there.
+  EdgeWalker l = left.edge, r = right.edge;
   for (; row < row_end; ++row) {
-    if (row >= left.end_row && !left.seek(row)) return false;
-    if (row >= right.end_row && !right.seek(row)) return false;
-    const EdgeWalker& l = left.edge;
-    const EdgeWalker& r = right.edge;
+    if (row >= left.end_row) {
+      if (!left.seek(row)) return false;
+      l = left.edge;
+    }
+    if (row >= right.end_row) {
+      if (!right.seek(row)) return false;
+      r = right.edge;
+    }
     const int x_begin = std::max<int32_t>(l.column, 0);
     const int x_end = std::min<int32_t>(r.column, kFrameWidth);
     if (x_begin < x_end) {
@@ -388,8 +395,8 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
         }
       }
     }
-    left.edge.step();
-    right.edge.step();
+    l.step();
+    r.step();
     if constexpr (kDepthTest) z_row += z_row_step;
   }
   return true;
