@@ -195,9 +195,10 @@ struct SceneSkips {
   bool background = false;
 };
 
-// One frame of several objects: clears the frame to the background once, the depth buffer
-// once if any object uses it, then draws each object in turn, all sharing the depth
-// buffer. The stats are summed. A scene of one object draws exactly what render_frame does.
+// One frame of several objects: clears the frame to the background once (not at all where
+// SceneSkips::background may leave it out), the depth buffer once if any object uses it,
+// then draws each object in turn, all sharing the depth buffer. The stats are summed. A
+// scene of one object draws exactly what render_frame does.
 DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Frame& frame,
                        DepthBuffer& depth, Workspace& work, const SceneSkips& skips = {});
 
