@@ -196,8 +196,6 @@ void print_table(const std::vector<Row>& rows) {
   }
 }
 
-// Two panels, per-pixel and 4x4-box shade error against the summed run time; the Pareto
-// front (mark_pareto) drawn as a line through its points, every point labelled.
 // The names a panel of the plot prints, one per setting ("" for none), so that no two
 // overprint. Each name is a box to the right of its point, in fractions of the panel
 // (a character of the 8-point font is about 1 % of its width, a line 3 % of its height);
@@ -244,6 +242,8 @@ std::vector<std::string> plot_labels(const std::vector<Summary>& s, double Summa
   return labels;
 }
 
+// Two panels, per-pixel and 4x4-box shade error against the summed run time; the Pareto
+// front (mark_pareto) drawn as a line through its points, the points named by plot_labels.
 void plot(const std::string& png, const std::vector<Summary>& summary, const std::string& title) {
   const std::string dir = png + ".plot.d";
   std::filesystem::create_directories(dir);

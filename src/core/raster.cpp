@@ -103,7 +103,7 @@ static_assert(first_centre_at_or_after(-kHalfPixel, kSubpixelBits) == -1);
 static_assert(first_centre_at_or_after(-kHalfPixel + 1, kSubpixelBits) == 0);
 
 // One edge from its upper corner a to its lower corner b, stepped one pixel row at a time.
-//   Coverage: column = ceil(num / den), num = (Xa - 1/2)(dY) + (Yc - Ya) dX, den = 16 dY,
+//   Coverage: column = ceil(num / den), num = (Xa - 1/2)(dY) + (Yc - Ya) dX, den = one dY,
 //   carried as the column and rem = column * den - num (0 <= rem < den), so each row costs
 //   an add and a compare, with no rounding at all.
 //   Interpolation: x in Q16 pixels and shade, each stepped by a truncated increment.
