@@ -27,6 +27,7 @@ struct Polygon {
   uint32_t first = 0;  // index into Mesh::corners
   uint32_t count = 0;  // 3..kMaxPolygonCorners
   Vec3Q12 normal;
+  uint8_t ramp = 0xFF;  // 0..15: its material's ramp; 0xFF (kObjectRamp): the object's
 };
 
 struct Mesh {

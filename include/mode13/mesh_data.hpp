@@ -6,6 +6,9 @@
 //   counter-clockwise seen from its front. Corner indices are 0-based into positions.
 //   PolygonData.line is the 1-based source line of its `f` record (0 for built-in shapes),
 //   so that every later complaint about the polygon can name file:line.
+//   PolygonData.material indexes MeshData::materials (the `usemtl` in force), or is
+//   kNoMaterial; PolygonData.ramp is the ramp its material maps to (materials.hpp), or
+//   kObjectRamp: the object's own ramp.
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -25,8 +28,22 @@ inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
 inline double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
+inline constexpr int32_t kNoMaterial = -1;
+inline constexpr uint8_t kObjectRamp = 0xFF;
+
 struct PolygonData {
   std::vector<uint32_t> corners;
+  int line = 0;
+  int32_t material = kNoMaterial;
+  uint8_t ramp = kObjectRamp;
+};
+
+// A material of the OBJ's `.mtl` files: `newmtl NAME` and its diffuse colour `Kd` (linear
+// RGB 0..1; grey 0.8 when the file gives none, as the format's default).
+struct MaterialData {
+  std::string name;
+  Vec3d kd = {0.8, 0.8, 0.8};
+  std::string file;  // the .mtl it came from, and the line of its `newmtl`, for messages
   int line = 0;
 };
 
@@ -34,6 +51,7 @@ struct MeshData {
   std::string source;  // file name for messages, or "torus" etc. for built-in shapes
   std::vector<Vec3d> positions;
   std::vector<PolygonData> polygons;
+  std::vector<MaterialData> materials;
 };
 
 // Bad input: the message reads "file:line: what was wrong, and what was expected"
