@@ -277,3 +277,28 @@ TEST(Pipeline, FourAndEightLaneSpansDrawTheSameFrames) {
     }
   }
 }
+
+// On meshes, the fan rule (the small-polygon path, the default) and the seed's edge-and-span
+// rule (every polygon by the edge walker) draw the same pixels, their shades within a level.
+TEST(Pipeline, TheFanRuleDrawsTheSamePixelsAsEdgeAndSpan) {
+  for (const char* shape : {"torus", "sphere", "cube"}) {
+    const Mesh mesh = prepare_mesh(builtin_shape(shape));
+    for (int i = 0; i < 24; ++i) {
+      DrawParams p = facing(1.8 + (i % 5) * 0.8);
+      p.shading = i % 4 == 3 ? Shading::Flat : Shading::Gouraud;
+      p.yaw = angle_from_degrees(13.5 * i);
+      p.pitch = angle_from_degrees(7.0 * i);
+      Target fan, edge_span;
+      fan.draw(mesh, p);
+      p.quality.gouraud_rule = GouraudRule::EdgeAndSpan;
+      edge_span.draw(mesh, p);
+      int differ = 0;
+      for (int k = 0; k < kFramePixels; ++k) {
+        ASSERT_EQ(fan.frame->pixels[k] != 0, edge_span.frame->pixels[k] != 0) << shape << " pose " << i;
+        ASSERT_LE(std::abs(fan.frame->pixels[k] - edge_span.frame->pixels[k]), 1) << shape << " pose " << i;
+        differ += fan.frame->pixels[k] != edge_span.frame->pixels[k];
+      }
+      if (p.shading == Shading::Flat) EXPECT_EQ(differ, 0) << shape << " pose " << i;
+    }
+  }
+}

@@ -496,3 +496,98 @@ TEST(Raster, AWholeFrameCoverIsReportedOnlyWhenEveryPixelIsDrawn) {
     EXPECT_EQ(fill_convex(v.data(), 4, {Shading::Flat, 16, 5}, *frame, nullptr), want);
   }
 }
+
+namespace {
+// Which pixels one polygon writes, through the fill as styled, into a fresh frame.
+std::vector<int> coverage_with(const std::vector<ScreenVertex>& v, FillStyle style, bool depth_test) {
+  auto frame = std::make_unique<Frame>();
+  auto depth = std::make_unique<DepthBuffer>();
+  frame->clear(0);
+  depth->clear_all();
+  fill_convex(v.data(), static_cast<int>(v.size()), style, *frame, depth_test ? depth.get() : nullptr);
+  std::vector<int> written(kFramePixels);
+  for (int p = 0; p < kFramePixels; ++p) written[p] = frame->pixels[p] != 0;
+  return written;
+}
+}  // namespace
+
+// The small-polygon path (edge functions over the bounding box) draws exactly the pixels the
+// edge walker draws: random small triangles and quads of every size up to the path's limit
+// and beyond, at every sub-pixel precision, on and off the screen's edges, with corners
+// snapped to the pixel-centre lattice (every tie) now and then, slightly non-convex and
+// degenerate ones (a repeated corner, three in a line) included, flat and Gouraud, with and
+// without the depth test.
+TEST(Raster, TheSmallPolygonPathCoversExactlyWhatTheWalkerCovers) {
+  std::mt19937 rng(1414);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0, drawn = 0;
+  for (int t = 0; t < 6000; ++t) {
+    FillStyle style;
+    style.shading = t % 2 == 0 ? Shading::Gouraud : Shading::Flat;
+    style.base = 16;
+    style.flat_shade = 5;
+    style.subpixel_bits = kMinSubpixelBits + t % (kMaxSubpixelBits - kMinSubpixelBits + 1);
+    const double one = 1 << style.subpixel_bits;
+    const double radius = t % 5 == 0 ? 0.5 + 40 * u(rng) : 0.3 + 4 * u(rng);
+    const double cx = t % 7 == 0 ? (u(rng) < 0.5 ? -2 : 322) + 4 * u(rng) - 2 : -10 + 340 * u(rng);
+    const double cy = t % 11 == 0 ? (u(rng) < 0.5 ? -2 : 202) + 4 * u(rng) - 2 : -10 + 220 * u(rng);
+    std::vector<ScreenVertex> v = random_convex(rng, cx, cy, radius, 3 + t % 2);
+    for (ScreenVertex& c : v) {
+      double x = double(c.x) / kSubpixelOne, y = double(c.y) / kSubpixelOne;
+      if (t % 13 == 0) x = std::floor(x) + 0.5 * std::round(2 * (x - std::floor(x)));
+      if (t % 13 == 0) y = std::floor(y) + 0.5 * std::round(2 * (y - std::floor(y)));
+      c.x = static_cast<int32_t>(std::lround(x * one));
+      c.y = static_cast<int32_t>(std::lround(y * one));
+      c.shade = static_cast<int32_t>(u(rng) * (kMaxShade << style.shade_bits));
+      c.depth = 1 + static_cast<int32_t>(u(rng) * (kDepthNear - 1));
+    }
+    if (t % 17 == 0 && v.size() == 4) v[3] = v[2];                        // a repeated corner
+    if (t % 19 == 0) v[1] = {(v[0].x + v[2].x) / 2, (v[0].y + v[2].y) / 2, v[1].shade, v[1].depth};  // on a line
+    if (signed_area2(v.data(), static_cast<int>(v.size())) <= 0) continue;
+    const bool depth_test = t % 3 != 0;
+    FillStyle walker = style;
+    walker.small = false;
+    walker.gouraud_rule = GouraudRule::EdgeAndSpan;
+    const auto small = coverage_with(v, style, depth_test);
+    const auto walked = coverage_with(v, walker, depth_test);
+    ++compared;
+    for (int p = 0; p < kFramePixels; ++p) {
+      drawn += small[p];
+      ASSERT_EQ(small[p], walked[p]) << "polygon " << t << " pixel " << p % kFrameWidth << ","
+                                     << p / kFrameWidth;
+    }
+  }
+  EXPECT_GT(compared, 5000);
+  EXPECT_GT(drawn, 50000);
+}
+
+// Gouraud under the fan rule (small polygons by the small path, larger ones cut into their
+// fan's triangles) draws exactly the pixels the seed's edge-and-span rule draws, and its
+// shades follow the same linear shade to within a level.
+TEST(Raster, TheFanRuleCoversWhatEdgeAndSpanCovers) {
+  std::mt19937 rng(2718);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int t = 0; t < 400; ++t) {
+    const double radius = 2 + 150 * u(rng) * u(rng);
+    std::vector<ScreenVertex> v = random_convex(rng, -20 + 360 * u(rng), -20 + 240 * u(rng), radius, 3 + t % 6);
+    if (!convex_clockwise(v)) continue;
+    for (ScreenVertex& c : v) {
+      // One linear shade (never clamped: 1.4..12.6 over every corner), so the two rules differ
+      // by rounding only.
+      const double x = c.x / double(kSubpixelOne) - 160, y = c.y / double(kSubpixelOne) - 100;
+      c.shade = static_cast<int32_t>(kShadeOne * (7 + 0.008 * x + 0.008 * y));
+    }
+    FillStyle fan{Shading::Gouraud, 16, 0};
+    FillStyle edge_span = fan;
+    edge_span.gouraud_rule = GouraudRule::EdgeAndSpan;
+    auto a = std::make_unique<Frame>(), b = std::make_unique<Frame>();
+    a->clear(0);
+    b->clear(0);
+    fill_convex(v.data(), static_cast<int>(v.size()), fan, *a, nullptr);
+    fill_convex(v.data(), static_cast<int>(v.size()), edge_span, *b, nullptr);
+    for (int p = 0; p < kFramePixels; ++p) {
+      ASSERT_EQ(a->pixels[p] != 0, b->pixels[p] != 0) << "polygon " << t << " pixel " << p;
+      ASSERT_LE(std::abs(a->pixels[p] - b->pixels[p]), 1) << "polygon " << t << " pixel " << p;
+    }
+  }
+}

@@ -63,7 +63,9 @@ class Yardstick {
 
  private:
   MeasureScene scene_;
-  std::vector<ReferenceFrame> reference_;
+  std::vector<ReferenceFrame> reference_;      // the seed's edge-and-span Gouraud
+  std::vector<ReferenceFrame> reference_fan_;  // GL's fan (GouraudRule::Fan), drawn when first asked
+  const ReferenceFrame& reference(size_t pose, GouraudRule rule);
   std::vector<std::pair<int, Mesh>> meshes_;
 };
 

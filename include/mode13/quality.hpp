@@ -28,6 +28,12 @@
 //                   normal is rotated (default). RotateNormals: each normal is turned into
 //                   view space by R (Q12, rounded). RotateAndRenormalize: and rescaled to
 //                   length 4096.
+//   gouraud_rule    how Gouraud shades a polygon of more than three corners (DESIGN.md):
+//                   Fan (default), GL's fan of triangles from the first corner, each shaded by
+//                   the plane through its corners' shades; EdgeAndSpan, the seed's rule, the
+//                   shade stepped along the edges and then across each span (the engine's
+//                   only rule before; every frame exactly as it drew then). Triangles are
+//                   their own plane either way, to within rounding.
 //   dither          ordered 4x4 Bayer dithering between the two nearest shades, from the
 //                   shade's fraction (flat and Gouraud). Off by default: it raises the
 //                   per-pixel error but lowers the error seen over a 4x4 area.
@@ -50,6 +56,7 @@ enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex, Auto };
 // geometry, and the rest of half a shade for rounding (pipeline.cpp).
 inline constexpr int kAutoLightRatio = 32;
 enum class NormalMode : uint8_t { LightInObjectSpace, RotateNormals, RotateAndRenormalize };
+enum class GouraudRule : uint8_t { Fan, EdgeAndSpan };
 
 struct Quality {
   int subpixel_bits = 6;  // = kSubpixelBits (raster.hpp)
@@ -58,6 +65,7 @@ struct Quality {
   LightMode light_mode = LightMode::Auto;
   NormalMode normal_mode = NormalMode::LightInObjectSpace;
   bool dither = false;
+  GouraudRule gouraud_rule = GouraudRule::Fan;
   friend constexpr bool operator==(const Quality&, const Quality&) = default;
 };
 

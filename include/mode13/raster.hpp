@@ -27,6 +27,7 @@
 #include <cstdint>
 
 #include "mode13/frame.hpp"
+#include "mode13/quality.hpp"
 
 namespace mode13 {
 
@@ -83,6 +84,15 @@ struct FillStyle {
   // flat_value (0..15 with shade_bits of fraction) instead of drawing flat_shade.
   bool dither = false;
   int32_t flat_value = 0;
+  // Gouraud on more than three corners (quality.hpp). Fan: small convex triangles and quads
+  // (every corner within 64 pixels of every other, no dithering) are filled by integer edge
+  // functions over their bounding box, shade and depth as planes; a larger polygon as its
+  // fan of triangles, each by the edge walker. EdgeAndSpan: every Gouraud polygon by the
+  // edge walker, whole. Flat polygons take the small path under either rule.
+  GouraudRule gouraud_rule = GouraudRule::Fan;
+  // Off: every polygon takes the edge walker (for the tests that hold the two paths' pixels
+  // equal). The pixels drawn are the same either way.
+  bool small = true;
 };
 
 // Fills a convex front-facing polygon of 3..kMaxFillCorners corners. With depth != nullptr,

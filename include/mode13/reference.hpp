@@ -44,6 +44,9 @@ struct ReferenceScene {
   ReferenceLight light_kind = ReferenceLight::Sun;
   Vec3d light = {-1, 1, 1};  // Sun: towards the light (any length > 0); Point: position
   int ambient = 3;
+  // Gouraud on more than three corners (quality.hpp's GouraudRule): the seed's edge-and-span
+  // rule, or GL's fan from the first corner (each triangle's shade its plane).
+  bool fan = false;
 };
 
 // A frame as continuous shades: 320 x 200, row 0 at the top.

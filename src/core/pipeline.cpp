@@ -550,6 +550,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   style.subpixel_bits = quality.subpixel_bits;
   style.shade_bits = quality.shade_bits;
   style.dither = quality.dither;
+  style.gouraud_rule = quality.gouraud_rule;
 
   DrawStats stats;
   std::array<ScreenVertex, kMaxFillCorners> corners;

@@ -230,7 +230,8 @@ struct DepthPlane {
   int64_t x0 = 0, y0 = 0, key0 = 0;
   int64_t gx = 0, gy = 0;
   int64_t low = 0, high = 0;
-  int32_t step = 0;  // per pixel, truncated, within +-(high - low)
+  int32_t step = 0;    // per pixel, truncated, within +-(high - low)
+  int32_t step_y = 0;  // per row, the same
 
   DepthPlane() = default;
   DepthPlane(const ScreenVertex* v, int count, int sub) : bits(17 - sub) {
@@ -266,6 +267,7 @@ struct DepthPlane {
     }
     // Per pixel, truncated toward zero (|gx 2^sub| < 2^47), within +-(high - low).
     step = static_cast<int32_t>(std::clamp((gx * (int64_t{1} << sub)) / (int64_t{1} << bits), low - high, high - low));
+    step_y = static_cast<int32_t>(std::clamp((gy * (int64_t{1} << sub)) / (int64_t{1} << bits), low - high, high - low));
   }
 
   // The key at sub-pixel point (X, Y), rounded to nearest, kept to [low, high], stepped
@@ -402,6 +404,217 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
   return true;
 }
 
+// A small polygon (fill_convex takes this path for a convex triangle or quad whose corners
+// span at most kSmallPixels pixels each way, without dithering): coverage by integer edge
+// functions over its bounding box of pixel centres, kLanes pixels of a row at a time, and
+// shade and depth as planes with constant steps per pixel and per row (no division per
+// row). Coverage is the edge-and-span fill's, pixel for pixel: F(P) = dY (Px - ax) - dX
+// (Py - ay) of each edge a -> b at the pixel centre P is the same exact number whose sign
+// the edge walker finds by its rational column (raster.hpp's fill rule), with a centre on a
+// left edge (dY > 0) or a top edge (dY = 0, dX < 0) inside (F >= 0) and on any other
+// outside (F > 0, kept as F - 1 >= 0); a repeated corner is no edge (F = 0 everywhere).
+// Ranges: every pixel centre a group reaches is within (kSmallPixels + 9) pixels of every
+// corner, and every edge within kSmallPixels pixels, so |F| < 2 (73 2^8)^2 < 2^30 at any
+// sub-pixel bits up to 8: int32 lanes hold it exactly.
+constexpr int kSmallPixels = 64;
+static_assert(2 * int64_t{(kSmallPixels + 9) << kMaxSubpixelBits} * (kSmallPixels << kMaxSubpixelBits) < (int64_t{1} << 31));
+
+constexpr int64_t kMaxShadeStep = int64_t{1} << 45;
+constexpr int64_t kMaxKeyStep = (int64_t{1} << 29) / (kSmallPixels + 16);
+
+struct SmallPolygon {
+  int column_begin = 0, column_end = 0, row_begin = 0, row_end = 0;
+  // At the bounding box's first pixel centre, and the steps per column and per row (all
+  // taken modulo 2^32 in the lanes: every lane copy reaches the same value at a pixel).
+  int32_t e[4] = {}, e_x[4] = {}, e_y[4] = {};  // edges (a triangle's fourth: always inside)
+  int32_t d = 0, d_x = 0, d_y = 0;              // the fan's diagonal 2 -> 0: >= 0 in (0, 1, 2)
+  int32_t s[2] = {}, s_x[2] = {}, s_y[2] = {};  // shade planes of the fan's triangles
+  int32_t z = 0, z_x = 0, z_y = 0, z_low = 0, z_high = 0;  // depth plane and its range
+};
+
+// The fill of a SmallPolygon (its setup: small_polygon below), kLanes pixels at a time in
+// groups from the bounding box's first column (moved left where the groups would leave the
+// row); lanes outside the polygon write back what they read. Each pixel's values are
+// functions of the pixel alone, so the four- and eight-lane copies draw the same.
+template <Shading kShading, bool kDepthTest, int kLanes>
+[[gnu::always_inline]] inline void fill_small(const SmallPolygon& p, FillStyle style, Frame& frame,
+                                              DepthBuffer* depth) {
+  using I32 = I32v<kLanes>;
+  using U32 = U32v<kLanes>;
+  const int groups = (p.column_end - p.column_begin + kLanes - 1) / kLanes;
+  const int x_start = std::min(p.column_begin, kFrameWidth - groups * kLanes);
+  U32 lane;
+  for (int k = 0; k < kLanes; ++k) lane[k] = static_cast<uint32_t>(k + x_start - p.column_begin);
+  // (Written out, not through a lambda: a vector returned by value from code compiled
+  // without AVX would change the calling convention.)
+#define MODE13_AT(v, step) (static_cast<uint32_t>(v) + lane * static_cast<uint32_t>(step))
+#define MODE13_GROUP(step) (U32{} + static_cast<uint32_t>(step) * kLanes)
+  U32 e0 = MODE13_AT(p.e[0], p.e_x[0]), e1 = MODE13_AT(p.e[1], p.e_x[1]);
+  U32 e2 = MODE13_AT(p.e[2], p.e_x[2]), e3 = MODE13_AT(p.e[3], p.e_x[3]);
+  const U32 g0 = MODE13_GROUP(p.e_x[0]), g1 = MODE13_GROUP(p.e_x[1]);
+  const U32 g2 = MODE13_GROUP(p.e_x[2]), g3 = MODE13_GROUP(p.e_x[3]);
+  U32 diag = MODE13_AT(p.d, p.d_x), s0 = MODE13_AT(p.s[0], p.s_x[0]);
+  U32 s1 = MODE13_AT(p.s[1], p.s_x[1]), z = MODE13_AT(p.z, p.z_x);
+  const U32 g_diag = MODE13_GROUP(p.d_x), g_s0 = MODE13_GROUP(p.s_x[0]);
+  const U32 g_s1 = MODE13_GROUP(p.s_x[1]), g_z = MODE13_GROUP(p.z_x);
+#undef MODE13_AT
+#undef MODE13_GROUP
+  const int shade_bits = style.shade_bits;
+  const U32 half = U32{} + (uint32_t{1} << (shade_bits - 1));
+  const I32 z_low = I32{} + p.z_low, z_high = I32{} + p.z_high;
+  const I32 flat = I32{} + (style.base + style.flat_shade);
+  for (int row = p.row_begin; row < p.row_end; ++row) {
+    uint8_t* pixels = frame.row(row) + x_start;
+    int32_t* zrow = nullptr;
+    if constexpr (kDepthTest) zrow = depth->row(row) + x_start;
+    U32 a0 = e0, a1 = e1, a2 = e2, a3 = e3, a_diag = diag, a_s0 = s0, a_s1 = s1, a_z = z;
+    for (int g = 0; g < groups; ++g) {
+      I32 draw = reinterpret_cast<I32>(a0 | a1 | a2 | a3) >= 0;  // -1: inside every edge
+      if constexpr (kDepthTest) {
+        I32 key = reinterpret_cast<I32>(a_z);
+        key = key < z_low ? z_low : key;
+        key = key > z_high ? z_high : key;
+        I32 old;
+        std::memcpy(&old, zrow, sizeof old);
+        draw &= key > old;
+        const I32 kept = draw ? key : old;
+        std::memcpy(zrow, &kept, sizeof kept);
+        a_z += g_z;
+        zrow += kLanes;
+      }
+      I32 color = flat;
+      if constexpr (kShading == Shading::Gouraud) {
+        const U32 shade = reinterpret_cast<I32>(a_diag) >= 0 ? a_s0 : a_s1;
+        I32 level = reinterpret_cast<I32>(shade + half) >> shade_bits;
+        level = level < 0 ? 0 : level;
+        level = level > kMaxShade ? kMaxShade : level;
+        color = level + style.base;
+        a_diag += g_diag;
+        a_s0 += g_s0;
+        a_s1 += g_s1;
+      }
+      I32 old_pixels;
+      load_pixels<kLanes>(pixels, old_pixels);
+      store_pixels<kLanes>(pixels, draw ? color : old_pixels);
+      pixels += kLanes;
+      a0 += g0;
+      a1 += g1;
+      a2 += g2;
+      a3 += g3;
+    }
+    e0 += static_cast<uint32_t>(p.e_y[0]);
+    e1 += static_cast<uint32_t>(p.e_y[1]);
+    e2 += static_cast<uint32_t>(p.e_y[2]);
+    e3 += static_cast<uint32_t>(p.e_y[3]);
+    if constexpr (kShading == Shading::Gouraud) {
+      diag += static_cast<uint32_t>(p.d_y);
+      s0 += static_cast<uint32_t>(p.s_y[0]);
+      s1 += static_cast<uint32_t>(p.s_y[1]);
+    }
+    if constexpr (kDepthTest) z += static_cast<uint32_t>(p.z_y);
+  }
+}
+
+// The set-up of a SmallPolygon from corners whose extent is below kSmallPixels each way and
+// whose bounding box of pixel centres (clipped to the frame) is [column_begin, column_end)
+// x [row_begin, row_end). False, and the fill is left to the edge walker, for a polygon
+// that is not convex and clockwise (rounding can bend a nearly straight run of corners the
+// wrong way; the walker's rule for those is its own), and for slivers whose shade or depth
+// planes are too steep for the ranges below.
+//   Convex: a quad is convex exactly when each diagonal has the other two corners on its
+//   two sides (or on it): the fan areas (0, 1, 2), (0, 2, 3) and (1, 2, 3), (1, 3, 0) all
+//   of a front face's sign (<= 0 here) and not all zero.
+//   Planes: shade (Gouraud) per fan triangle (DESIGN.md: GL's fan from corner 0), depth
+//   through the larger triangle (as the walker's DepthPlane); per pixel and per row steps
+//   truncated toward zero, the value at the box's first centre exact to the step's
+//   truncation. Keys are kept to the corners' range at each pixel.
+bool small_polygon(const ScreenVertex* v, int count, FillStyle style, bool depth_test,
+                   SmallPolygon& p) {
+  const int sub = style.subpixel_bits;
+  const int64_t one = int64_t{1} << sub, half = one / 2;
+  const int64_t px = int64_t{p.column_begin} * one + half, py = int64_t{p.row_begin} * one + half;
+  const ScreenVertex &v0 = v[0], &v1 = v[1], &v2 = v[2], &v3 = v[count == 4 ? 3 : 0];
+  const int64_t x1 = int64_t{v1.x} - v0.x, y1 = int64_t{v1.y} - v0.y;
+  const int64_t x2 = int64_t{v2.x} - v0.x, y2 = int64_t{v2.y} - v0.y;
+  const int64_t x3 = int64_t{v3.x} - v0.x, y3 = int64_t{v3.y} - v0.y;
+  const int64_t area1 = x1 * y2 - x2 * y1;  // (0, 1, 2), < 0 for a front face
+  int64_t area2 = 0;                        // (0, 2, 3)
+  if (count == 4) {
+    area2 = x2 * y3 - x3 * y2;
+    const int64_t area3 = (x2 - x1) * (y3 - y1) - (x3 - x1) * (y2 - y1);  // (1, 2, 3)
+    const int64_t area4 = x1 * y3 - x3 * y1;                              // (1, 3, 0) = (0, 1, 3)
+    if (area1 > 0 || area2 > 0 || area3 > 0 || area4 > 0 || area1 + area2 == 0) return false;
+  } else if (area1 >= 0) {
+    return false;
+  }
+  for (int k = 0; k < count; ++k) {
+    const ScreenVertex &a = v[k], &b = v[k + 1 == count ? 0 : k + 1];
+    const int64_t dx = int64_t{b.x} - a.x, dy = int64_t{b.y} - a.y;
+    const bool inclusive = dy > 0 || (dy == 0 && dx <= 0);  // left, top, or no edge
+    p.e[k] = static_cast<int32_t>(dy * (px - a.x) - dx * (py - a.y) - (inclusive ? 0 : 1));
+    p.e_x[k] = static_cast<int32_t>(dy * one);
+    p.e_y[k] = static_cast<int32_t>(-dx * one);
+  }
+  const int64_t ox = px - v0.x, oy = py - v0.y;  // the box's first centre from corner 0
+  // The plane of values (f1 - f0, f2 - f0) at corners 1, 2 of a fan triangle (0, 1, 2) of
+  // the given area (corners 1 and 2 at (bx, by), (cx, cy) from corner 0): steps per pixel
+  // and per row, and the value at the box's first centre from f0, or false when too steep.
+  auto plane = [&](int64_t bx, int64_t by, int64_t cx, int64_t cy, int64_t area, int64_t f0,
+                   int64_t fb, int64_t fc, int64_t limit, int32_t& at, int32_t& step_x, int32_t& step_y) {
+    const int64_t sx = (fb * cy - fc * by) * one / area, sy = (fc * bx - fb * cx) * one / area;
+    if (std::abs(sx) >= limit || std::abs(sy) >= limit) return false;
+    step_x = static_cast<int32_t>(sx);
+    step_y = static_cast<int32_t>(sy);
+    at = static_cast<int32_t>(f0 + (sx * ox + sy * oy) / one);
+    return true;
+  };
+  if (style.shading == Shading::Gouraud) {
+    // Shades within +-2^30 and corners within kSmallPixels: numerators below 2^31 2^15 2^8,
+    // steps below kMaxShadeStep keep the value at the first centre within 2^62. A fan
+    // triangle without area takes the other's plane; the diagonal's centres go to (0, 1, 2).
+    const int64_t s1 = int64_t{v1.shade} - v0.shade, s2 = int64_t{v2.shade} - v0.shade;
+    const int64_t s3 = int64_t{v3.shade} - v0.shade;
+    const int t1 = area1 != 0 ? 0 : 1;
+    if (area1 != 0 && !plane(x1, y1, x2, y2, area1, v0.shade, s1, s2, kMaxShadeStep, p.s[0], p.s_x[0], p.s_y[0]))
+      return false;
+    if (area2 != 0 && !plane(x2, y2, x3, y3, area2, v0.shade, s2, s3, kMaxShadeStep, p.s[1], p.s_x[1], p.s_y[1]))
+      return false;
+    if (area2 == 0) p.s[1] = p.s[t1], p.s_x[1] = p.s_x[t1], p.s_y[1] = p.s_y[t1];
+    if (area1 == 0) p.s[0] = p.s[1], p.s_x[0] = p.s_x[1], p.s_y[0] = p.s_y[1];
+    if (count == 4) {  // edge 2 -> 0
+      p.d = static_cast<int32_t>(y2 * (v2.x - px) - x2 * (v2.y - py));
+      p.d_x = static_cast<int32_t>(-y2 * one);
+      p.d_y = static_cast<int32_t>(x2 * one);
+    }
+  }
+  if (depth_test) {
+    // Keys within [0, 2^29]: numerators below 2^30 2^15 2^8; steps below 2^31 / (2
+    // (kSmallPixels + 16)) keep every key a lane reaches within int32 (by the reach test).
+    const bool second = area2 < area1;  // the larger (more negative) area
+    const int64_t k0 = v0.depth;
+    bool ok = second ? plane(x2, y2, x3, y3, area2, k0, v2.depth - k0, v3.depth - k0, kMaxKeyStep, p.z, p.z_x, p.z_y)
+                     : plane(x1, y1, x2, y2, area1, k0, v1.depth - k0, v2.depth - k0, kMaxKeyStep, p.z, p.z_x, p.z_y);
+    if (!ok) return false;
+    p.z_low = std::min(std::min(v0.depth, v1.depth), std::min(v2.depth, v3.depth));
+    p.z_high = std::max(std::max(v0.depth, v1.depth), std::max(v2.depth, v3.depth));
+    const int64_t z = p.z;
+    if (z < -(int64_t{1} << 30) || z > (int64_t{1} << 30)) return false;
+  }
+  return true;
+}
+
+template <Shading kShading, bool kDepthTest>
+void fill_small_4(const SmallPolygon& p, FillStyle style, Frame& frame, DepthBuffer* depth) {
+  fill_small<kShading, kDepthTest, 4>(p, style, frame, depth);
+}
+#if defined(__x86_64__)
+template <Shading kShading, bool kDepthTest>
+__attribute__((target("avx2"))) void fill_small_8(const SmallPolygon& p, FillStyle style, Frame& frame,
+                                                 DepthBuffer* depth) {
+  fill_small<kShading, kDepthTest, 8>(p, style, frame, depth);
+}
+#endif
+
 // The rows in groups of four lanes, for any x86-64 (SSE2) or other machine, or of eight
 // in a copy compiled for AVX2, which fill_convex takes where the processor has it. Both
 // compute the same values lane for lane, so the frames are identical.
@@ -475,6 +688,88 @@ void set_span_lanes(int lanes) {
   chosen_lanes.store(lanes == 8 && !processor_has_avx2() ? 4 : lanes, std::memory_order_relaxed);
 }
 
+namespace {
+
+// The edge walker over rows [row_begin, row_end) from the top corner to the bottom one:
+// false when a chain ran out of edges first (fill_rows).
+bool walk(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth,
+          int top, int bottom, int row_begin, int row_end) {
+  const int sub = style.subpixel_bits;
+  // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
+  Chain left{v, count, +1, top, bottom, sub};
+  Chain right{v, count, -1, top, bottom, sub};
+  if (!left.seek(row_begin) || !right.seek(row_begin)) return false;
+  const bool gouraud = style.shading == Shading::Gouraud;
+
+  const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
+  const bool eight_lanes = span_lanes() == 8;
+  auto rows = [&]<Shading kShading, bool kDepthTest>() {
+#if defined(__x86_64__)
+    if (eight_lanes)
+      return style.dither
+                 ? fill_rows_8<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
+                 : fill_rows_8<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+#endif
+    return style.dither
+               ? fill_rows_4<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
+               : fill_rows_4<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+  };
+  bool finished;
+  if (depth != nullptr)
+    finished = gouraud ? rows.template operator()<Shading::Gouraud, true>()
+                       : rows.template operator()<Shading::Flat, true>();
+  else
+    finished = gouraud ? rows.template operator()<Shading::Gouraud, false>()
+                       : rows.template operator()<Shading::Flat, false>();
+  return finished;
+}
+
+// One fan triangle by the walker: true when its rows were filled to the last (or it has
+// none).
+bool walk_triangle(const ScreenVertex* v, FillStyle style, Frame& frame, DepthBuffer* depth) {
+  const int sub = style.subpixel_bits;
+  int top = 0, bottom = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (v[i].y < v[top].y) top = i;
+    if (v[i].y > v[bottom].y) bottom = i;
+  }
+  const int row_begin = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(v[top].y, sub), 0));
+  const int row_end = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(v[bottom].y, sub), kFrameHeight));
+  if (row_begin >= row_end) return true;
+  return walk(v, 3, style, frame, depth, top, bottom, row_begin, row_end);
+}
+
+// Whether the corners run clockwise (a front face) around a convex outline: no turn the
+// other way, none back along an edge, and y turning down and up once each (a star's
+// corners turn one way too). Rounding can bend a nearly straight run of corners the wrong
+// way; such a polygon is not cut into a fan.
+bool convex_front(const ScreenVertex* v, int count) {
+  if (signed_area2(v, count) <= 0) return false;
+  int y_turns = 0, last_dy = 0;
+  for (int k = 0; k < count; ++k) {
+    const ScreenVertex &a = v[k], &b = v[(k + 1) % count], &c = v[(k + 2) % count];
+    const int64_t ux = int64_t{b.x} - a.x, uy = int64_t{b.y} - a.y;
+    const int64_t wx = int64_t{c.x} - b.x, wy = int64_t{c.y} - b.y;
+    const int64_t turn = ux * wy - uy * wx;
+    if (turn > 0 || (turn == 0 && ux * wx + uy * wy < 0)) return false;
+    const int dy = uy > 0 ? 1 : uy < 0 ? -1 : 0;
+    if (dy != 0) {
+      if (last_dy != 0 && dy != last_dy) ++y_turns;
+      last_dy = dy;
+    }
+  }
+  for (int k = 0; k < count; ++k) {  // the turn from the last edge with a y to the first
+    const int64_t uy = int64_t{v[(k + 1) % count].y} - v[k].y;
+    if (uy != 0) {
+      if ((uy > 0 ? 1 : -1) != last_dy) ++y_turns;
+      break;
+    }
+  }
+  return y_turns == 2;
+}
+
+}  // namespace
+
 bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);
@@ -506,32 +801,45 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   if (depth != nullptr)
     depth->mark(static_cast<int>(column_begin), static_cast<int>(column_end), row_begin, row_end);
 
-  // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
-  Chain left{v, count, +1, top, bottom, sub};
-  Chain right{v, count, -1, top, bottom, sub};
-  if (!left.seek(row_begin) || !right.seek(row_begin)) return false;
-
   const bool gouraud = style.shading == Shading::Gouraud;
-  const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
-  const bool eight_lanes = span_lanes() == 8;
-  auto rows = [&]<Shading kShading, bool kDepthTest>() {
+  const bool fan = gouraud && style.gouraud_rule == GouraudRule::Fan;
+  if (style.small && !style.dither && count <= 4 && (fan || !gouraud) &&
+      int64_t{v[rightmost].x} - v[leftmost].x < (int64_t{kSmallPixels} << sub) &&
+      int64_t{v[bottom].y} - v[top].y < (int64_t{kSmallPixels} << sub)) {
+    SmallPolygon p;
+    p.column_begin = static_cast<int>(column_begin), p.column_end = static_cast<int>(column_end);
+    p.row_begin = row_begin, p.row_end = row_end;
+    if (small_polygon(v, count, style, depth != nullptr, p)) {
+      auto draw = [&]<Shading kShading, bool kDepthTest>() {
 #if defined(__x86_64__)
-    if (eight_lanes)
-      return style.dither
-                 ? fill_rows_8<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
-                 : fill_rows_8<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+        if (span_lanes() == 8) return fill_small_8<kShading, kDepthTest>(p, style, frame, depth);
 #endif
-    return style.dither
-               ? fill_rows_4<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
-               : fill_rows_4<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
-  };
-  bool finished;
-  if (depth != nullptr)
-    finished = gouraud ? rows.template operator()<Shading::Gouraud, true>()
-                       : rows.template operator()<Shading::Flat, true>();
-  else
-    finished = gouraud ? rows.template operator()<Shading::Gouraud, false>()
-                       : rows.template operator()<Shading::Flat, false>();
+        fill_small_4<kShading, kDepthTest>(p, style, frame, depth);
+      };
+      if (depth != nullptr) {
+        if (gouraud) draw.template operator()<Shading::Gouraud, true>();
+        else draw.template operator()<Shading::Flat, true>();
+      } else {
+        if (gouraud) draw.template operator()<Shading::Gouraud, false>();
+        else draw.template operator()<Shading::Flat, false>();
+      }
+      return false;  // smaller than the frame
+    }
+  }
+
+  if (fan && count > 3 && convex_front(v, count)) {
+    // GL's fan (DESIGN.md): triangle (0, i, i + 1) by the walker, each shaded by its own
+    // corners. They share their diagonals, whose top-left rule gives each centre on one to
+    // exactly one triangle, so the pixels drawn are the polygon's.
+    bool finished = true;
+    for (int i = 1; i + 1 < count; ++i) {
+      const ScreenVertex triangle[3] = {v[0], v[i], v[i + 1]};
+      if (signed_area2(triangle, 3) <= 0) continue;  // three corners on a line: no inside
+      finished = walk_triangle(triangle, style, frame, depth) && finished;
+    }
+    return whole_frame && finished;
+  }
+  const bool finished = walk(v, count, style, frame, depth, top, bottom, row_begin, row_end);
   return whole_frame && finished;
 }
 

@@ -43,6 +43,29 @@ Yardstick::Yardstick(MeasureScene scene) : scene_(std::move(scene)) {
   }
 }
 
+// The reference of pose i under the setting's Gouraud rule: each rule is measured against
+// its own exact version (DESIGN.md: both are valid Gouraud; the two agree on triangles).
+const ReferenceFrame& Yardstick::reference(size_t pose, GouraudRule rule) {
+  if (rule == GouraudRule::EdgeAndSpan || scene_.shading != Shading::Gouraud) return reference_[pose];
+  if (reference_fan_.empty()) {
+    for (const Vec3d& p : scene_.poses) {
+      ReferenceScene r;
+      r.mesh = &scene_.mesh;
+      r.shading = scene_.shading;
+      r.yaw = p[0];
+      r.pitch = p[1];
+      r.roll = p[2];
+      r.distance = scene_.distance;
+      r.light_kind = scene_.light_kind == LightKind::Sun ? ReferenceLight::Sun : ReferenceLight::Point;
+      r.light = scene_.light;
+      r.ambient = scene_.ambient;
+      r.fan = true;
+      reference_fan_.push_back(render_reference(r));
+    }
+  }
+  return reference_fan_[pose];
+}
+
 const Mesh& Yardstick::mesh(int pos_bits) {
   for (const auto& [bits, mesh] : meshes_)
     if (bits == pos_bits) return mesh;
@@ -77,7 +100,7 @@ SettingError Yardstick::measure(const Setting& setting) {
   for (size_t pose = 0; pose < scene_.poses.size(); ++pose) {
     const DrawParams p = params(pose, setting.quality);
     render_frame(m, p, 0, *frame, *depth, work);
-    const ReferenceFrame& ref = reference_[pose];
+    const ReferenceFrame& ref = reference(pose, setting.quality.gouraud_rule);
     const FrameError e = compare_images(shade_image(*frame), ref.image);
     out.coverage_percent += e.coverage_mismatch_percent;
     out.shade.mean += e.shade.mean;
@@ -151,6 +174,7 @@ std::vector<Setting> standard_settings() {
   add("light=object", [](Quality& q) { q.light_mode = LightMode::PerObject; });
   add("normals=rotate", [](Quality& q) { q.normal_mode = NormalMode::RotateNormals; });
   add("normals=renorm", [](Quality& q) { q.normal_mode = NormalMode::RotateAndRenormalize; });
+  add("gouraud=edge-span", [](Quality& q) { q.gouraud_rule = GouraudRule::EdgeAndSpan; });
   add("dither", [](Quality& q) { q.dither = true; });
   add("dither+light=vertex", [](Quality& q) {
     q.dither = true;

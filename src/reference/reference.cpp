@@ -217,7 +217,24 @@ ReferenceFrame render_reference(const ReferenceScene& scene) {
         if (!(distance < nearest[index])) continue;
         nearest[index] = distance;
         double shade = flat;
-        if (gouraud) {
+        if (gouraud && scene.fan && n > 3) {
+          // The fan triangle (0, i, i + 1) holding the centre (the one it is deepest in), by
+          // its barycentric weights.
+          double best = -std::numeric_limits<double>::infinity();
+          for (size_t i = 1; i + 1 < n; ++i) {
+            const ScreenCorner &a = s[0], &b = s[i], &c = s[i + 1];
+            const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+            if (det == 0) continue;
+            const double wb = ((xc - a.x) * (c.y - a.y) - (c.x - a.x) * (yc - a.y)) / det;
+            const double wc = ((b.x - a.x) * (yc - a.y) - (xc - a.x) * (b.y - a.y)) / det;
+            const double wa = 1 - wb - wc;
+            const double least = std::min(wa, std::min(wb, wc));
+            if (least > best) {
+              best = least;
+              shade = wa * a.shade + wb * b.shade + wc * c.shade;
+            }
+          }
+        } else if (gouraud) {
           const double width = xr - xl;
           const double t = width > 0 ? std::clamp((xc - xl) / width, 0.0, 1.0) : 0.0;
           shade = sl + t * (sr - sl);
