@@ -422,14 +422,16 @@ static_assert(2 * int64_t{(kSmallPixels + 9) << kMaxSubpixelBits} * (kSmallPixel
 constexpr int64_t kMaxShadeStep = int64_t{1} << 45;
 constexpr int64_t kMaxKeyStep = (int64_t{1} << 29) / (kSmallPixels + 16);
 
+// (No member initialisers: small_polygon sets every member the fill reads, and a polygon's
+// worth of zeroing was a tenth of the set-up.)
 struct SmallPolygon {
-  int column_begin = 0, column_end = 0, row_begin = 0, row_end = 0;
+  int column_begin, column_end, row_begin, row_end;
   // At the bounding box's first pixel centre, and the steps per column and per row (all
   // taken modulo 2^32 in the lanes: every lane copy reaches the same value at a pixel).
-  int32_t e[4] = {}, e_x[4] = {}, e_y[4] = {};  // edges (a triangle's fourth: always inside)
-  int32_t d = 0, d_x = 0, d_y = 0;              // the fan's diagonal 2 -> 0: >= 0 in (0, 1, 2)
-  int32_t s[2] = {}, s_x[2] = {}, s_y[2] = {};  // shade planes of the fan's triangles
-  int32_t z = 0, z_x = 0, z_y = 0, z_low = 0, z_high = 0;  // depth plane and its range
+  int32_t e[4], e_x[4], e_y[4];  // edges (a triangle's fourth: always inside)
+  int32_t d, d_x, d_y;           // the fan's diagonal 2 -> 0: >= 0 in (0, 1, 2) (Gouraud)
+  int32_t s[2], s_x[2], s_y[2];  // shade planes of the fan's triangles (Gouraud)
+  int32_t z, z_x, z_y, z_low, z_high;  // depth plane and its range (depth test)
 };
 
 // The fill of a SmallPolygon (its setup: small_polygon below), kLanes pixels at a time in
@@ -453,15 +455,20 @@ template <Shading kShading, bool kDepthTest, int kLanes>
   U32 e2 = MODE13_AT(p.e[2], p.e_x[2]), e3 = MODE13_AT(p.e[3], p.e_x[3]);
   const U32 g0 = MODE13_GROUP(p.e_x[0]), g1 = MODE13_GROUP(p.e_x[1]);
   const U32 g2 = MODE13_GROUP(p.e_x[2]), g3 = MODE13_GROUP(p.e_x[3]);
-  U32 diag = MODE13_AT(p.d, p.d_x), s0 = MODE13_AT(p.s[0], p.s_x[0]);
-  U32 s1 = MODE13_AT(p.s[1], p.s_x[1]), z = MODE13_AT(p.z, p.z_x);
-  const U32 g_diag = MODE13_GROUP(p.d_x), g_s0 = MODE13_GROUP(p.s_x[0]);
-  const U32 g_s1 = MODE13_GROUP(p.s_x[1]), g_z = MODE13_GROUP(p.z_x);
+  U32 diag{}, s0{}, s1{}, z{}, g_diag{}, g_s0{}, g_s1{}, g_z{};
+  I32 z_low{}, z_high{};
+  if constexpr (kShading == Shading::Gouraud) {
+    diag = MODE13_AT(p.d, p.d_x), s0 = MODE13_AT(p.s[0], p.s_x[0]), s1 = MODE13_AT(p.s[1], p.s_x[1]);
+    g_diag = MODE13_GROUP(p.d_x), g_s0 = MODE13_GROUP(p.s_x[0]), g_s1 = MODE13_GROUP(p.s_x[1]);
+  }
+  if constexpr (kDepthTest) {
+    z = MODE13_AT(p.z, p.z_x), g_z = MODE13_GROUP(p.z_x);
+    z_low = I32{} + p.z_low, z_high = I32{} + p.z_high;
+  }
 #undef MODE13_AT
 #undef MODE13_GROUP
   const int shade_bits = style.shade_bits;
   const U32 half = U32{} + (uint32_t{1} << (shade_bits - 1));
-  const I32 z_low = I32{} + p.z_low, z_high = I32{} + p.z_high;
   const I32 flat = I32{} + (style.base + style.flat_shade);
   for (int row = p.row_begin; row < p.row_end; ++row) {
     uint8_t* pixels = frame.row(row) + x_start;
@@ -547,15 +554,25 @@ bool small_polygon(const ScreenVertex* v, int count, FillStyle style, bool depth
   } else if (area1 >= 0) {
     return false;
   }
-  for (int k = 0; k < count; ++k) {
-    const ScreenVertex &a = v[k], &b = v[k + 1 == count ? 0 : k + 1];
-    const int64_t dx = int64_t{b.x} - a.x, dy = int64_t{b.y} - a.y;
-    const bool inclusive = dy > 0 || (dy == 0 && dx <= 0);  // left, top, or no edge
-    p.e[k] = static_cast<int32_t>(dy * (px - a.x) - dx * (py - a.y) - (inclusive ? 0 : 1));
-    p.e_x[k] = static_cast<int32_t>(dy * one);
-    p.e_y[k] = static_cast<int32_t>(-dx * one);
-  }
   const int64_t ox = px - v0.x, oy = py - v0.y;  // the box's first centre from corner 0
+  // Edge a -> b, its corners at (ax, ay), (bx, by) from corner 0. In int32: corners within
+  // kSmallPixels of each other and the centre within a pixel of the box (the bound above).
+  auto edge = [&](int k, int64_t ax, int64_t ay, int64_t bx, int64_t by) {
+    const int32_t dx = static_cast<int32_t>(bx - ax), dy = static_cast<int32_t>(by - ay);
+    const int32_t inclusive = dy > 0 || (dy == 0 && dx <= 0);  // left, top, or no edge
+    p.e[k] = dy * static_cast<int32_t>(ox - ax) - dx * static_cast<int32_t>(oy - ay) + inclusive - 1;
+    p.e_x[k] = dy * (int32_t{1} << sub);
+    p.e_y[k] = -dx * (int32_t{1} << sub);
+  };
+  edge(0, 0, 0, x1, y1);
+  edge(1, x1, y1, x2, y2);
+  if (count == 4) {
+    edge(2, x2, y2, x3, y3);
+    edge(3, x3, y3, 0, 0);
+  } else {
+    edge(2, x2, y2, 0, 0);
+    p.e[3] = p.e_x[3] = p.e_y[3] = 0;  // no edge: inside everywhere
+  }
   // The plane of values (f1 - f0, f2 - f0) at corners 1, 2 of a fan triangle (0, 1, 2) of
   // the given area (corners 1 and 2 at (bx, by), (cx, cy) from corner 0): steps per pixel
   // and per row, and the value at the box's first centre from f0, or false when too steep.
@@ -574,17 +591,21 @@ bool small_polygon(const ScreenVertex* v, int count, FillStyle style, bool depth
     // triangle without area takes the other's plane; the diagonal's centres go to (0, 1, 2).
     const int64_t s1 = int64_t{v1.shade} - v0.shade, s2 = int64_t{v2.shade} - v0.shade;
     const int64_t s3 = int64_t{v3.shade} - v0.shade;
-    const int t1 = area1 != 0 ? 0 : 1;
-    if (area1 != 0 && !plane(x1, y1, x2, y2, area1, v0.shade, s1, s2, kMaxShadeStep, p.s[0], p.s_x[0], p.s_y[0]))
+    // (area1 and area2 are not both 0: the checks above.)
+    int32_t at[2] = {}, step_x[2] = {}, step_y[2] = {};
+    if (area1 != 0 && !plane(x1, y1, x2, y2, area1, v0.shade, s1, s2, kMaxShadeStep, at[0], step_x[0], step_y[0]))
       return false;
-    if (area2 != 0 && !plane(x2, y2, x3, y3, area2, v0.shade, s2, s3, kMaxShadeStep, p.s[1], p.s_x[1], p.s_y[1]))
+    if (area2 != 0 && !plane(x2, y2, x3, y3, area2, v0.shade, s2, s3, kMaxShadeStep, at[1], step_x[1], step_y[1]))
       return false;
-    if (area2 == 0) p.s[1] = p.s[t1], p.s_x[1] = p.s_x[t1], p.s_y[1] = p.s_y[t1];
-    if (area1 == 0) p.s[0] = p.s[1], p.s_x[0] = p.s_x[1], p.s_y[0] = p.s_y[1];
+    const int first = area1 != 0 ? 0 : 1, second = area2 != 0 ? 1 : 0;
+    p.s[0] = at[first], p.s_x[0] = step_x[first], p.s_y[0] = step_y[first];
+    p.s[1] = at[second], p.s_x[1] = step_x[second], p.s_y[1] = step_y[second];
     if (count == 4) {  // edge 2 -> 0
-      p.d = static_cast<int32_t>(y2 * (v2.x - px) - x2 * (v2.y - py));
+      p.d = static_cast<int32_t>(x2 * oy - y2 * ox);
       p.d_x = static_cast<int32_t>(-y2 * one);
       p.d_y = static_cast<int32_t>(x2 * one);
+    } else {
+      p.d = p.d_x = p.d_y = 0;
     }
   }
   if (depth_test) {
