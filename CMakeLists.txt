@@ -35,7 +35,8 @@ add_library(mode13_load STATIC
   src/load/ramp_spec.cpp
   src/load/live_palette.cpp
   src/load/scene.cpp
-  src/load/scene_file.cpp)
+  src/load/scene_file.cpp
+  src/load/materials.cpp)
 target_link_libraries(mode13_load PUBLIC mode13_core)
 # Ramp specs are TOML (toml++). The built-in palette is assets/palettes/default.toml,
 # embedded at configure time as a string literal in a generated header (CMake re-runs when

@@ -11,6 +11,9 @@
 //                   normalised — the seed's formula.
 //   vertex_normals  one per position: the mean of the unit normals of the polygons that use
 //                   the position, renormalised. Empty when nothing is Gouraud-shaded.
+//   Polygon.ramp    the ramp its colour comes from (DESIGN.md: colour belongs to the polygon),
+//                   or kObjectRamp for the object's own; shades are the vertex's whatever
+//                   the ramp, so a vertex shared by polygons of two ramps keeps one shade.
 //   closed_convex   every edge is shared by exactly two polygons in opposite directions and
 //                   every position lies behind or on every face plane: back-face culling
 //                   alone is then exact, and no depth test is needed.
@@ -22,12 +25,13 @@
 namespace mode13 {
 
 inline constexpr int kMaxPolygonCorners = 64;
+inline constexpr uint8_t kObjectRamp = 0xFF;  // Polygon::ramp: the object's own (DrawParams::ramp)
 
 struct Polygon {
   uint32_t first = 0;  // index into Mesh::corners
   uint32_t count = 0;  // 3..kMaxPolygonCorners
   Vec3Q12 normal;
-  uint8_t ramp = 0xFF;  // 0..15: its material's ramp; 0xFF (kObjectRamp): the object's
+  uint8_t ramp = kObjectRamp;  // 0..15: its material's ramp (materials.hpp), or the object's
 };
 
 struct Mesh {

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "mode13/mesh.hpp"  // kObjectRamp
+
 namespace mode13 {
 
 using Vec3d = std::array<double, 3>;
@@ -29,7 +31,6 @@ inline double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * 
 inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 
 inline constexpr int32_t kNoMaterial = -1;
-inline constexpr uint8_t kObjectRamp = 0xFF;
 
 struct PolygonData {
   std::vector<uint32_t> corners;

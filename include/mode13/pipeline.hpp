@@ -69,7 +69,7 @@ struct DrawParams {
   Shading shading = Shading::Gouraud;
   Light light;
   int ambient = 3;  // 0..15
-  int ramp = 1;     // 0..15
+  int ramp = 1;     // 0..15: the polygons whose Polygon::ramp is kObjectRamp
   DepthTest depth_test = DepthTest::Auto;
 };
 

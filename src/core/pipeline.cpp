@@ -546,7 +546,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   DepthBuffer* depth_buffer = uses_depth_test(mesh, params) ? &depth : nullptr;
   FillStyle style;
   style.shading = params.shading;
-  style.base = palette_index(params.ramp, 0);
+  const uint8_t object_base = palette_index(params.ramp, 0);
   style.subpixel_bits = quality.subpixel_bits;
   style.shade_bits = quality.shade_bits;
   style.dither = quality.dither;
@@ -611,6 +611,8 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       style.flat_shade = static_cast<uint8_t>(flat_shade(n_dot_l, params.ambient));
       if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, params.ambient, quality.shade_bits);
     }
+    assert(polygon.ramp == kObjectRamp || polygon.ramp < kRamps);
+    style.base = polygon.ramp == kObjectRamp ? object_base : palette_index(polygon.ramp, 0);
     if (fill_convex(corners.data(), n, style, frame, depth_buffer)) stats.covered = true;
     ++stats.drawn;
   }

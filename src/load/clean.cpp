@@ -258,7 +258,7 @@ void clean_one(const MeshData& mesh, PolygonData poly, Warnings& warnings,
     for (auto& piece : pieces) {
       // A piece whose corners all lie on one edge of the polygon has no area.
       if (!measure(mesh, piece).area_ok) continue;
-      out.push_back({std::move(piece), poly.line});
+      out.push_back({std::move(piece), poly.line, poly.material, poly.ramp});
       ++kept_pieces;
     }
     warnings.push_back(at + "polygon with " + std::to_string(poly.corners.size()) +
@@ -279,7 +279,7 @@ void clean_one(const MeshData& mesh, PolygonData poly, Warnings& warnings,
     warnings.push_back(at + what + " polygon is self-intersecting and cannot be split, dropped");
     return;
   }
-  for (auto& t : triangles) out.push_back({std::move(t), poly.line});
+  for (auto& t : triangles) out.push_back({std::move(t), poly.line, poly.material, poly.ramp});
   warnings.push_back(at + what + " polygon split into " + std::to_string(triangles.size()) +
                      " triangles");
 }

@@ -206,6 +206,7 @@ Mesh prepare_mesh(const MeshData& data, PrepareOptions options) {
     out.first = static_cast<uint32_t>(mesh.corners.size());
     out.count = static_cast<uint32_t>(poly.corners.size());
     out.normal = to_q12(normals.back());
+    out.ramp = poly.ramp;
     mesh.corners.insert(mesh.corners.end(), poly.corners.begin(), poly.corners.end());
     mesh.polygons.push_back(out);
   }
