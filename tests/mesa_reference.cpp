@@ -139,8 +139,9 @@ MesaFrame render_with_mesa(const MesaScene& scene) {
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, model_ambient);
   glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);
   glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_FALSE);
-  glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, white);
-  glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, white);
+  const GLfloat lit[4] = {1, 1, scene.ramps ? 0.0f : 1.0f, 1};
+  glMaterialfv(GL_FRONT_AND_BACK, GL_AMBIENT, lit);
+  glMaterialfv(GL_FRONT_AND_BACK, GL_DIFFUSE, lit);
   glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, black);
   glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, black);
   glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, 0);
@@ -188,6 +189,11 @@ MesaFrame render_with_mesa(const MesaScene& scene) {
   for (const PolygonData& polygon : mesh.polygons) {
     const Vec3d face = seed_face_normal(mesh, polygon);
     const size_t count = polygon.corners.size();
+    if (scene.ramps) {
+      const int ramp = polygon.ramp == kObjectRamp ? scene.object_ramp : polygon.ramp;
+      const GLfloat emission[4] = {0, 0, static_cast<GLfloat>(ramp / 15.0), 1};
+      glMaterialfv(GL_FRONT_AND_BACK, GL_EMISSION, emission);
+    }
     glBegin(GL_POLYGON);
     for (size_t k = 0; k < count; ++k) {
       const uint32_t index = polygon.corners[(k + static_cast<size_t>(scene.fan_start)) % count];
@@ -202,6 +208,7 @@ MesaFrame render_with_mesa(const MesaScene& scene) {
   MesaFrame out;
   out.shade.assign(static_cast<size_t>(kWidth) * kHeight, 0.0f);
   out.covered.assign(static_cast<size_t>(kWidth) * kHeight, 0);
+  if (scene.ramps) out.ramp.assign(out.covered.size(), 0);
   for (int row = 0; row < kHeight; ++row) {
     const float* source = context.rgba.data() + static_cast<size_t>(kHeight - 1 - row) * kWidth * 4;
     for (int x = 0; x < kWidth; ++x) {
@@ -209,6 +216,7 @@ MesaFrame render_with_mesa(const MesaScene& scene) {
       const size_t i = static_cast<size_t>(row) * kWidth + x;
       out.shade[i] = 15.0f * pixel[0];
       out.covered[i] = pixel[3] > 0.5f ? 1 : 0;
+      if (scene.ramps) out.ramp[i] = static_cast<uint8_t>(std::lround(15.0f * pixel[2]));
     }
   }
   return out;

@@ -41,11 +41,17 @@ struct MesaScene {
   // by the modelview, under identity matrices: the same positions, normals and lighting,
   // but interpolated linearly in screen space. Throws when a corner is behind z = -0.05.
   bool screen_linear = false;
+  // With ramps, each polygon's ramp (PolygonData::ramp, object_ramp for kObjectRamp) rides
+  // in the blue channel as its emission, ramp / 15, with the lit material red and green
+  // only: the shade (red) is lit exactly as without, and MesaFrame::ramp reads it back.
+  bool ramps = false;
+  int object_ramp = 1;
 };
 
 struct MesaFrame {
   std::vector<float> shade;       // 320 * 200, 0..15, row 0 at the top
   std::vector<uint8_t> covered;   // 320 * 200, 1 where drawn
+  std::vector<uint8_t> ramp;      // 320 * 200 where covered, with MesaScene::ramps
 };
 
 // Renders the scene with Mesa. Throws std::runtime_error when no OSMesa context can be made.

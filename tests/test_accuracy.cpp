@@ -568,6 +568,44 @@ void compare_mesh(const std::string& name, const MeshData& data, Faces faces,
   }
 }
 
+// A mesh of many ramps against Mesa, the ramp riding in Mesa's blue channel: wherever both
+// draw, each pixel's ramp is its polygon's, and the shades are within the limits as for one
+// ramp. Pixels may differ in ramp only on the edges between polygons, where the two
+// renderers' rounding may give the pixel to either neighbour.
+TEST(AccuracyAgainstMesa, EachPixelInItsPolygonsRamp) {
+  for (const char* shape : {"sphere", "torus", "cube"}) {
+    MeshData data = builtin_shape(shape);
+    for (size_t k = 0; k < data.polygons.size(); ++k)
+      data.polygons[k].ramp = k % 4 == 0 ? kObjectRamp : static_cast<uint8_t>(1 + (k * 7) % 15);
+    for (const bool gouraud : {false, true}) {
+      const Mesh mesh = prepare_mesh(data, {.vertex_normals = gouraud});
+      Mode13 mode13;
+      for (int index = 0; index < static_cast<int>(std::size(kScenes)); ++index) {
+        const Scene& s = kScenes[index];
+        const std::string label = std::string(shape) + (gouraud ? " gouraud" : " flat") + " in ramps #" +
+                                  std::to_string(index);
+        SCOPED_TRACE(label);
+        MesaScene scene = mesa_scene(data, gouraud, s, false);
+        scene.ramps = true;
+        const MesaFrame mesa = render_with_mesa(scene);
+        const Frame& frame = mode13.render(mesh, gouraud, s);
+        int both = 0, other_ramp = 0;
+        for (int i = 0; i < kFramePixels; ++i) {
+          if (frame.pixels[i] < kShadesPerRamp || !mesa.covered[i]) continue;
+          ++both;
+          other_ramp += frame.pixels[i] / kShadesPerRamp != mesa.ramp[i];
+        }
+        const Comparison c = compare(frame, reference_of(mesa));
+        report(label, s, c);
+        std::cout << label << ": " << other_ramp << " of " << both << " pixels in another ramp\n";
+        if (std::string(shape) == "cube" && gouraud) continue;  // large quads: the fan envelope's case
+        expect_within_limits(c);
+        EXPECT_LE(other_ramp, both / 50) << other_ramp << " of " << both << " pixels in another ramp";
+      }
+    }
+  }
+}
+
 // The first thing to go wrong when the winding convention is turned round: at pose 0 the
 // camera sees the cube's near +z face, shade round(15 n.l) = 14 under the sun (0.3, 0.2, 1),
 // never its far -z face nor its side faces from inside (shade 0 for both probes).

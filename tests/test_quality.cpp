@@ -16,7 +16,7 @@ namespace mode13 {
 namespace {
 
 ShadeImage blank() {
-  return {std::vector<double>(kFramePixels, 0.0), std::vector<uint8_t>(kFramePixels, 0)};
+  return {std::vector<double>(kFramePixels, 0.0), std::vector<uint8_t>(kFramePixels, 0), {}};
 }
 
 // A w x h block at (x0, y0) covered with `shade`.

@@ -67,7 +67,7 @@ FrameError against_mesa(const MeshData& mesh, bool gouraud, const Pose& pose) {
   m.ambient = pose.ambient;
   m.screen_linear = gouraud;
   const MesaFrame mesa = render_with_mesa(m);
-  ShadeImage theirs{std::vector<double>(mesa.shade.begin(), mesa.shade.end()), mesa.covered};
+  ShadeImage theirs{std::vector<double>(mesa.shade.begin(), mesa.shade.end()), mesa.covered, {}};
   return compare_images(ours.image, theirs);
 }
 

@@ -26,12 +26,13 @@ struct ErrorStats {
 struct FrameError {
   double coverage_mismatch_percent = 0;
   int covered_either = 0, covered_both = 0;
+  int ramp_mismatch = 0;  // pixels both cover whose ramps differ (where both images have ramps)
   ErrorStats shade;  // per pixel
   ErrorStats box;    // after the 4x4 box filter
 };
 
-// An engine frame as shades: covered where index >= 16 (an object on ramps 1..15 over the
-// background index 0), shade = index & 15.
+// An engine frame as shades: covered where the index is not the background 0 (so a pixel of
+// ramp 0 at shade 0 counts as background), shade = index & 15, ramp = index / 16.
 ShadeImage shade_image(const Frame& frame);
 
 FrameError compare_images(const ShadeImage& image, const ShadeImage& reference);

@@ -22,6 +22,8 @@
 //               polygon by exact edge functions; a centre exactly on an edge belongs to a
 //               left edge (running down the screen in corner order) or a top edge (running
 //               left), the engine's top-left rule. Back faces (signed area <= 0) are culled.
+//   Colour      each pixel takes the ramp of the polygon drawn there (PolygonData::ramp, or
+//               the scene's ramp for kObjectRamp).
 //   Depth       every mesh is depth-tested, with the exact distance along each pixel's ray
 //               to the polygon's plane; a later polygon wins only when strictly nearer (as the
 //               engine's z-buffer). On a closed convex mesh that changes nothing.
@@ -44,12 +46,14 @@ struct ReferenceScene {
   ReferenceLight light_kind = ReferenceLight::Sun;
   Vec3d light = {-1, 1, 1};  // Sun: towards the light (any length > 0); Point: position
   int ambient = 3;
+  int ramp = 1;  // the ramp of polygons whose PolygonData::ramp is kObjectRamp
 };
 
 // A frame as continuous shades: 320 x 200, row 0 at the top.
 struct ShadeImage {
   std::vector<double> shade;     // 0..15 where covered
   std::vector<uint8_t> covered;  // 1 where a polygon was drawn
+  std::vector<uint8_t> ramp;     // where covered: the ramp of the polygon drawn there
 };
 
 struct ReferenceFrame {

@@ -10,9 +10,11 @@ ShadeImage shade_image(const Frame& frame) {
   ShadeImage out;
   out.shade.resize(kFramePixels);
   out.covered.resize(kFramePixels);
+  out.ramp.resize(kFramePixels);
   for (int i = 0; i < kFramePixels; ++i) {
-    out.covered[i] = frame.pixels[i] >= kShadesPerRamp ? 1 : 0;
+    out.covered[i] = frame.pixels[i] != 0 ? 1 : 0;
     out.shade[i] = out.covered[i] ? frame.pixels[i] & kMaxShade : 0;
+    out.ramp[i] = static_cast<uint8_t>(frame.pixels[i] / kShadesPerRamp);
   }
   return out;
 }
@@ -41,6 +43,7 @@ FrameError compare_images(const ShadeImage& image, const ShadeImage& reference) 
     if (!(a && b)) continue;
     both[i] = 1;
     errors.push_back(std::abs(image.shade[i] - reference.shade[i]));
+    if (!image.ramp.empty() && !reference.ramp.empty() && image.ramp[i] != reference.ramp[i]) ++out.ramp_mismatch;
   }
   out.covered_both = static_cast<int>(errors.size());
   out.coverage_mismatch_percent =

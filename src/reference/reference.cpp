@@ -142,6 +142,7 @@ ReferenceFrame render_reference(const ReferenceScene& scene) {
   ShadeImage& image = out.image;
   image.shade.assign(kFramePixels, 0);
   image.covered.assign(kFramePixels, 0);
+  image.ramp.assign(kFramePixels, 0);
   std::vector<double> nearest(kFramePixels, std::numeric_limits<double>::infinity());
 
   for (size_t k = 0; k < mesh.polygons.size(); ++k) {
@@ -224,6 +225,7 @@ ReferenceFrame render_reference(const ReferenceScene& scene) {
         }
         image.shade[index] = shade;
         image.covered[index] = 1;
+        image.ramp[index] = polygon.ramp == kObjectRamp ? static_cast<uint8_t>(scene.ramp) : polygon.ramp;
       }
     }
   }
