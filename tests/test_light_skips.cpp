@@ -356,7 +356,7 @@ TEST(Relight, ExplainSaysWhereTheLightIsTaken) {
       {"render", "--scene", "assets/scenes/static.toml", "--explain", "--frames", "5", "--indices", dir / "a.raw"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("clip tests skipped; light: a sun, one vector per object (exact); relight: skipped "
-                       "while its light in object space is unchanged\n"), std::string::npos) << r.out;
+                       "while its light in object space is unchanged; ramp 2\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("object 2 (cube): vertex normals skipped (flat)"), std::string::npos) << r.out;
   r = run_mode13({"render", "--scene", "assets/scenes/static.toml", "--explain", "--no-skips", "--frames", "5",
                   "--indices", dir / "b.raw"});

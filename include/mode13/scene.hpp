@@ -4,6 +4,9 @@
 #include <optional>
 #include <string>
 
+#include <vector>
+
+#include "mode13/materials.hpp"
 #include "mode13/mesh.hpp"
 #include "mode13/mesh_data.hpp"
 #include "mode13/palette.hpp"
@@ -31,6 +34,8 @@ struct SceneOptions {
   Vec3d light = {-1, 1, 1};       // Point: position; Sun: direction towards the light
   int ambient = 3;
   int ramp = 1;
+  bool ramp_given = false;        // --ramp given: the whole object in `ramp` (materials.hpp)
+  std::vector<MaterialChoice> materials;  // --material NAME=RAMP
   std::string palette_path;       // empty: the built-in palette
   bool fit = true;
 };
@@ -39,9 +44,14 @@ struct SceneOptions {
 inline constexpr double kSpinYawPerFrame = 0.7;
 inline constexpr double kSpinPitchPerFrame = 0.45;
 
-// Loads (or builds) and prepares the mesh the options name; warnings are appended.
+// Loads (or builds) and prepares the mesh the options name, its materials given ramps of
+// `palette` (assign_ramps; their ramps into *ramps when asked); warnings are appended.
 // LoadError when the mesh, at options.distance, is beyond the pipeline's range
-// (scene_in_range: radius + distance at most 16384 units).
+// (scene_in_range: radius + distance at most 16384 units); std::invalid_argument for a
+// --material that names no material or ramp.
+Mesh load_scene_mesh(const SceneOptions& options, const Palette& palette, Warnings& warnings,
+                     std::vector<MaterialRamp>* ramps = nullptr);
+// The same with the options' own palette (load_scene_palette).
 Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings);
 
 // The loaded palette, or the built-in one.

@@ -31,6 +31,9 @@ struct SceneObject {
   Vec3d angles = {0, 0, 0};      // yaw, pitch, roll at frame 0, degrees
   Vec3d spin = {0, 0, 0};        // yaw, pitch, roll added per frame, degrees
   int ramp = 1;
+  bool ramp_given = false;       // `ramp` written: the whole object in it (materials.hpp)
+  std::vector<MaterialChoice> materials;  // `materials = { NAME = RAMP, ... }`
+  int materials_line = 0;
   int line = 1;                  // where the [[object]] table starts, for messages
 };
 
@@ -49,9 +52,13 @@ struct SceneFile {
 SceneFile parse_scene_file(std::string_view text, const std::string& name);
 SceneFile load_scene_file(const std::string& path);
 
-// Loads (or builds) and prepares every object's mesh; warnings are appended. LoadError
-// (naming the scene file and the object's line) when an object is beyond the pipeline's
-// range (scene_in_range).
+// Loads (or builds) and prepares every object's mesh, its materials given ramps of
+// `palette` (assign_ramps); warnings are appended. LoadError (naming the scene file and the
+// object's line) when an object is beyond the pipeline's range (scene_in_range), or its
+// `materials` name a material or ramp that is not there.
+std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, const Palette& palette,
+                                         Warnings& warnings);
+// The same with the scene's own palette (load_scene_file_palette).
 std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warnings);
 
 Palette load_scene_file_palette(const SceneFile& scene);

@@ -81,6 +81,7 @@ class FrameSource {
   bool from_file_ = false;
   SceneFile file_;
   std::vector<Mesh> meshes_;
+  std::vector<MaterialRamp> material_ramps_;  // the one object's (not a scene file's)
   Palette palette_;
 };
 

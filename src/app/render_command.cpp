@@ -84,7 +84,27 @@ void add_scene_options(CLI::App& c, SceneOptions& o) {
       ->check(kVec3)
       ->excludes(light);
   c.add_option("--ambient", o.ambient, "ambient shade 0..15 (default: 3)")->check(CLI::Range(0, 15));
-  c.add_option("--ramp", o.ramp, "the object's colour ramp 0..15 (default: 1)")->check(CLI::Range(0, 15));
+  c.add_option_function<int>(
+       "--ramp",
+       [&o](int ramp) {
+         o.ramp = ramp;
+         o.ramp_given = true;
+       },
+       "the object's colour ramp 0..15 (default: 1); given, the whole object is drawn in it")
+      ->check(CLI::Range(0, 15));
+  c.add_option_function<std::vector<std::string>>(
+       "--material",
+       [&o](const std::vector<std::string>& texts) {
+         for (const std::string& t : texts) parse_material_choice(t, o.materials.emplace_back());
+       },
+       "a material's ramp, NAME=RAMP (RAMP 0..15 or a ramp name); repeatable")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            MaterialChoice ignored;
+            return parse_material_choice(text, ignored) ? std::string{}
+                                                        : "expected NAME=RAMP, got '" + text + "'";
+          },
+          "NAME=RAMP"));
   c.add_option("--palette", o.palette_path, "palette file: .gpl, JASC .pal, or a .toml ramp spec");
   c.add_flag("--no-fit{false}", o.fit, "keep the OBJ file's coordinates (no centring or scaling)");
 }
@@ -93,7 +113,7 @@ void add_scene_file_option(CLI::App& c, std::string& path, bool positional) {
   CLI::Option* scene = c.add_option(positional ? "scene,--scene" : "--scene", path,
                                     "TOML scene file: several objects, a light (README.md)");
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance",
-                           "--light", "--sun", "--ambient", "--ramp", "--palette", "--no-fit"})
+                           "--light", "--sun", "--ambient", "--ramp", "--material", "--palette", "--no-fit"})
     scene->excludes(c.get_option(name));
 }
 
@@ -105,12 +125,12 @@ FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_p
     SceneFile loading = file_;  // the loader skips the vertex normals of flat objects
     if (any_shading)
       for (SceneObject& o : loading.objects) o.shading = Shading::Gouraud;
-    meshes_ = load_scene_file_meshes(loading, warnings);
     palette_ = load_scene_file_palette(file_);
+    meshes_ = load_scene_file_meshes(loading, palette_, warnings);
     scene_items(file_, meshes_, 0);  // a bad light fails here, before anything is drawn
   } else {
-    meshes_.push_back(load_scene_mesh(options, warnings));
     palette_ = load_scene_palette(options);
+    meshes_.push_back(load_scene_mesh(options, palette_, warnings, &material_ramps_));
   }
 }
 
@@ -182,8 +202,12 @@ std::string FrameSource::explain() const {
     if (gouraud && from_file_ && item.params.quality.normal_mode == NormalMode::LightInObjectSpace)
       out << "; relight: " << (skips_.relight ? "skipped while its light in object space is unchanged"
                                               : "every frame (--no-skips)");
+    const std::vector<int> ramps = ramps_used(*item.mesh, item.params.ramp);
+    out << "; " << (ramps.size() == 1 ? "ramp" : "ramps");
+    for (size_t r = 0; r < ramps.size(); ++r) out << (r ? ", " : " ") << ramps[r];
     out << '\n';
   }
+  out << describe(material_ramps_, palette_);
   out << "z-buffer: " << (any_depth ? "cleared and tested" : "skipped (one closed convex object)") << '\n';
   if (from_file_) {
     // Frame 0 drawn to see whether one polygon covers it (SceneSkips::background).

@@ -32,7 +32,8 @@ bool parse_vec3(const std::string& text, Vec3d& out) {
   return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
 }
 
-Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
+Mesh load_scene_mesh(const SceneOptions& options, const Palette& palette, Warnings& warnings,
+                     std::vector<MaterialRamp>* ramps) {
   MeshData data;
   if (options.mesh_path.empty()) {
     data = builtin_shape(options.shape);  // built-in shapes keep their stated size
@@ -40,6 +41,8 @@ Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
     data = load_obj(options.mesh_path, warnings);
     if (options.fit) fit_unit(data);
   }
+  std::vector<MaterialRamp> assigned = assign_ramps(data, palette, options.materials, options.ramp_given);
+  if (ramps) *ramps = std::move(assigned);
   Mesh mesh = prepare_mesh(data, {.vertex_normals = options.shading == Shading::Gouraud});
   // The pipeline's one range limit (scene_in_range): the farthest point of the object from
   // the camera, radius + distance, within kMaxCoord units in every direction.
@@ -56,6 +59,10 @@ Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
     throw LoadError(data.source + message);
   }
   return mesh;
+}
+
+Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
+  return load_scene_mesh(options, load_scene_palette(options), warnings);
 }
 
 Palette load_scene_palette(const SceneOptions& options) {

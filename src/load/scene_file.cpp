@@ -90,6 +90,25 @@ struct Reader {
     return node.as_boolean()->get();
   }
 
+  // `materials = { Body = 3, Tyre = "grey" }`: a ramp index or name per material.
+  std::vector<MaterialChoice> materials(const toml::node& node) const {
+    const std::string expected = " (expected a table of material = ramp, e.g. { Body = 3, Tyre = \"grey\" })";
+    const auto* t = node.as_table();
+    if (!t) bad(node, "materials is " + type_name(node) + expected);
+    std::vector<MaterialChoice> out;
+    for (auto&& [key, value] : *t) {
+      const std::string what = "material '" + std::string(key.str()).substr(0, 40) + "'";
+      if (value.is_integer()) {
+        out.push_back({std::string(key.str()), std::to_string(integer(value, what, 0, kRamps - 1))});
+      } else if (value.is_string()) {
+        out.push_back({std::string(key.str()), value.as_string()->get()});
+      } else {
+        bad(value, what + " is " + type_name(value) + " (expected a ramp: 0..15 or a ramp name)");
+      }
+    }
+    return out;
+  }
+
   SceneObject object(const toml::table& table) const {
     SceneObject o;
     o.line = line_of(table);
@@ -119,10 +138,14 @@ struct Reader {
         o.spin = vec3(node, "spin", kMaxSpin);
       } else if (k == "ramp") {
         o.ramp = integer(node, "ramp", 0, kRamps - 1);
+        o.ramp_given = true;
+      } else if (k == "materials") {
+        o.materials = materials(node);
+        o.materials_line = line_of(node);
       } else {
         bad(node, "unknown key '" + std::string(k).substr(0, 40) +
                       "' in [[object]] (expected mesh, shape, fit, shading, position, angles, "
-                      "spin or ramp)");
+                      "spin, ramp or materials)");
       }
     }
     if (mesh && shape) bad(*shape, "both mesh and shape (expected one of them)");
@@ -200,7 +223,8 @@ SceneFile parse_scene_file(std::string_view text, const std::string& name) {
 
 SceneFile load_scene_file(const std::string& path) { return parse_scene_file(read_file(path), path); }
 
-std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warnings) {
+std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, const Palette& palette,
+                                         Warnings& warnings) {
   std::vector<Mesh> meshes;
   meshes.reserve(scene.objects.size());
   for (const SceneObject& o : scene.objects) {
@@ -210,6 +234,13 @@ std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warni
     } else {
       data = load_obj(o.mesh_path, warnings);
       if (o.fit) fit_unit(data);
+    }
+    try {
+      assign_ramps(data, palette, o.materials, o.ramp_given);
+    } catch (const std::invalid_argument& e) {
+      std::string what = e.what();
+      if (what.rfind("--material ", 0) == 0) what = "materials: " + what.substr(what.find(": ") + 2);
+      fail(scene.source, o.materials_line, what);
     }
     Mesh mesh = prepare_mesh(data, {.vertex_normals = o.shading == Shading::Gouraud});
     DrawParams params;
@@ -226,6 +257,10 @@ std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warni
     meshes.push_back(std::move(mesh));
   }
   return meshes;
+}
+
+std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warnings) {
+  return load_scene_file_meshes(scene, load_scene_file_palette(scene), warnings);
 }
 
 Palette load_scene_file_palette(const SceneFile& scene) {
