@@ -1,4 +1,4 @@
-// `mode13 palette make | convert | show | check`: ramp specs to palettes, palettes between
+// `mode13 palette make | convert | show | check | from-obj`: ramp specs to palettes, palettes between
 // formats, swatches, validation. Every command reads any palette source (.gpl, .pal, or a
 // .toml ramp spec); a bad file is exit status 1 with file:line.
 #include <iostream>
@@ -7,6 +7,8 @@
 #include "../platform/swatch.hpp"
 #include "commands.hpp"
 #include "mode13/files.hpp"
+#include "mode13/materials.hpp"
+#include "mode13/obj.hpp"
 #include "mode13/ramp_spec.hpp"
 
 namespace mode13::app {
@@ -67,7 +69,12 @@ Command add_palette_command(CLI::App& app) {
   CLI::App* check = c->add_subcommand("check", "validate a palette or ramp spec (exit 1 with file:line)");
   check->add_option("PAL", st->in, "palette or ramp spec")->required();
 
-  return [st, make, convert, show, check] {
+  CLI::App* from_obj = c->add_subcommand("from-obj", "a ramp spec with one ramp per material of an OBJ file");
+  from_obj->add_option("MODEL", st->in, "OBJ file whose materials (mtllib, usemtl, Kd) to use")->required();
+  from_obj->add_option("--out", st->out, "ramp spec to write (.toml)")
+      ->required()->check(extension_check({".toml"}));
+
+  return [st, make, convert, show, check, from_obj] {
     return run_reporting("palette", [&] {
       if (make->parsed()) {
         const Palette palette = load_palette(st->in);
@@ -82,6 +89,14 @@ Command add_palette_command(CLI::App& app) {
         std::cout << "wrote " << st->out << '\n';
       } else if (show->parsed()) {
         platform::write_swatch_png(st->out, load_palette(st->in));
+        std::cout << "wrote " << st->out << '\n';
+      } else if (from_obj->parsed()) {
+        Warnings warnings, merged;
+        const MeshData mesh = load_obj(st->in, warnings);
+        print_warnings(warnings);
+        const RampSpec spec = spec_from_materials(mesh, merged);
+        print_warnings(merged);
+        write_file_atomically(st->out, format_ramp_spec(spec));
         std::cout << "wrote " << st->out << '\n';
       } else if (check->parsed()) {
         const Palette palette = load_palette(st->in);
