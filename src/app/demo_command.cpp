@@ -7,8 +7,11 @@
 // count: kSpinFramesPerSecond spin frames (DESIGN.md's 0.7 and 0.45 degrees) a second.
 //
 // With a scene file (--scene) it shows the file through FrameSource: the light, ambient,
-// drag and F (shading) apply to every object; shapes (1-3) and OBJ drop are off, and the
-// ramp keys choose the ramp the editor works on, the objects keeping their own.
+// drag and F (shading) apply to every object; shapes (1-3) and OBJ drop are off.
+//
+// The ramp keys (R, ], [): an object of one ramp is recoloured, all 16 in turn; an object
+// of several (materials) or a scene file keeps its colours, and the keys step through the
+// ramps it uses, choosing the one the editor works on and the chart marks.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -101,6 +104,8 @@ struct Demo {
   std::optional<Shading> all_shading;   // a scene file's: every object's, else the file's
 
   Mesh mesh;
+  std::vector<int> used;  // the ramps drawn (ramps_used), ascending
+  int edit_ramp = 1;      // the ramp the editor works on and the chart marks
   std::unique_ptr<LivePalette> live;  // the palette, followed on disk and edited
   bool palette_edited = false;        // to be sent to the presenter
   bool show_chart = false, editing = false;
@@ -156,25 +161,62 @@ struct Demo {
     }
   }
 
-  // The ramp keys with a scene file: its objects keep their ramps; the keys pick the one the
-  // editor and the chart work on.
-  void pick_ramp(int ramp) {
-    scene.ramp = ramp;
-    if (source) say("ramp " + std::to_string(ramp) + " picked for the editor (objects keep their own)", false);
+  // Whether the ramp keys recolour the object (one object of one ramp) or pick among `used`.
+  bool recolours() const { return !source && used.size() == 1; }
+
+  // The ramp keys, one step forward (+1) or back (-1).
+  void step_ramp(int step) {
+    if (recolours()) {
+      scene.ramp = (scene.ramp + step + kRamps) % kRamps;
+      edit_ramp = scene.ramp;
+      used = ramps_used(mesh, scene.ramp);
+      return;
+    }
+    auto at = std::find(used.begin(), used.end(), edit_ramp);
+    const int k = at == used.end() ? 0 : static_cast<int>(at - used.begin());
+    const int n = static_cast<int>(used.size());
+    edit_ramp = used[((k + step) % n + n) % n];
+    say("ramp " + std::to_string(edit_ramp) + " " + live->palette().ramp_names[edit_ramp] + " picked for the editor (" +
+            std::to_string(n) + " ramps drawn; objects keep their colours)",
+        false);
+  }
+
+  // The ramps drawn, after a load; the editor takes the first unless it is on one of them.
+  void find_used() {
+    used.clear();
+    if (source) {
+      unsigned bits = 0;
+      for (const SceneItem& item : source->items(0))
+        for (int r : ramps_used(*item.mesh, item.params.ramp)) bits |= 1u << r;
+      for (int r = 0; r < kRamps; ++r)
+        if ((bits >> r) & 1) used.push_back(r);
+    } else {
+      used = ramps_used(mesh, scene.ramp);
+    }
+    if (std::find(used.begin(), used.end(), edit_ramp) == used.end()) edit_ramp = used.front();
+  }
+
+  unsigned used_bits() const {
+    unsigned bits = 0;
+    for (int r : used) bits |= 1u << r;
+    return bits;
   }
 
   void load_mesh(SceneOptions options) {
     try {
       Warnings warnings;
-      Mesh loaded = load_scene_mesh(options, warnings);
+      Mesh loaded = load_scene_mesh(options, live->palette(), warnings);
       print_warnings(warnings);
       mesh = std::move(loaded);
       scene = options;
-      say(options.mesh_path.empty() ? "shape: " + options.shape
-                                    : "loaded " + options.mesh_path,
+      find_used();
+      const std::string colours = used.size() > 1 ? " (" + std::to_string(used.size()) + " ramps)" : "";
+      say((options.mesh_path.empty() ? "shape: " + options.shape : "loaded " + options.mesh_path) + colours,
           false);
     } catch (const LoadError& e) {
       say(e.what(), true);  // the old mesh stays
+    } catch (const std::invalid_argument& e) {
+      say(e.what(), true);
     }
   }
 
@@ -197,9 +239,9 @@ struct Demo {
   bool on_editor_text(char32_t c) {
     const int channel = c == 'r' || c == 'R' ? 0 : c == 'g' || c == 'G' ? 1 : c == 'b' || c == 'B' ? 2 : -1;
     if (channel >= 0) {
-      live->nudge(scene.ramp, edit_end, channel, c < 'a' ? kColourStep : -kColourStep);
+      live->nudge(edit_ramp, edit_end, channel, c < 'a' ? kColourStep : -kColourStep);
     } else if (c == 'c' || c == 'C') {
-      live->nudge_gamma(scene.ramp, c == 'C' ? kGammaStep : 1 / kGammaStep);
+      live->nudge_gamma(edit_ramp, c == 'C' ? kGammaStep : 1 / kGammaStep);
     } else if (c == 'd' || c == 'D') {
       edit_end = edit_end == RampEnd::Lit ? RampEnd::Dark : RampEnd::Lit;
       return true;
@@ -252,9 +294,7 @@ struct Demo {
       case '-': case '_':
         if (scene.ambient > 0) --scene.ambient;
         break;
-      case 'r': case 'R':
-        pick_ramp((scene.ramp + 1) % kRamps);
-        break;
+      case 'r': case 'R': step_ramp(1); break;
       case '1': case '2': case '3': {
         if (source) {
           say("the scene file sets the shapes: keys 1-3 are off", false);
@@ -263,14 +303,15 @@ struct Demo {
         SceneOptions o = scene;
         o.mesh_path.clear();
         o.shape = c == '1' ? "torus" : c == '2' ? "sphere" : "cube";
+        o.materials.clear();  // a built-in shape has none
         load_mesh(o);
         break;
       }
       case ' ': paused = !paused; break;
       case 's': case 'S': screenshot = true; break;
       case 'h': case 'H': overlay = (overlay + 1) % 3; break;
-      case '[': pick_ramp((scene.ramp + kRamps - 1) % kRamps); break;
-      case ']': pick_ramp((scene.ramp + 1) % kRamps); break;
+      case '[': step_ramp(-1); break;
+      case ']': step_ramp(1); break;
       case 'p': case 'P': show_chart = !show_chart; break;
       case 'e': case 'E': editing = !editing; break;
       default: break;
@@ -292,7 +333,9 @@ struct Demo {
         << " us\n"
         << stats.drawn << " drawn  " << stats.culled << " culled\n"
         << (source && !all_shading ? "file shading" : shading_name()) << "  ambient " << scene.ambient
-        << "  ramp " << scene.ramp << (paused ? "  paused" : "");
+        << "  ramp " << edit_ramp;
+      if (used.size() > 1) s << " of " << used.size();
+      s << (paused ? "  paused" : "");
       platform::draw_text(*frame, 2, 2, s.str(), kInk, kShadow);
     }
     if (overlay == 1) {
@@ -300,7 +343,7 @@ struct Demo {
     } else {
       if (show_chart)
         platform::draw_palette_chart(*frame, 0, 4 * platform::kTextLineHeight,
-                                     live->palette().ramp_names, editing ? scene.ramp : -1, kInk);
+                                     live->palette().ramp_names, editing ? edit_ramp : -1, kInk, used_bits());
       if (editing) draw_editor();
     }
     if (now < message_until) {
@@ -319,17 +362,17 @@ struct Demo {
       return std::string(s);
     };
     const int line = platform::kTextLineHeight;
-    const Rgb lit = live->end_colour(scene.ramp, RampEnd::Lit), dark = live->end_colour(scene.ramp, RampEnd::Dark);
+    const Rgb lit = live->end_colour(edit_ramp, RampEnd::Lit), dark = live->end_colour(edit_ramp, RampEnd::Dark);
     char gamma[32];
-    std::snprintf(gamma, sizeof gamma, "gamma %.2f", live->gamma(scene.ramp));
+    std::snprintf(gamma, sizeof gamma, "gamma %.2f", live->gamma(edit_ramp));
     const bool on_lit = edit_end == RampEnd::Lit;
-    std::string name = "edit " + std::to_string(scene.ramp) + " " + live->palette().ramp_names[scene.ramp];
+    std::string name = "edit " + std::to_string(edit_ramp) + " " + live->palette().ramp_names[edit_ramp];
     name.resize(std::min<size_t>(name.size(), 16));
     const int top = 4 * line;  // below the statistics
     platform::draw_text(*frame, kEditorX, top, name, kInk, kShadow);
     for (int s = 0; s < kShadesPerRamp; ++s)
       for (int y = 0; y < line - 1; ++y)
-        std::fill_n(frame->row(top + line + y) + kEditorX + s * 8, 7, palette_index(scene.ramp, s));
+        std::fill_n(frame->row(top + line + y) + kEditorX + s * 8, 7, palette_index(edit_ramp, s));
     platform::draw_text(*frame, kEditorX, top + 2 * line,
                         std::string(on_lit ? ">" : " ") + "lit  " + hex(lit) + "\n" + (on_lit ? " " : ">") +
                             "dark " + hex(dark) + "\n " + gamma,
@@ -345,14 +388,16 @@ struct Demo {
       scene.ambient = file.ambient;
       scene.light_kind = file.light_kind;
       scene.light = file.light;
-      scene.ramp = file.objects.front().ramp;
       live = std::make_unique<LivePalette>(file.palette_path);  // as load_scene_file_palette
+      edit_ramp = file.objects.front().ramp;
     } else {
-      mesh = load_scene_mesh(scene, warnings);
-      print_warnings(warnings);
       live = std::make_unique<LivePalette>(scene.palette_path);  // as load_scene_palette
+      mesh = load_scene_mesh(scene, live->palette(), warnings);
+      print_warnings(warnings);
       draw_params(scene, 0);  // an impossible light is a usage error before any window opens
+      edit_ramp = scene.ramp;
     }
+    find_used();
 
     std::string no_display;
     auto window = platform::Window::open("mode13", 4 * kFrameWidth, 4 * kFrameWidth * 3 / 4, no_display);
@@ -384,6 +429,8 @@ struct Demo {
       }
       SceneOptions o = scene;
       o.mesh_path = path;
+      o.ramp_given = false;  // a dropped file shows its own colours; the choices were the old file's
+      o.materials.clear();
       load_mesh(o);
     };
 

@@ -39,7 +39,7 @@ void draw_text(Frame& frame, int x, int y, std::string_view text, uint8_t ink, i
 }
 
 void draw_palette_chart(Frame& frame, int x, int y, const std::array<std::string, 16>& ramp_names,
-                        int selected, uint8_t ink) {
+                        int selected, uint8_t ink, unsigned marked) {
   auto fill = [&](int x0, int y0, int w, int h, uint8_t index) {
     for (int py = std::max(y0, 0); py < std::min(y0 + h, kFrameHeight); ++py)
       for (int px = std::max(x0, 0); px < std::min(x0 + w, kFrameWidth); ++px) frame.row(py)[px] = index;
@@ -50,7 +50,7 @@ void draw_palette_chart(Frame& frame, int x, int y, const std::array<std::string
   draw_text(frame, cells + 16 * kChartCell - 2 * kGlyphWidth, y + 1, "15", ink);
   for (int r = 0; r < kRamps; ++r) {
     const int row = y + (r + 1) * kTextLineHeight;
-    std::string label = (r == selected ? ">" : " ") + ramp_names[r];
+    std::string label = (r == selected ? ">" : (marked >> r) & 1 ? "*" : " ") + ramp_names[r];
     if (label.size() > kChartNameChars + 1) label.resize(kChartNameChars + 1);
     draw_text(frame, x, row, label, ink);
     for (int s = 0; s < kShadesPerRamp; ++s)

@@ -21,13 +21,14 @@ void draw_text(Frame& frame, int x, int y, std::string_view text, uint8_t ink, i
 
 // The palette as a chart in the frame's own indices, (x, y) its top-left corner: 16 rows
 // (ramps) of 16 cells (shades), each kChartCell pixels wide and a text line tall, each
-// ramp's name on its left, shade numbers above; ramp `selected` (-1: none) is marked '>'.
+// ramp's name on its left, shade numbers above; ramp `selected` (-1: none) is marked '>',
+// the others of `marked` (bit r for ramp r: the ramps the object uses) '*'.
 // The chart is kChartWidth x kChartHeight pixels on a `ground` of index 0.
 inline constexpr int kChartNameChars = 7;
 inline constexpr int kChartCell = 6;
 inline constexpr int kChartWidth = (kChartNameChars + 1) * kGlyphWidth + 16 * kChartCell;
 inline constexpr int kChartHeight = 17 * kTextLineHeight;
 void draw_palette_chart(Frame& frame, int x, int y, const std::array<std::string, 16>& ramp_names,
-                        int selected, uint8_t ink);
+                        int selected, uint8_t ink, unsigned marked = 0);
 
 }  // namespace mode13::platform
