@@ -71,3 +71,8 @@ add_dependencies(test_ramp_spec mode13)
 # (LightMode::Auto's bound, SceneSkips::relight).
 mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp)
 add_dependencies(test_scene mode13)
+
+# Issue 12: colour per polygon — materials to ramps, palettes from a model's materials, and
+# the pipeline and the reference drawing each polygon in its ramp.
+mode13_test(test_materials test_materials.cpp)
+target_link_libraries(test_materials PRIVATE mode13_reference)
