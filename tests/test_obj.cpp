@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <map>
 #include <sstream>
+#include <sys/stat.h>
 #include <string>
 #include <unistd.h>
 
@@ -399,9 +401,56 @@ TEST(ObjClean, SlightlyNonPlanarWithinToleranceStaysWhole) {
   MeshData m = parse("v 0 0 0\nv 1 0 0\nv 1 1 1e-8\nv 0 1 0\nf 1 2 3 4\n", w);
   ASSERT_EQ(m.polygons.size(), 1u);
   EXPECT_TRUE(w.empty());
-  // 1e-4 is outside it.
-  m = parse("v 0 0 0\nv 1 0 0\nv 1 1 1e-4\nv 0 1 0\nf 1 2 3 4\n", w);
+  // 1e-4 is outside it in a file whose numbers have nine decimals (what its digits can
+  // hold is 5e-10); written as `1e-4` among one-digit numbers it is not.
+  m = parse("v 0.000000000 0.000000000 0.000000000\nv 1.000000000 0.000000000 0.000000000\n"
+            "v 1.000000000 1.000000000 0.000100000\nv 0.000000000 1.000000000 0.000000000\n"
+            "f 1 2 3 4\n", w);
   EXPECT_EQ(m.polygons.size(), 2u);
+}
+
+// A torus written with six decimals (%f, as std::to_string does): its quads are planar to
+// within what six decimals hold (5e-7), far more than 1e-6 of a small quad's size.
+TEST(ObjClean, PlanarToTheFilesDigitsLoadsQuietly) {
+  for (int segments : {32, 256}) {
+    const MeshData torus = make_torus(segments, segments / 2);
+    std::string text;
+    for (const Vec3d& p : torus.positions) {
+      text += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+    }
+    for (const PolygonData& p : torus.polygons) {
+      text += "f";
+      for (uint32_t c : p.corners) text += " " + std::to_string(c + 1);
+      text += "\n";
+    }
+    Warnings w;
+    const MeshData m = parse(text, w);
+    EXPECT_EQ(m.polygons.size(), torus.polygons.size()) << segments;
+    EXPECT_TRUE(w.empty()) << segments << ": " << w.size() << " warnings, the first " << w[0];
+  }
+  // Six decimals do not excuse a quad 1e-4 out of its plane.
+  Warnings w;
+  const MeshData m = parse("v 0.000000 0.000000 0.000000\nv 0.010000 0.000000 0.000000\n"
+                           "v 0.010000 0.010000 0.000100\nv 0.000000 0.010000 0.000000\nf 1 2 3 4\n", w);
+  EXPECT_EQ(m.polygons.size(), 2u);
+  EXPECT_TRUE(any_warning(w, "t.obj:5: non-planar polygon split into 2 triangles"));
+}
+
+// Far from the origin a double holds fewer fractional digits; a triangle is convex and
+// planar whatever its coordinates, and a quad's tolerance scales with them.
+TEST(ObjClean, TrianglesAndQuadsFarFromTheOriginLoadQuietly) {
+  for (double far : {1e12, -1e12, 3.7e11}) {
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "v %.17g %.17g 0\nv %.17g %.17g 0\nv %.17g %.17g 0.5\nf 1 2 3\n"
+                  "v %.17g 0 0\nv %.17g 1 0\nv %.17g 1 1\nv %.17g 0 1\nf 4 5 6 7\n"
+                  "v 1e12 1e12 1e12\nv -1e12 1e12 1e12\nv 0 -1e12 -1e12\nf 8 9 10\n",
+                  far, far, far + 1, far, far, far + 1, far, far, far, far);
+    Warnings w;
+    const MeshData m = parse(text, w);
+    EXPECT_EQ(m.polygons.size(), 3u) << far;
+    EXPECT_TRUE(w.empty()) << far << ": " << w[0];
+  }
 }
 
 TEST(ObjClean, ZeroAreaPolygonIsDroppedWithAWarning) {
@@ -460,6 +509,78 @@ TEST(ObjClean, PolygonBeyondTheCornerLimitIsSplitIntoConvexPieces) {
   ASSERT_EQ(w.size(), 1u);
   EXPECT_TRUE(contains(w[0], "t.obj:151: polygon with 150 corners")) << w[0];
   EXPECT_TRUE(contains(w[0], "convex pieces")) << w[0];
+}
+
+// A LightWave-style "keyhole": a 32-corner outline (radius 2, counter-clockwise) and a
+// 32-corner hole (radius 1, clockwise) joined by a bridge edge run there and back, as one
+// 66-corner face that visits the bridge's two ends twice. Optionally tilted out of the
+// xy-plane and written with six decimals.
+std::string keyhole_text(bool tilted) {
+  std::string text = "# keyhole\n";
+  const int n = 32;
+  auto vertex = [&](double x, double y) {
+    const double z = tilted ? 0.3 * x - 0.2 * y : 0;
+    text += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "\n";
+  };
+  for (int i = 0; i < n; ++i) vertex(2 * std::cos(2 * M_PI * i / n), 2 * std::sin(2 * M_PI * i / n));
+  for (int i = 0; i < n; ++i) vertex(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n));
+  // Outline 1..32, back to 1, across to the hole's 33, round it clockwise, back to 33.
+  text += "f";
+  for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
+  text += " 1 33";
+  for (int i = n - 1; i >= 1; --i) text += " " + std::to_string(n + 1 + i);
+  text += " 33\n";
+  return text;
+}
+
+TEST(ObjClean, KeyholePolygonIsSplitIntoTrianglesCoveringTheRing) {
+  for (bool tilted : {false, true}) {
+    Warnings w;
+    const MeshData m = parse(keyhole_text(tilted), w);
+    SCOPED_TRACE(tilted ? "tilted" : "flat");
+    // Ear clipping a weakly simple polygon of 66 corners leaves 64 triangles.
+    ASSERT_EQ(m.polygons.size(), 64u);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_EQ(w[0], "t.obj:66: non-convex polygon split into 64 triangles");
+    double area = 0;
+    for (const PolygonData& p : m.polygons) {
+      ASSERT_EQ(p.corners.size(), 3u);
+      EXPECT_EQ(p.line, 66);
+      const Vec3d n = newell(m, p.corners);
+      EXPECT_GT(n[2], 0);  // counter-clockwise, as the outline
+      area += length(n) / 2;
+      // Each triangle lies in the ring: its centroid outside the hole, inside the outline.
+      Vec3d c{};
+      for (uint32_t k : p.corners) {
+        for (int i = 0; i < 3; ++i) c[i] += m.positions[k][i] / 3;
+      }
+      const double r = std::hypot(c[0], c[1]);
+      EXPECT_GT(r, std::cos(M_PI / 32) - 1e-9);
+      EXPECT_LT(r, 2);
+    }
+    // The outline's area less the hole's (regular 32-gons), tilted by the plane's slope.
+    const double ring = 0.5 * 32 * std::sin(2 * M_PI / 32) * (4 - 1);
+    const double slope = tilted ? std::sqrt(1 + 0.3 * 0.3 + 0.2 * 0.2) : 1;
+    EXPECT_NEAR(area, ring * slope, 1e-4);
+  }
+}
+
+// A face whose edges cross (a bowtie drawn through a keyhole's bridge) is still refused.
+TEST(ObjClean, KeyholeWithCrossingEdgesIsDropped) {
+  Warnings w;
+  const std::string text =
+      "v 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nv 1 1 0\nv 3 3 0\nv 1 3 0\nv 3 1 0\n"
+      "f 1 2 3 4 1 5 6 7 8 5\nf 1 2 3\n";
+  const MeshData m = parse(text, w);
+  ASSERT_EQ(m.polygons.size(), 1u);
+  EXPECT_TRUE(any_warning(w, "t.obj:9: non-convex polygon is self-intersecting and cannot be split, dropped"));
+}
+
+// When nothing is left the error says why, since the warnings may not be shown.
+TEST(ObjErrors, NoPolygonsLeftNamesTheFirstDropped) {
+  const std::string e = error_of("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  EXPECT_EQ(e, "t.obj: no polygons left after dropping degenerate ones (expected at least one "
+               "polygon with area; t.obj:4: zero-area polygon dropped)");
 }
 
 // A cube as OBJ text with face `flipped` (0..5) wound the wrong way, or none for -1.
@@ -526,6 +647,236 @@ TEST(ObjClean, LoadObjCleans) {
   EXPECT_EQ(m.polygons.size(), 1u);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_EQ(w[0], path + ":7: zero-area polygon dropped");
+}
+
+// ---- materials ----------------------------------------------------------------------
+
+// A reader of in-memory libraries; a name not in `files` is not found.
+MtlReader reader_of(std::map<std::string, std::string> files, std::vector<std::string>* asked = nullptr) {
+  return [files, asked](const std::string& library) {
+    if (asked) asked->push_back(library);
+    const auto it = files.find(library);
+    if (it == files.end()) return MtlText{false, library + ": No such file or directory", {}};
+    return MtlText{true, "dir/" + library, it->second};
+  };
+}
+
+MeshData parse_with(const std::string& text, const MtlReader& reader, Warnings& w) {
+  return parse_obj(text, "t.obj", w, reader);
+}
+
+// kSquare's two triangles and a third, with `usemtl` lines between them.
+const char* kThreeFaces =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\n";  // lines 1-5
+
+TEST(Materials, MtllibAndUsemtlGiveEachPolygonItsMaterial) {
+  std::vector<std::string> asked;
+  const MtlReader reader = reader_of(
+      {{"a.mtl", "# a\nnewmtl Red\nKa 0 0 0\nKd 1 0 0.25\nKs 0.5 0.5 0.5\nNs 10\nd 1\nillum 2\n"
+                 "map_Kd red.png\n\nnewmtl Grey\nKd 0.5\n"},
+       {"b.mtl", "newmtl Blue Paint\r\nKd 0 0 1\r\nnewmtl Plain\n"},
+       {"c.mtl", "newmtl Unused\nKd 0 1 0\n"}},
+      &asked);
+  Warnings w;
+  const MeshData m = parse_with(std::string(kThreeFaces) +
+                                    "mtllib a.mtl b.mtl\n"   // 6
+                                    "f 1 2 3\n"              // 7: before any usemtl
+                                    "usemtl Blue Paint\n"    // 8
+                                    "f 1 3 4\n"              // 9
+                                    "mtllib c.mtl a.mtl\n"   // 10: a.mtl again, read once
+                                    "usemtl Red\n"           // 11
+                                    "f 2 5 3\n",             // 12
+                                reader, w);
+  EXPECT_TRUE(w.empty()) << w[0];
+  EXPECT_EQ(asked, (std::vector<std::string>{"a.mtl", "b.mtl", "c.mtl"}));
+  ASSERT_EQ(m.materials.size(), 5u);
+  const char* names[] = {"Red", "Grey", "Blue Paint", "Plain", "Unused"};
+  for (size_t k = 0; k < 5; ++k) EXPECT_EQ(m.materials[k].name, names[k]);
+  EXPECT_EQ(m.materials[0].kd, (Vec3d{1, 0, 0.25}));
+  EXPECT_EQ(m.materials[1].kd, (Vec3d{0.5, 0.5, 0.5}));  // one number: a grey
+  EXPECT_EQ(m.materials[3].kd, (Vec3d{0.8, 0.8, 0.8}));  // no Kd: the format's default
+  EXPECT_EQ(m.materials[0].file, "dir/a.mtl");
+  EXPECT_EQ(m.materials[0].line, 2);
+  EXPECT_EQ(m.materials[1].line, 11);
+  EXPECT_EQ(m.materials[2].file, "dir/b.mtl");
+  ASSERT_EQ(m.polygons.size(), 3u);
+  EXPECT_EQ(m.polygons[0].material, kNoMaterial);
+  EXPECT_EQ(m.polygons[1].material, 2);
+  EXPECT_EQ(m.polygons[2].material, 0);
+  for (const PolygonData& p : m.polygons) EXPECT_EQ(p.ramp, kObjectRamp);
+}
+
+TEST(Materials, UsemtlAloneEndsTheMaterialAndWithoutAReaderNothingIsRead) {
+  const std::string text = std::string(kThreeFaces) +
+                           "mtllib a.mtl\nusemtl M\nf 1 2 3\nusemtl\nf 1 3 4\n";
+  Warnings w;
+  MeshData m = parse_with(text, reader_of({{"a.mtl", "newmtl M\n"}}), w);
+  EXPECT_TRUE(w.empty());
+  EXPECT_EQ(m.polygons[0].material, 0);
+  EXPECT_EQ(m.polygons[1].material, kNoMaterial);
+  m = parse(text, w);
+  EXPECT_TRUE(m.materials.empty());
+  for (const PolygonData& p : m.polygons) EXPECT_EQ(p.material, kNoMaterial);
+  EXPECT_TRUE(w.empty());
+}
+
+TEST(Materials, AMissingLibraryWarnsNamingTheObjLine) {
+  Warnings w;
+  const MeshData m = parse_with(std::string(kThreeFaces) +
+                                    "mtllib gone.mtl here.mtl\nusemtl A\nf 1 2 3\nusemtl B\nf 1 3 4\n",
+                                reader_of({{"here.mtl", "newmtl B\n"}}), w);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], "t.obj:6: material library `gone.mtl` not found (gone.mtl: No such file or "
+                  "directory); its materials' polygons take the object's ramp");
+  EXPECT_TRUE(contains(w[1], "t.obj:7: usemtl `A`: no such material")) << w[1];
+  EXPECT_EQ(m.polygons[0].material, kNoMaterial);
+  EXPECT_EQ(m.polygons[1].material, 0);
+}
+
+TEST(Materials, UndefinedUsemtlWarnsOnceWithItsLine) {
+  Warnings w;
+  const MeshData m = parse_with(std::string(kThreeFaces) +
+                                    "mtllib a.mtl\nusemtl Nope\nf 1 2 3\nusemtl Nope\nf 1 3 4\n",
+                                reader_of({{"a.mtl", "newmtl Yes\n"}}), w);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], "t.obj:7: usemtl `Nope`: no such material in the file's material libraries "
+                  "(1 named); its polygons take the object's ramp");
+  for (const PolygonData& p : m.polygons) EXPECT_EQ(p.material, kNoMaterial);
+}
+
+TEST(Materials, ADuplicateMaterialKeepsTheFirst) {
+  Warnings w;
+  const MeshData m = parse_with(std::string(kThreeFaces) + "mtllib a.mtl b.mtl\nusemtl M\nf 1 2 3\n",
+                                reader_of({{"a.mtl", "newmtl M\nKd 1 0 0\nnewmtl M\nKd 0 1 0\n"},
+                                           {"b.mtl", "newmtl M\nKd 0 0 1\n"}}),
+                                w);
+  ASSERT_EQ(m.materials.size(), 1u);
+  EXPECT_EQ(m.materials[0].kd, (Vec3d{1, 0, 0}));
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], "dir/a.mtl:3: material `M` defined again (first at line 1), the first kept");
+  EXPECT_EQ(w[1], "dir/b.mtl:1: material `M` defined again (first at dir/a.mtl:1), the first kept");
+}
+
+TEST(Materials, SplitPolygonsKeepTheirMaterial) {
+  Warnings w;
+  const MeshData m = parse_with("mtllib a.mtl\nusemtl L\n"
+                                "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n",
+                                reader_of({{"a.mtl", "newmtl L\n"}}), w);
+  ASSERT_GE(m.polygons.size(), 4u);
+  for (const PolygonData& p : m.polygons) {
+    EXPECT_EQ(p.material, 0);
+    EXPECT_EQ(p.line, 9);
+  }
+}
+
+// The LoadError message parsing `mtl` as a library throws, or "".
+std::string mtl_error_of(const std::string& mtl) {
+  Warnings w;
+  try {
+    parse_mtl(mtl, "m.mtl", w);
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Materials, MalformedLibrariesNameFileLineAndWhatWasExpected) {
+  const std::string expected = "(expected `Kd r g b`, each a number from 0 to 1)";
+  EXPECT_EQ(mtl_error_of("newmtl A\nKd 1 x 0\n"), "m.mtl:2: malformed number `x` in `Kd` " + expected);
+  EXPECT_EQ(mtl_error_of("newmtl A\nKd 1 0.5 1.5\n"), "m.mtl:2: `Kd` value `1.5` outside 0..1 " + expected);
+  EXPECT_EQ(mtl_error_of("newmtl A\n\nKd -0.1 0 0\n"), "m.mtl:3: `Kd` value `-0.1` outside 0..1 " + expected);
+  EXPECT_EQ(mtl_error_of("newmtl A\nKd nan 0 0\n"), "m.mtl:2: `Kd` value `nan` not finite " + expected);
+  EXPECT_EQ(mtl_error_of("newmtl A\nKd 1e999 0 0\n"), "m.mtl:2: `Kd` value `1e999` not finite " + expected);
+  EXPECT_EQ(mtl_error_of("newmtl A\nKd 1 0\n"), "m.mtl:2: `Kd` with 2 numbers " + expected);
+  EXPECT_EQ(mtl_error_of("newmtl A\nKd\n"), "m.mtl:2: `Kd` with 0 numbers " + expected);
+  EXPECT_EQ(mtl_error_of("Kd 1 1 1\n"), "m.mtl:1: `Kd` before any `newmtl` (expected `newmtl NAME` first)");
+  EXPECT_EQ(mtl_error_of("newmtl   \n"), "m.mtl:1: `newmtl` without a name (expected `newmtl NAME`)");
+  EXPECT_EQ(mtl_error_of(std::string("newmtl A\nKd 1 1 1\nNs 1\0\n", 26)),
+            "m.mtl:3: binary data (a NUL byte) (expected a text MTL file)");
+  EXPECT_TRUE(contains(mtl_error_of("\x89PNG\r\n\x1a\n"), "m.mtl:2: binary data (control character 26)"));
+  // Not errors: comments, other keys, numbers at the ends of the range.
+  EXPECT_EQ(mtl_error_of("# c\nnewmtl A # comment\nKd 0 1 +1\nTf 1 1 1\nbump x.png\n"), "");
+  // Through parse_obj, the error is the library's.
+  Warnings w;
+  try {
+    parse_with(std::string(kThreeFaces) + "mtllib m.mtl\nf 1 2 3\n",
+               reader_of({{"m.mtl", "newmtl A\nKd 2 0 0\n"}}), w);
+    FAIL() << "no error";
+  } catch (const LoadError& e) {
+    EXPECT_TRUE(contains(e.what(), "dir/m.mtl:2: `Kd` value `2` outside 0..1")) << e.what();
+  }
+}
+
+TEST(Materials, SpectralKdWarnsAndKeepsTheDefault) {
+  Warnings w;
+  const auto materials = parse_mtl("newmtl A\nKd spectral x.rfl 1.0\n", "m.mtl", w);
+  ASSERT_EQ(materials.size(), 1u);
+  EXPECT_EQ(materials[0].kd, (Vec3d{0.8, 0.8, 0.8}));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], "m.mtl:2: `Kd spectral` is not supported, the material keeps grey 0.8");
+}
+
+TEST(Materials, LoadObjReadsLibrariesBesideTheObjFile) {
+  TempDir dir;
+  fs::create_directories(dir / "models/mtl");
+  dir.write("models/mtl/paint.mtl", "newmtl Paint\nKd 0.2 0.4 0.6\n");
+  const std::string obj = dir.write(
+      "models/car.obj", std::string(kThreeFaces) + "mtllib mtl/paint.mtl missing.mtl\nusemtl Paint\nf 1 2 3\n");
+  Warnings w;
+  const MeshData m = load_obj(obj, w);  // run from elsewhere: the test's own folder
+  ASSERT_EQ(m.materials.size(), 1u);
+  EXPECT_EQ(m.materials[0].file, dir / "models/mtl/paint.mtl");
+  EXPECT_EQ(m.materials[0].kd, (Vec3d{0.2, 0.4, 0.6}));
+  EXPECT_EQ(m.polygons[0].material, 0);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], obj + ":6: material library `missing.mtl` not found (" + dir / "models/missing.mtl" +
+                      ": No such file or directory); its materials' polygons take the object's ramp");
+}
+
+TEST(Materials, ALibraryThatIsNoRegularFileIsAnError) {
+  TempDir dir;
+  fs::create_directories(dir / "folder.mtl");
+  ASSERT_EQ(::mkfifo((dir / "fifo.mtl").c_str(), 0600), 0);
+  for (const std::string library : {"/dev/zero", "folder.mtl", "fifo.mtl"}) {
+    const std::string obj = dir.write("m.obj", std::string(kThreeFaces) + "mtllib " + library + "\nf 1 2 3\n");
+    Warnings w;
+    try {
+      load_obj(obj, w);
+      ADD_FAILURE() << library << ": no error";
+    } catch (const LoadError& e) {
+      const std::string path = library[0] == '/' ? library : dir / library;
+      EXPECT_TRUE(contains(e.what(), path + ": cannot read: ")) << e.what();
+    }
+  }
+}
+
+// ---- bounded reads --------------------------------------------------------------------
+
+TEST(ReadFile, RefusesDevicesFifosAndFilesBeyondTheLimit) {
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+  const std::pair<std::string, std::string> cases[] = {
+      {"/dev/zero", "/dev/zero: cannot read: a character device, not a regular file"},
+      {"/dev/urandom", "/dev/urandom: cannot read: a character device, not a regular file"},
+      {dir / "fifo", dir / "fifo: cannot read: a FIFO, not a regular file"},
+  };
+  for (const auto& [path, message] : cases) {
+    try {
+      read_file(path, kMaxObjFileBytes);
+      ADD_FAILURE() << path << ": no error";
+    } catch (const LoadError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  }
+  const std::string ten = dir.write("ten", "0123456789");
+  EXPECT_EQ(read_file(ten, 10), "0123456789");
+  try {
+    read_file(ten, 9);
+    ADD_FAILURE() << "no error";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              ten + ": cannot read: 10 bytes, larger than the limit of 9 bytes for this kind of file");
+  }
 }
 
 // ---- writing ------------------------------------------------------------------------

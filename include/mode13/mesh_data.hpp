@@ -11,6 +11,7 @@
 //   kObjectRamp: the object's own ramp.
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,12 @@ inline Vec3d cross(const Vec3d& a, const Vec3d& b) {
 }
 inline double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
+
+// The mesh limits (prepare_mesh refuses more): far more than any mesh this engine draws at
+// 320x200, and small enough that corner indices, counts and per-frame buffers stay
+// comfortably inside 32 bits and memory. files.hpp derives its file size limits from them.
+inline constexpr size_t kMaxPositions = 1'000'000;
+inline constexpr size_t kMaxPolygons = 1'000'000;
 
 inline constexpr int32_t kNoMaterial = -1;
 inline constexpr uint8_t kObjectRamp = 0xFF;

@@ -5,19 +5,30 @@
 // TOLERANCES (all relative to the polygon's size s, the diagonal of its bounding box, which
 // is its diameter within a factor of sqrt 3, so that they do not depend on the mesh's units):
 //   zero area   |Newell normal| (twice the area) < 1e-12 s^2.
-//   planar      every corner within 1e-6 s of the plane through the centroid with the
-//               Newell normal — well below what Q16 positions resolve for a unit mesh.
+//   planar      every corner within t of the plane through the centroid with the Newell
+//               normal, t = max(1e-6 s, min(3 h, 1e-3 s)): 1e-6 s is well below what Q16
+//               positions resolve for a unit mesh; h is how far the file's digits let a
+//               coordinate of the polygon be off (WrittenPrecision, at least a double's
+//               rounding), and 3 h covers a corner moved by h along each axis (sqrt 3 h off any
+//               plane) and the tilt that gives the fitted plane — so that a planar mesh
+//               written with %f loads quietly — but never more than 1e-3 of the size.
 //   collinear   a corner whose turn (the cross product of its two edges, along the normal)
 //               is within 1e-12 s^2 of zero is collinear: allowed in a convex polygon when
 //               the path goes straight on, not when it doubles back.
+// A triangle with area is always planar and convex: no tolerance is asked of it.
+//
+// Non-convex polygons are split by ear clipping, which copes with corners visited twice (a
+// "keyhole": an outline and a hole joined by a bridge edge there and back) and collinear
+// runs; the triangles must cover the polygon's area, else it is dropped with a warning.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
+#include "edge_counts.hpp"
 #include "mode13/mesh.hpp"
 #include "mode13/obj.hpp"
 
@@ -26,7 +37,11 @@ namespace {
 
 constexpr double kAreaTolerance = 1e-12;    // x s^2
 constexpr double kPlaneTolerance = 1e-6;    // x s
+constexpr double kDigitsPlaneFactor = 3;    // x h
+constexpr double kMaxPlaneTolerance = 1e-3; // x s
 constexpr double kTurnTolerance = 1e-12;    // x s^2
+// A double's own rounding, relative: no coordinate is finer than that.
+constexpr double kDoubleRounding = std::numeric_limits<double>::epsilon() / 2;
 // Splitting a non-convex polygon is O(n^2) per ear; beyond this many corners it is refused
 // rather than letting one record of a hostile file take minutes.
 constexpr size_t kMaxSplitCorners = 4096;
@@ -42,6 +57,12 @@ std::string where(const MeshData& mesh, int line) {
   return mesh.source + ":" + std::to_string(line) + ": ";
 }
 
+// Buffers reused from polygon to polygon, so that measuring one allocates nothing.
+struct Scratch {
+  std::vector<Vec2d> flat;  // corners projected onto the plane, counter-clockwise about normal
+  std::vector<Vec2d> path;
+};
+
 // What one polygon is, measured in double.
 struct Shape {
   Vec3d normal{};  // Newell normal (length = twice the area), unit when area_ok
@@ -49,26 +70,30 @@ struct Shape {
   bool area_ok = false;
   bool planar = false;
   bool convex = false;
-  std::vector<Vec2d> flat;  // corners projected onto the plane, counter-clockwise about normal
 };
 
-Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners) {
+// Measures the polygon; for any but a triangle with area, also leaves its corners projected
+// onto its plane in scratch.flat.
+Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners,
+              WrittenPrecision written, Scratch& scratch) {
   Shape s;
   const size_t n = corners.size();
   Vec3d lo = mesh.positions[corners[0]], hi = lo, centroid{};
+  double largest = 0;  // the largest coordinate, for the written precision
   for (uint32_t c : corners) {
     const Vec3d& p = mesh.positions[c];
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], p[k]);
       hi[k] = std::max(hi[k], p[k]);
       centroid[k] += p[k] / static_cast<double>(n);
+      largest = std::max(largest, std::abs(p[k]));
     }
   }
   s.size = length(sub(hi, lo));
   // Newell's method, about the centroid to keep the products small.
   for (size_t i = 0; i < n; ++i) {
     Vec3d a = sub(mesh.positions[corners[i]], centroid);
-    Vec3d b = sub(mesh.positions[corners[(i + 1) % n]], centroid);
+    Vec3d b = sub(mesh.positions[corners[i + 1 < n ? i + 1 : 0]], centroid);
     Vec3d c = cross(a, b);
     for (int k = 0; k < 3; ++k) s.normal[k] += c[k];
   }
@@ -76,12 +101,17 @@ Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners) {
   if (n < 3 || !(len >= kAreaTolerance * s.size * s.size) || s.size == 0) return s;
   s.area_ok = true;
   for (double& v : s.normal) v /= len;
+  if (n == 3) {  // three points with area lie in one plane and turn one way
+    s.planar = s.convex = true;
+    return s;
+  }
 
+  const double h = std::max(written.absolute, std::max(written.relative, kDoubleRounding) * largest);
+  const double plane_eps = std::max(kPlaneTolerance * s.size,
+                                    std::min(kDigitsPlaneFactor * h, kMaxPlaneTolerance * s.size));
   s.planar = true;
   for (uint32_t c : corners) {
-    if (std::abs(dot(sub(mesh.positions[c], centroid), s.normal)) > kPlaneTolerance * s.size) {
-      s.planar = false;
-    }
+    if (std::abs(dot(sub(mesh.positions[c], centroid), s.normal)) > plane_eps) s.planar = false;
   }
   // A right-handed basis (u, v, normal): counter-clockwise about the normal is
   // counter-clockwise in (u, v).
@@ -91,20 +121,23 @@ Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners) {
   const double ul = length(u);
   for (double& v : u) v /= ul;
   Vec3d v = cross(nn, u);
-  s.flat.reserve(n);
+  std::vector<Vec2d>& flat = scratch.flat;
+  flat.clear();
   for (uint32_t c : corners) {
     Vec3d d = sub(mesh.positions[c], centroid);
-    s.flat.push_back({dot(d, u), dot(d, v)});
+    flat.push_back({dot(d, u), dot(d, v)});
   }
   // Convex: every turn left (or straight on), and the turns add up to one full turn — a
-  // star polygon turns left everywhere too, but goes round twice.
+  // star polygon turns left everywhere too, but goes round twice (which takes five corners
+  // or more: each turn is less than half a turn).
   // Corners at one position (a seam's twin vertices) make an edge of no length and no
   // turn: they are passed over, so that the turn across them is still counted.
   const double turn_eps = kTurnTolerance * s.size * s.size;
-  std::vector<Vec2d> path;
+  std::vector<Vec2d>& path = scratch.path;
+  path.clear();
   for (size_t i = 0; i < n; ++i) {
-    Vec2d d = path.empty() ? Vec2d{1, 1} : sub2(s.flat[i], path.back());
-    if (std::abs(d.x) + std::abs(d.y) > kTurnTolerance * s.size) path.push_back(s.flat[i]);
+    Vec2d d = path.empty() ? Vec2d{1, 1} : sub2(flat[i], path.back());
+    if (std::abs(d.x) + std::abs(d.y) > kTurnTolerance * s.size) path.push_back(flat[i]);
   }
   while (path.size() > 1 && std::abs(path.back().x - path.front().x) +
                                     std::abs(path.back().y - path.front().y) <=
@@ -114,63 +147,84 @@ Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners) {
   const size_t m = path.size();
   double total_turn = 0;
   s.convex = m >= 3;
-  for (size_t i = 0; i < m; ++i) {
+  for (size_t i = 0; i < m && s.convex; ++i) {
     Vec2d e1 = sub2(path[i], path[(i + m - 1) % m]);
     Vec2d e2 = sub2(path[(i + 1) % m], path[i]);
     const double turn = cross2(e1, e2);
     const double along = e1.x * e2.x + e1.y * e2.y;
     if (turn < -turn_eps || (std::abs(turn) <= turn_eps && along <= 0)) s.convex = false;
-    total_turn += std::atan2(turn, along);
+    if (m >= 5) total_turn += std::atan2(turn, along);
   }
-  if (std::abs(total_turn - 2 * std::numbers::pi) > 1e-6) s.convex = false;
+  if (s.convex && m >= 5 && std::abs(total_turn - 2 * std::numbers::pi) > 1e-6) s.convex = false;
   return s;
 }
 
-bool segments_touch(Vec2d a, Vec2d b, Vec2d c, Vec2d d, double eps) {
+// True when edges ab and cd cross properly: each has the other's ends strictly on either
+// side. Edges that only touch — at a shared corner, a corner visited twice, or a bridge edge
+// run there and back — do not.
+bool segments_cross(Vec2d a, Vec2d b, Vec2d c, Vec2d d, double eps) {
   auto side = [eps](Vec2d p, Vec2d q, Vec2d r) {
     double t = cross2(sub2(q, p), sub2(r, p));
     return t > eps ? 1 : (t < -eps ? -1 : 0);
   };
-  auto within = [](Vec2d p, Vec2d q, Vec2d r) {  // r on segment pq's bounding box
-    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) &&
-           std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
-  };
-  int d1 = side(a, b, c), d2 = side(a, b, d), d3 = side(c, d, a), d4 = side(c, d, b);
-  if (d1 * d2 < 0 && d3 * d4 < 0) return true;
-  return (d1 == 0 && within(a, b, c)) || (d2 == 0 && within(a, b, d)) ||
-         (d3 == 0 && within(c, d, a)) || (d4 == 0 && within(c, d, b));
+  return side(a, b, c) * side(a, b, d) < 0 && side(c, d, a) * side(c, d, b) < 0;
 }
 
-// True when two edges that are not neighbours meet (the projected polygon is not simple).
+// True when two edges that are not neighbours cross (the projected polygon is not even
+// weakly simple).
 bool self_intersects(const std::vector<Vec2d>& p, double eps) {
   const size_t n = p.size();
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // neighbours through the wrap
-      if (segments_touch(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n], eps)) return true;
+      if (segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n], eps)) return true;
     }
   }
   return false;
 }
 
-// Ear clipping of a simple polygon, counter-clockwise in `flat`; triangles keep the
-// polygon's winding. Returns false when no ear is left before the rest is used up.
+double area2_of(const std::vector<Vec2d>& flat, const std::vector<size_t>& ring) {
+  double area2 = 0;
+  for (size_t k = 0; k < ring.size(); ++k) area2 += cross2(flat[ring[k]], flat[ring[(k + 1) % ring.size()]]);
+  return area2;
+}
+
+// Ear clipping of a weakly simple polygon, counter-clockwise in `flat`; triangles keep the
+// polygon's winding. An ear is a left turn whose triangle holds no other corner — corners
+// at the position of one of its own (a keyhole's twice-visited ones) excepted. Returns false
+// when no ear is left before the rest is used up, or when the triangles do not cover the
+// polygon's area (it was not weakly simple after all).
 bool ear_clip(const std::vector<Vec2d>& flat, const std::vector<uint32_t>& corners, double eps,
               std::vector<std::vector<uint32_t>>& triangles) {
   std::vector<size_t> left(flat.size());
   for (size_t i = 0; i < left.size(); ++i) left[i] = i;
+  const double polygon_area2 = area2_of(flat, left);
+  double triangles_area2 = 0;
   auto inside = [eps](Vec2d p, Vec2d a, Vec2d b, Vec2d c) {  // closed triangle
     return cross2(sub2(b, a), sub2(p, a)) >= -eps && cross2(sub2(c, b), sub2(p, b)) >= -eps &&
            cross2(sub2(a, c), sub2(p, c)) >= -eps;
   };
   auto same = [](Vec2d p, Vec2d q) { return p.x == q.x && p.y == q.y; };
+  auto take = [&](size_t ia, size_t ib, size_t ic) {
+    triangles.push_back({corners[ia], corners[ib], corners[ic]});
+    triangles_area2 += cross2(sub2(flat[ib], flat[ia]), sub2(flat[ic], flat[ia]));
+  };
   size_t i = 0;
   size_t misses = 0;
   while (left.size() > 3) {
     const size_t m = left.size();
     const size_t ia = left[(i + m - 1) % m], ib = left[i % m], ic = left[(i + 1) % m];
     const Vec2d a = flat[ia], b = flat[ib], c = flat[ic];
-    bool ear = cross2(sub2(b, a), sub2(c, b)) > eps;
+    const double turn = cross2(sub2(b, a), sub2(c, b));
+    if (std::abs(turn) <= eps && (same(a, c) || (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y) <= 0)) {
+      // A spike of no area (there and back along one line, as an unused bridge leaves):
+      // its tip goes without a triangle.
+      left.erase(left.begin() + static_cast<std::ptrdiff_t>(i % m));
+      misses = 0;
+      if (i >= left.size()) i = 0;
+      continue;
+    }
+    bool ear = turn > eps;
     for (size_t k = 0; ear && k < m; ++k) {
       const size_t j = left[k];
       if (j == ia || j == ib || j == ic) continue;
@@ -179,7 +233,7 @@ bool ear_clip(const std::vector<Vec2d>& flat, const std::vector<uint32_t>& corne
       if (inside(p, a, b, c)) ear = false;
     }
     if (ear) {
-      triangles.push_back({corners[ia], corners[ib], corners[ic]});
+      take(ia, ib, ic);
       left.erase(left.begin() + static_cast<std::ptrdiff_t>(i % m));
       misses = 0;
       if (i >= left.size()) i = 0;
@@ -189,16 +243,13 @@ bool ear_clip(const std::vector<Vec2d>& flat, const std::vector<uint32_t>& corne
     if (++misses > m) {
       // No ear: either what is left has no area (corners on one line) or the polygon is not
       // simple after all.
-      double area2 = 0;
-      for (size_t k = 0; k < m; ++k) area2 += cross2(flat[left[k]], flat[left[(k + 1) % m]]);
-      return std::abs(area2) <= eps * static_cast<double>(m);
+      return std::abs(area2_of(flat, left)) <= eps * static_cast<double>(m) &&
+             std::abs(triangles_area2 - polygon_area2) <= eps * static_cast<double>(flat.size());
     }
   }
   const Vec2d a = flat[left[0]], b = flat[left[1]], c = flat[left[2]];
-  if (cross2(sub2(b, a), sub2(c, b)) > eps) {
-    triangles.push_back({corners[left[0]], corners[left[1]], corners[left[2]]});
-  }
-  return true;
+  if (cross2(sub2(b, a), sub2(c, b)) > eps) take(left[0], left[1], left[2]);
+  return std::abs(triangles_area2 - polygon_area2) <= eps * static_cast<double>(flat.size());
 }
 
 // A convex polygon of more than kMaxPolygonCorners corners as a fan of convex pieces about
@@ -218,93 +269,102 @@ std::vector<std::vector<uint32_t>> fan_pieces(const std::vector<uint32_t>& c) {
   return pieces;
 }
 
+// A piece of `whole`: its corners, and the line, material and ramp of the polygon it was cut from.
+PolygonData piece_of(const PolygonData& whole, std::vector<uint32_t> corners) {
+  PolygonData piece = whole;
+  piece.corners = std::move(corners);
+  return piece;
+}
+
 // Appends to `out` the polygon, made fit for the pipeline, or nothing.
-void clean_one(const MeshData& mesh, PolygonData poly, Warnings& warnings,
-               std::vector<PolygonData>& out) {
-  const std::string at = where(mesh, poly.line);
+void clean_one(const MeshData& mesh, PolygonData poly, WrittenPrecision written,
+               Scratch& scratch, Warnings& warnings, std::vector<PolygonData>& out) {
+  const auto at = [&] { return where(mesh, poly.line); };
   for (uint32_t c : poly.corners) {
     if (c >= mesh.positions.size()) {
-      throw LoadError(at + "corner index " + std::to_string(c) + " out of range (expected 0.." +
+      throw LoadError(at() + "corner index " + std::to_string(c) + " out of range (expected 0.." +
                       std::to_string(mesh.positions.size()) + " exclusive)");
     }
   }
   // The same vertex twice in a row (also last then first) is an edge of no length.
-  std::vector<uint32_t> kept;
-  kept.reserve(poly.corners.size());
-  for (uint32_t c : poly.corners) {
-    if (kept.empty() || kept.back() != c) kept.push_back(c);
+  auto& c = poly.corners;
+  bool repeated = c.size() > 1 && c.back() == c.front();
+  for (size_t i = 1; i < c.size() && !repeated; ++i) repeated = c[i] == c[i - 1];
+  if (repeated) {
+    std::vector<uint32_t> kept;
+    kept.reserve(c.size());
+    for (uint32_t k : c) {
+      if (kept.empty() || kept.back() != k) kept.push_back(k);
+    }
+    while (kept.size() > 1 && kept.back() == kept.front()) kept.pop_back();
+    warnings.push_back(at() + "vertex repeated in a row, repeat dropped");
+    c = std::move(kept);
   }
-  while (kept.size() > 1 && kept.back() == kept.front()) kept.pop_back();
-  if (kept.size() != poly.corners.size()) {
-    warnings.push_back(at + "vertex repeated in a row, repeat dropped");
-    poly.corners = kept;
-  }
-  if (poly.corners.size() < 3) {
-    warnings.push_back(at + "zero-area polygon dropped (fewer than 3 distinct corners)");
+  if (c.size() < 3) {
+    warnings.push_back(at() + "zero-area polygon dropped (fewer than 3 distinct corners)");
     return;
   }
-  Shape s = measure(mesh, poly.corners);
+  Shape s = measure(mesh, c, written, scratch);
   if (!s.area_ok) {
-    warnings.push_back(at + "zero-area polygon dropped");
+    warnings.push_back(at() + "zero-area polygon dropped");
     return;
   }
   if (s.planar && s.convex) {
-    if (poly.corners.size() <= static_cast<size_t>(kMaxPolygonCorners)) {
+    if (c.size() <= static_cast<size_t>(kMaxPolygonCorners)) {
       out.push_back(std::move(poly));
       return;
     }
-    auto pieces = fan_pieces(poly.corners);
+    auto pieces = fan_pieces(c);
     size_t kept_pieces = 0;
     for (auto& piece : pieces) {
       // A piece whose corners all lie on one edge of the polygon has no area.
-      if (!measure(mesh, piece).area_ok) continue;
-      out.push_back({std::move(piece), poly.line});
+      if (!measure(mesh, piece, written, scratch).area_ok) continue;
+      out.push_back(piece_of(poly, std::move(piece)));
       ++kept_pieces;
     }
-    warnings.push_back(at + "polygon with " + std::to_string(poly.corners.size()) +
+    warnings.push_back(at() + "polygon with " + std::to_string(c.size()) +
                        " corners (limit " + std::to_string(kMaxPolygonCorners) +
                        ") split into " + std::to_string(kept_pieces) + " convex pieces");
     return;
   }
   const char* what = s.planar ? "non-convex" : "non-planar";
   const double eps = kTurnTolerance * s.size * s.size;
-  if (poly.corners.size() > kMaxSplitCorners) {
-    warnings.push_back(at + what + " polygon with " + std::to_string(poly.corners.size()) +
+  if (c.size() > kMaxSplitCorners) {
+    warnings.push_back(at() + what + " polygon with " + std::to_string(c.size()) +
                        " corners dropped (expected at most " +
                        std::to_string(kMaxSplitCorners) + " corners to split it)");
     return;
   }
   std::vector<std::vector<uint32_t>> triangles;
-  if (self_intersects(s.flat, eps) || !ear_clip(s.flat, poly.corners, eps, triangles)) {
-    warnings.push_back(at + what + " polygon is self-intersecting and cannot be split, dropped");
+  if (self_intersects(scratch.flat, eps) || !ear_clip(scratch.flat, c, eps, triangles)) {
+    warnings.push_back(at() + what + " polygon is self-intersecting and cannot be split, dropped");
     return;
   }
-  for (auto& t : triangles) out.push_back({std::move(t), poly.line});
-  warnings.push_back(at + what + " polygon split into " + std::to_string(triangles.size()) +
+  for (auto& t : triangles) out.push_back(piece_of(poly, std::move(t)));
+  warnings.push_back(at() + what + " polygon split into " + std::to_string(triangles.size()) +
                      " triangles");
 }
-
-uint64_t edge_key(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
 
 // Reverses each polygon whose shared edges run more often the same way as a neighbour's
 // (inconsistent) than the opposite way (consistent). One pass, every polygon judged against
 // its neighbours' original winding.
 void repair_winding(MeshData& mesh, Warnings& warnings) {
-  std::unordered_map<uint64_t, int> directed;
-  directed.reserve(mesh.polygons.size() * 4);
+  size_t edges = 0;
+  for (const PolygonData& p : mesh.polygons) edges += p.corners.size();
+  EdgeCounts directed(edges);
   for (const PolygonData& p : mesh.polygons) {
     const size_t n = p.corners.size();
-    for (size_t i = 0; i < n; ++i) ++directed[edge_key(p.corners[i], p.corners[(i + 1) % n])];
+    for (size_t i = 0; i < n; ++i) directed.add(p.corners[i], p.corners[i + 1 < n ? i + 1 : 0]);
   }
   std::vector<size_t> flip;
   for (size_t k = 0; k < mesh.polygons.size(); ++k) {
     const auto& c = mesh.polygons[k].corners;
     const size_t n = c.size();
-    int same = 0, opposite = 0;
+    int64_t same = 0, opposite = 0;
     for (size_t i = 0; i < n; ++i) {
-      const uint32_t a = c[i], b = c[(i + 1) % n];
-      same += directed[edge_key(a, b)] - 1;  // minus this polygon's own edge
-      if (auto it = directed.find(edge_key(b, a)); it != directed.end()) opposite += it->second;
+      const uint32_t a = c[i], b = c[i + 1 < n ? i + 1 : 0];
+      same += directed.count(a, b) - 1;  // minus this polygon's own edge
+      opposite += directed.count(b, a);
     }
     if (same > opposite) flip.push_back(k);
   }
@@ -317,10 +377,13 @@ void repair_winding(MeshData& mesh, Warnings& warnings) {
 
 }  // namespace
 
-void clean_polygons(MeshData& mesh, Warnings& warnings) {
+void clean_polygons(MeshData& mesh, Warnings& warnings, WrittenPrecision written) {
   std::vector<PolygonData> out;
   out.reserve(mesh.polygons.size());
-  for (PolygonData& poly : mesh.polygons) clean_one(mesh, std::move(poly), warnings, out);
+  Scratch scratch;
+  for (PolygonData& poly : mesh.polygons) {
+    clean_one(mesh, std::move(poly), written, scratch, warnings, out);
+  }
   mesh.polygons = std::move(out);
   repair_winding(mesh, warnings);
 }

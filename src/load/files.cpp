@@ -2,10 +2,12 @@
 #include "mode13/files.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 
@@ -16,25 +18,61 @@ namespace {
   throw IoError(path + ": cannot write: " + reason);
 }
 
+// What a file that is not regular is, for the message.
+std::string kind_of(mode_t mode) {
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "a special file";
+}
+
 }  // namespace
 
-std::string read_file(const std::string& path) {
-  const auto cannot_read = [&](int error) {
-    return LoadError(path + ": cannot read: " + std::strerror(error));
+// O_NONBLOCK keeps the open of a FIFO from waiting for a writer (it has no effect on a
+// regular file); fstat then refuses everything but a regular file before a byte is read.
+// The read stops one byte past the limit, so that a file growing meanwhile is refused too.
+std::string read_file(const std::string& path, size_t max_bytes) {
+  const auto cannot_read = [&](const std::string& reason) {
+    return LoadError(path + ": cannot read: " + reason);
   };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw cannot_read(errno);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw cannot_read(std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int error = errno;
+    ::close(fd);
+    throw cannot_read(std::strerror(error));
+  }
+  const auto too_large = [&](const std::string& size) {
+    return cannot_read(size + ", larger than the limit of " + std::to_string(max_bytes) +
+                       " bytes for this kind of file");
+  };
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    if (S_ISDIR(st.st_mode)) throw cannot_read(std::strerror(EISDIR));
+    throw cannot_read(kind_of(st.st_mode) + ", not a regular file");
+  }
+  if (static_cast<uintmax_t>(st.st_size) > max_bytes) {
+    ::close(fd);
+    throw too_large(std::to_string(st.st_size) + " bytes");
+  }
   std::string text;
-  char buffer[16384];
+  text.reserve(static_cast<size_t>(st.st_size));
+  char buffer[65536];
   for (;;) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {  // a directory opens but fails here with EISDIR
+    if (n < 0) {
       const int error = errno;
       ::close(fd);
-      throw cannot_read(error);
+      throw cannot_read(std::strerror(error));
     }
     if (n == 0) break;
+    if (text.size() + static_cast<size_t>(n) > max_bytes) {
+      ::close(fd);
+      throw too_large("more than " + std::to_string(max_bytes) + " bytes");
+    }
     text.append(buffer, static_cast<size_t>(n));
   }
   ::close(fd);

@@ -1,26 +1,29 @@
-// obj.cpp — Wavefront OBJ in and out (obj.hpp). Hand-written, so that every complaint can
-// name the line it is about.
+// obj.cpp — Wavefront OBJ and MTL in, OBJ out (obj.hpp). Hand-written, so that every
+// complaint can name the line it is about.
 //
 // Accepted: `v x y z [w]` (w, a curve weight, is read and ignored; the common
-// `v x y z r g b` vertex-colour extension is read too, colours ignored) and `f` with corners
-// `v`, `v/vt`, `v//vn`, `v/vt/vn`; a negative index counts back from the latest `v`.
+// `v x y z r g b` vertex-colour extension is read too, colours ignored), `f` with corners
+// `v`, `v/vt`, `v//vn`, `v/vt/vn` (a negative index counts back from the latest `v`),
+// `mtllib NAME...` and `usemtl NAME`. From a `.mtl`: `newmtl NAME` and `Kd r [g b]`.
 // Ignored: every other record, and `#` to the end of a line. Lines end in \n or \r\n.
-// Not supported: `\` line continuation.
+// Not supported: `\` line continuation, names with spaces in `mtllib` (its names are
+// separated by spaces); `usemtl` and `newmtl` take the rest of the line as the name.
+//
+// Speed: one pass over the text with no allocation per line — a line's tokens are read one
+// at a time, a message's "file:line: " is built only when there is something to say.
 #include "mode13/obj.hpp"
 
 #include "mode13/files.hpp"
 
-#include <cerrno>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <system_error>
-#include <unistd.h>
+#include <unordered_map>
 #include <vector>
 
 namespace mode13 {
@@ -32,19 +35,34 @@ std::string where(const std::string& name, int line) {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
 
-// The whitespace-separated tokens of one line, `#` comment removed.
-std::vector<std::string_view> tokens_of(std::string_view line) {
-  if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-  std::vector<std::string_view> out;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_space(line[i])) ++i;
-    size_t start = i;
-    while (i < line.size() && !is_space(line[i])) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
+// One line's whitespace-separated tokens, taken one at a time; a `#` ends the line.
+class Tokens {
+ public:
+  explicit Tokens(std::string_view line) : rest_(line) {
+    if (const void* hash = std::memchr(line.data(), '#', line.size())) {
+      rest_ = line.substr(0, static_cast<size_t>(static_cast<const char*>(hash) - line.data()));
+    }
   }
-  return out;
-}
+  // The next token, or "" at the end of the line.
+  std::string_view next() {
+    size_t i = 0;
+    while (i < rest_.size() && is_space(rest_[i])) ++i;
+    const size_t start = i;
+    while (i < rest_.size() && !is_space(rest_[i])) ++i;
+    const std::string_view token = rest_.substr(start, i - start);
+    rest_.remove_prefix(i);
+    return token;
+  }
+  // What is left of the line, without the spaces around it: a name that may hold spaces.
+  std::string_view rest() {
+    while (!rest_.empty() && is_space(rest_.front())) rest_.remove_prefix(1);
+    while (!rest_.empty() && is_space(rest_.back())) rest_.remove_suffix(1);
+    return rest_;
+  }
+
+ private:
+  std::string_view rest_;
+};
 
 // The whole token as a double, or false. from_chars rejects a leading '+'; OBJ writers
 // occasionally emit one, so it is skipped here.
@@ -69,7 +87,7 @@ bool parse_int(std::string_view t, long long& value) {
   return ec == std::errc() && ptr == end && !t.empty();
 }
 
-std::string quoted(std::string_view token) {
+std::string backticked(std::string_view token) {
   constexpr size_t kMaxShown = 40;
   std::string s(token.substr(0, kMaxShown));
   if (token.size() > kMaxShown) s += "...";
@@ -81,50 +99,140 @@ std::string valid_range(size_t n) {
   return std::to_string(1) + ".." + std::to_string(n) + " or -" + std::to_string(n) + "..-1";
 }
 
-// Bytes that never occur in an OBJ text file: NUL and the other control characters
-// (tab, line feed, vertical tab, form feed and carriage return are text).
+// Bytes that never occur in a text file: NUL and the other control characters (tab, line
+// feed, vertical tab, form feed and carriage return are text).
 bool is_binary_byte(unsigned char c) {
   return c == 0x7f || (c < 0x20 && c != '\t' && c != '\n' && c != '\v' && c != '\f' && c != '\r');
 }
 
-void parse_vertex(const std::vector<std::string_view>& tok, const std::string& at,
-                  MeshData& mesh) {
-  size_t n = tok.size() - 1;
+// Calls `each(row, line)` for every line of `text` (1-based, \r\n taken as \n), after
+// refusing binary data: LoadError "NAME:LINE: binary data (...) (expected a text KIND file)".
+template <class Each>
+void for_each_line(std::string_view text, const std::string& name, const char* kind, Each each) {
+  int line = 0;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const void* nl = std::memchr(text.data() + pos, '\n', text.size() - pos);
+    const size_t eol = nl ? static_cast<size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
+    std::string_view row = text.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++line;
+    if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
+    for (char c : row) {
+      if (is_binary_byte(static_cast<unsigned char>(c))) {
+        throw LoadError(where(name, line) + "binary data (" +
+                        (c == 0 ? std::string("a NUL byte")
+                                : "control character " + std::to_string(static_cast<unsigned char>(c))) +
+                        ") (expected a text " + kind + " file)");
+      }
+    }
+    each(row, line);
+  }
+}
+
+// How finely a decimal number is written: `decimals`, the digits after the point less the
+// exponent (so that 1.5e-3 has 4), and `significant`, the digits from the first non-zero one.
+struct Digits {
+  int decimals = 0;
+  int significant = 0;
+};
+
+Digits digits_of(std::string_view t) {
+  Digits d;
+  size_t i = 0;
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  bool point = false, leading = true;
+  int after_point = 0;
+  for (; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c == '.') {
+      point = true;
+    } else if (c >= '0' && c <= '9') {
+      if (point) ++after_point;
+      if (c != '0') leading = false;
+      if (!leading) ++d.significant;
+    } else {
+      break;
+    }
+  }
+  int exponent = 0;
+  if (i + 1 < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    std::string_view e = t.substr(i + 1);
+    if (!e.empty() && e[0] == '+') e.remove_prefix(1);
+    long long value = 0;
+    if (std::from_chars(e.data(), e.data() + e.size(), value).ec == std::errc()) {
+      exponent = static_cast<int>(std::clamp(value, -400LL, 400LL));
+    }
+  }
+  d.decimals = after_point - exponent;
+  return d;
+}
+
+// Where a polygon's `usemtl` came from, until the libraries are read.
+struct UsedName {
+  std::string name;
+  int line;  // of its first `usemtl`
+};
+
+// The text parse of OBJ records, material names still unresolved (polygon.material indexes
+// `used`).
+struct ObjRecords {
+  MeshData mesh;
+  std::vector<UsedName> used;
+  std::vector<std::pair<std::string, int>> libraries;  // `mtllib` names and their lines
+  WrittenPrecision precision;
+};
+
+void parse_vertex(Tokens& tok, const std::string& name, int line, MeshData& mesh,
+                  Digits& finest) {
+  std::string_view numbers[7];
+  size_t n = 0;
+  for (std::string_view t = tok.next(); !t.empty(); t = tok.next()) {
+    if (n < 7) numbers[n] = t;
+    ++n;
+  }
   if (n != 3 && n != 4 && n != 6) {
-    throw LoadError(at + "`v` record with " + std::to_string(n) +
+    throw LoadError(where(name, line) + "`v` record with " + std::to_string(n) +
                     " numbers (expected `v x y z [w]`)");
   }
   Vec3d p{};
-  for (size_t k = 1; k <= n; ++k) {
+  for (size_t k = 0; k < n; ++k) {
     double value = 0;
-    if (!parse_double(tok[k], value)) {
-      throw LoadError(at + "malformed number " + quoted(tok[k]) +
+    if (!parse_double(numbers[k], value)) {
+      throw LoadError(where(name, line) + "malformed number " + backticked(numbers[k]) +
                       " in `v` record (expected a decimal number such as -1.25e-3)");
     }
     if (!std::isfinite(value)) {
-      throw LoadError(at + "coordinate " + quoted(tok[k]) +
+      throw LoadError(where(name, line) + "coordinate " + backticked(numbers[k]) +
                       " is not finite (expected a finite number)");
     }
-    if (k <= 3) p[k - 1] = value;
+    if (k < 3) {
+      p[k] = value;
+      const Digits d = digits_of(numbers[k]);
+      finest.decimals = std::max(finest.decimals, d.decimals);
+      finest.significant = std::max(finest.significant, d.significant);
+    }
   }
   mesh.positions.push_back(p);
 }
 
-void parse_face(const std::vector<std::string_view>& tok, const std::string& at, int line,
+void parse_face(Tokens& tok, const std::string& name, int line, int32_t material,
                 MeshData& mesh) {
   const size_t n_vertices = mesh.positions.size();
   if (n_vertices == 0) {
-    throw LoadError(at + "`f` record before any `v` record (expected vertices first)");
+    throw LoadError(where(name, line) + "`f` record before any `v` record (expected vertices first)");
   }
-  if (tok.size() - 1 < 3) {
-    throw LoadError(at + "face with " + std::to_string(tok.size() - 1) +
+  size_t count = 0;
+  for (Tokens probe = tok; !probe.next().empty();) ++count;
+  if (count < 3) {
+    throw LoadError(where(name, line) + "face with " + std::to_string(count) +
                     " vertices (expected at least 3)");
   }
   PolygonData poly;
   poly.line = line;
-  poly.corners.reserve(tok.size() - 1);
-  for (size_t k = 1; k < tok.size(); ++k) {
-    std::string_view corner = tok[k];
+  poly.material = material;
+  poly.corners.reserve(count);
+  for (std::string_view corner = tok.next(); !corner.empty(); corner = tok.next()) {
     // v, v/vt, v//vn, v/vt/vn: up to three fields; vt and vn must be integers when present
     // (their values are not used).
     std::string_view fields[3];
@@ -145,66 +253,207 @@ void parse_face(const std::vector<std::string_view>& tok, const std::string& at,
       if (!fields[f].empty() && !parse_int(fields[f], ignored)) malformed = true;
     }
     if (malformed) {
-      throw LoadError(at + "malformed face corner " + quoted(corner) +
+      throw LoadError(where(name, line) + "malformed face corner " + backticked(corner) +
                       " (expected v, v/vt, v//vn or v/vt/vn with integer indices)");
     }
     const long long n = static_cast<long long>(n_vertices);
     if (index == 0) {
-      throw LoadError(at + "vertex index 0 (expected " + valid_range(n_vertices) +
+      throw LoadError(where(name, line) + "vertex index 0 (expected " + valid_range(n_vertices) +
                       "; OBJ indices start at 1)");
     }
     if (index > n || index < -n) {
-      throw LoadError(at + "vertex index " + std::to_string(index) + " out of range (expected " +
-                      valid_range(n_vertices) + ", there being " + std::to_string(n) +
-                      " vertices so far)");
+      throw LoadError(where(name, line) + "vertex index " + std::to_string(index) +
+                      " out of range (expected " + valid_range(n_vertices) + ", there being " +
+                      std::to_string(n) + " vertices so far)");
     }
     poly.corners.push_back(static_cast<uint32_t>(index > 0 ? index - 1 : n + index));
   }
   mesh.polygons.push_back(std::move(poly));
 }
 
-}  // namespace
-
-MeshData parse_obj(std::string_view text, const std::string& name, Warnings& warnings) {
-  MeshData mesh;
-  mesh.source = name;
-  int line = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t eol = text.find('\n', pos);
-    std::string_view row = text.substr(pos, eol == std::string_view::npos ? eol : eol - pos);
-    pos = eol == std::string_view::npos ? text.size() : eol + 1;
-    ++line;
-    if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
-    for (char c : row) {
-      if (is_binary_byte(static_cast<unsigned char>(c))) {
-        throw LoadError(where(name, line) + "binary data (" +
-                        (c == 0 ? std::string("a NUL byte") : "control character " + std::to_string(
-                                                                  static_cast<unsigned char>(c))) +
-                        ") (expected a text OBJ file)");
+ObjRecords parse_records(std::string_view text, const std::string& name) {
+  ObjRecords r;
+  r.mesh.source = name;
+  // A file of N bytes holds fewer than N / 8 `v` records ("v 0 0 0\n") and N / 8 `f`
+  // records; a third of that is closer for most files and saves regrowing twice.
+  r.mesh.positions.reserve(text.size() / 64);
+  r.mesh.polygons.reserve(text.size() / 64);
+  std::unordered_map<std::string, int32_t> used_index;
+  int32_t material = kNoMaterial;
+  Digits finest;
+  bool any_vertex = false;
+  for_each_line(text, name, "OBJ", [&](std::string_view row, int line) {
+    Tokens tok(row);
+    const std::string_view key = tok.next();
+    if (key == "v") {
+      parse_vertex(tok, name, line, r.mesh, finest);
+      any_vertex = true;
+    } else if (key == "f") {
+      parse_face(tok, name, line, material, r.mesh);
+    } else if (key == "usemtl") {
+      const std::string_view used = tok.rest();
+      if (used.empty()) {
+        material = kNoMaterial;  // `usemtl` alone: no material from here on
+        return;
+      }
+      auto [it, added] = used_index.try_emplace(std::string(used), static_cast<int32_t>(r.used.size()));
+      if (added) r.used.push_back({std::string(used), line});
+      material = it->second;
+    } else if (key == "mtllib") {
+      for (std::string_view lib = tok.next(); !lib.empty(); lib = tok.next()) {
+        r.libraries.emplace_back(std::string(lib), line);
       }
     }
-    std::vector<std::string_view> tok = tokens_of(row);
-    if (tok.empty()) continue;
-    if (tok[0] == "v") {
-      parse_vertex(tok, where(name, line), mesh);
-    } else if (tok[0] == "f") {
-      parse_face(tok, where(name, line), line, mesh);
+  });
+  if (any_vertex) {
+    r.precision.absolute = 0.5 * std::pow(10.0, -finest.decimals);
+    r.precision.relative = 0.5 * std::pow(10.0, 1 - std::max(finest.significant, 1));
+  }
+  return r;
+}
+
+// Reads the libraries through `read_mtl` and points each polygon at its material in
+// mesh.materials, or at none (with a warning) when its `usemtl` names no material found.
+void resolve_materials(ObjRecords& r, const MtlReader& read_mtl, Warnings& warnings) {
+  MeshData& mesh = r.mesh;
+  const std::string& name = mesh.source;
+  std::vector<std::string> read;  // the libraries already read, each once
+  for (const auto& [library, line] : r.libraries) {
+    if (std::find(read.begin(), read.end(), library) != read.end()) continue;
+    read.push_back(library);
+    const MtlText mtl = read_mtl(library);
+    if (!mtl.found) {
+      warnings.push_back(where(name, line) + "material library " + backticked(library) +
+                         " not found (" + mtl.name + "); its materials' polygons take the "
+                         "object's ramp");
+      continue;
+    }
+    for (MaterialData& m : parse_mtl(mtl.text, mtl.name, warnings)) {
+      const auto same = std::find_if(mesh.materials.begin(), mesh.materials.end(),
+                                     [&](const MaterialData& o) { return o.name == m.name; });
+      if (same != mesh.materials.end()) {
+        warnings.push_back(where(m.file, m.line) + "material " + backticked(m.name) +
+                           " defined again (first at " + same->file + ":" +
+                           std::to_string(same->line) + "), the first kept");
+        continue;
+      }
+      mesh.materials.push_back(std::move(m));
     }
   }
-  if (mesh.polygons.empty()) {
+  std::vector<int32_t> to_material(r.used.size(), kNoMaterial);
+  for (size_t k = 0; k < r.used.size(); ++k) {
+    const auto it = std::find_if(mesh.materials.begin(), mesh.materials.end(),
+                                 [&](const MaterialData& m) { return m.name == r.used[k].name; });
+    if (it != mesh.materials.end()) {
+      to_material[k] = static_cast<int32_t>(it - mesh.materials.begin());
+    } else {
+      warnings.push_back(where(name, r.used[k].line) + "usemtl " + backticked(r.used[k].name) +
+                         ": no such material in the file's material libraries (" +
+                         std::to_string(r.libraries.size()) +
+                         " named); its polygons take the object's ramp");
+    }
+  }
+  for (PolygonData& p : mesh.polygons) {
+    if (p.material != kNoMaterial) p.material = to_material[static_cast<size_t>(p.material)];
+  }
+}
+
+}  // namespace
+
+std::vector<MaterialData> parse_mtl(std::string_view text, const std::string& name,
+                                    Warnings& warnings) {
+  std::vector<MaterialData> materials;
+  std::unordered_map<std::string, int> first_line;
+  bool skipping = false;  // a repeated `newmtl`: its keys are read and dropped
+  for_each_line(text, name, "MTL", [&](std::string_view row, int line) {
+    Tokens tok(row);
+    const std::string_view key = tok.next();
+    if (key == "newmtl") {
+      const std::string_view material = tok.rest();
+      if (material.empty()) {
+        throw LoadError(where(name, line) + "`newmtl` without a name (expected `newmtl NAME`)");
+      }
+      auto [it, added] = first_line.try_emplace(std::string(material), line);
+      skipping = !added;
+      if (skipping) {
+        warnings.push_back(where(name, line) + "material " + backticked(material) +
+                           " defined again (first at line " + std::to_string(it->second) +
+                           "), the first kept");
+        return;
+      }
+      materials.push_back({std::string(material), {0.8, 0.8, 0.8}, name, line});
+    } else if (key == "Kd") {
+      constexpr const char* kExpected = "(expected `Kd r g b`, each a number from 0 to 1)";
+      if (materials.empty()) {
+        throw LoadError(where(name, line) + "`Kd` before any `newmtl` (expected `newmtl NAME` first)");
+      }
+      std::string_view t[4];
+      size_t n = 0;
+      for (std::string_view s = tok.next(); !s.empty(); s = tok.next()) {
+        if (n < 4) t[n] = s;
+        ++n;
+      }
+      if (n > 0 && (t[0] == "spectral" || t[0] == "xyz")) {
+        warnings.push_back(where(name, line) + "`Kd " + std::string(t[0]) +
+                           "` is not supported, the material keeps grey 0.8");
+        return;
+      }
+      if (n != 1 && n != 3) {
+        throw LoadError(where(name, line) + "`Kd` with " + std::to_string(n) + " numbers " + kExpected);
+      }
+      Vec3d kd{};
+      for (size_t k = 0; k < n; ++k) {
+        double v = 0;
+        if (!parse_double(t[k], v)) {
+          throw LoadError(where(name, line) + "malformed number " + backticked(t[k]) + " in `Kd` " + kExpected);
+        }
+        if (!std::isfinite(v) || v < 0 || v > 1) {
+          throw LoadError(where(name, line) + "`Kd` value " + backticked(t[k]) +
+                          (std::isfinite(v) ? " outside 0..1 " : " not finite ") + kExpected);
+        }
+        kd[k] = v;
+      }
+      if (n == 1) kd[1] = kd[2] = kd[0];  // one number: a grey
+      if (!skipping) materials.back().kd = kd;
+    }
+  });
+  return materials;
+}
+
+MeshData parse_obj(std::string_view text, const std::string& name, Warnings& warnings,
+                   const MtlReader& read_mtl) {
+  ObjRecords r = parse_records(text, name);
+  if (r.mesh.polygons.empty()) {
     throw LoadError(name + ": no polygons (expected at least one `f` record)");
   }
-  clean_polygons(mesh, warnings);
-  if (mesh.polygons.empty()) {
-    throw LoadError(name + ": no polygons left after dropping degenerate ones (expected at "
-                    "least one polygon with area)");
+  if (read_mtl) {
+    resolve_materials(r, read_mtl, warnings);
+  } else {
+    for (PolygonData& p : r.mesh.polygons) p.material = kNoMaterial;
   }
-  return mesh;
+  const size_t warned = warnings.size();
+  clean_polygons(r.mesh, warnings, r.precision);
+  if (r.mesh.polygons.empty()) {
+    // The caller may not show the warnings when loading fails: the first one says why.
+    const std::string first = warnings.size() > warned ? "; " + warnings[warned] : "";
+    throw LoadError(name + ": no polygons left after dropping degenerate ones (expected at "
+                    "least one polygon with area" + first + ")");
+  }
+  return std::move(r.mesh);
 }
 
 MeshData load_obj(const std::string& path, Warnings& warnings) {
-  return parse_obj(read_file(path), path, warnings);
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::path(path).parent_path();
+  const MtlReader read_mtl = [&](const std::string& library) {
+    const std::string mtl_path = (folder / library).string();
+    std::error_code error;
+    if (!fs::exists(mtl_path, error) && !error) {
+      return MtlText{false, mtl_path + ": " + std::strerror(ENOENT), {}};
+    }
+    return MtlText{true, mtl_path, read_file(mtl_path, kMaxMtlFileBytes)};
+  };
+  return parse_obj(read_file(path, kMaxObjFileBytes), path, warnings, read_mtl);
 }
 
 void write_obj(const MeshData& mesh, const std::string& path, std::string_view comment) {

@@ -10,18 +10,13 @@
 #include <cstdio>
 #include <string>
 #include <stdexcept>
-#include <unordered_map>
 
+#include "edge_counts.hpp"
 #include "mode13/fixed.hpp"
 #include "mode13/quality.hpp"
 
 namespace mode13 {
 namespace {
-
-// Far more than any mesh this engine draws at 320x200, and small enough that corner
-// indices, counts and per-frame buffers stay comfortably inside 32 bits and memory.
-constexpr size_t kMaxPositions = 1'000'000;
-constexpr size_t kMaxPolygons = 1'000'000;
 
 // The closed-convex test allows a position up to this far (x the mesh radius) in front of
 // a face plane. Not 1e-9: an OBJ file written with %.9g (write_obj, assets/sphere.obj)
@@ -92,21 +87,21 @@ Vec3d face_normal(const MeshData& data, const PolygonData& poly) {
   return {n[0] / len, n[1] / len, n[2] / len};
 }
 
-uint64_t edge_key(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
-
 // Every edge shared by exactly two polygons in opposite directions, and every position on
 // or behind every face plane (within kConvexTolerance x radius).
 bool is_closed_convex(const MeshData& data, const std::vector<Vec3d>& normals) {
-  std::unordered_map<uint64_t, int> directed;
+  size_t edges = 0;
+  for (const PolygonData& p : data.polygons) edges += p.corners.size();
+  EdgeCounts directed(edges);
   for (const PolygonData& p : data.polygons) {
     const size_t n = p.corners.size();
-    for (size_t i = 0; i < n; ++i) ++directed[edge_key(p.corners[i], p.corners[(i + 1) % n])];
+    for (size_t i = 0; i < n; ++i) directed.add(p.corners[i], p.corners[i + 1 < n ? i + 1 : 0]);
   }
-  for (const auto& [key, count] : directed) {
-    if (count != 1) return false;
-    auto twin = directed.find(edge_key(static_cast<uint32_t>(key), static_cast<uint32_t>(key >> 32)));
-    if (twin == directed.end() || twin->second != 1) return false;
-  }
+  bool closed = true;
+  directed.for_each([&](uint32_t a, uint32_t b, int count) {
+    if (count != 1 || directed.count(b, a) != 1) closed = false;
+  });
+  if (!closed) return false;
   // The plane test costs positions x polygons. Beyond kMaxConvexTests the mesh is reported
   // as not closed-convex: the pipeline then uses its depth test, which is exact for any
   // mesh, only slower.
