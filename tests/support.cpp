@@ -11,7 +11,8 @@
 
 namespace mode13::testing {
 
-RunResult run_mode13(const std::vector<std::string>& args, const std::string& directory) {
+RunResult run_mode13(const std::vector<std::string>& args, const std::string& directory,
+                     unsigned hang_seconds) {
   TempDir capture;
   const std::string out_path = capture / "stdout", err_path = capture / "stderr";
   const pid_t pid = fork();
@@ -21,6 +22,7 @@ RunResult run_mode13(const std::vector<std::string>& args, const std::string& di
     dup2(out, 1);
     dup2(err, 2);
     if (chdir(directory.c_str()) != 0) _exit(127);
+    if (hang_seconds > 0) alarm(hang_seconds);  // survives execv
     std::vector<char*> argv;
     std::string exe = MODE13_EXE;
     argv.push_back(exe.data());

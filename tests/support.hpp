@@ -15,7 +15,10 @@ struct RunResult {
 };
 
 // Runs MODE13_EXE with the arguments (no shell: each is passed as it is) in `directory`.
-RunResult run_mode13(const std::vector<std::string>& args, const std::string& directory = MODE13_SOURCE_DIR);
+// With `hang_seconds`, a run still going after that long is killed (SIGALRM: status 142),
+// so that a test of something that once hung fails instead of hanging.
+RunResult run_mode13(const std::vector<std::string>& args, const std::string& directory = MODE13_SOURCE_DIR,
+                     unsigned hang_seconds = 0);
 
 // The file's bytes, or "" when it cannot be read (tests compare; they do not report).
 std::string read_file(const std::string& path);

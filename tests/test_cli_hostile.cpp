@@ -2,12 +2,14 @@
 // file:line (or the file) and what was expected, and leaves no output file behind.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "support.hpp"
 
@@ -77,6 +79,71 @@ TEST(CliHostile, MissingDirectoryAndUnreadableFilesExitOne) {
     }
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+}
+
+// Files that are no regular file, or too large, are refused before a byte is read: these
+// once never ended (a FIFO blocked, /dev/zero filled memory). A generous hang guard turns a
+// regression into a failure.
+TEST(CliHostile, DevicesFifosAndHugeFilesExitOneInsteadOfHanging) {
+  constexpr unsigned kHangSeconds = 60;
+  TempDir dir;
+  ASSERT_EQ(::mkfifo((dir / "fifo.obj").c_str(), 0600), 0);
+  write_bytes(dir / "zero_mesh.toml", "[[object]]\nmesh = \"/dev/zero\"\n");
+  write_bytes(dir / "fifo_mesh.toml", "[[object]]\nmesh = \"" + dir / "fifo.obj" + "\"\n");
+  write_bytes(dir / "zero_mtl.obj", "mtllib /dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  // A palette one byte over its limit (1 MiB), a sparse file so that it costs no disk.
+  { std::ofstream(dir / "huge.gpl"); }
+  std::filesystem::resize_file(dir / "huge.gpl", (1 << 20) + 1);
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const Case cases[] = {
+      {{"--mesh", "/dev/zero"}, "/dev/zero: cannot read: a character device, not a regular file"},
+      {{"--mesh", "/dev/urandom"}, "/dev/urandom: cannot read: a character device, not a regular file"},
+      {{"--mesh", dir / "fifo.obj"}, dir / "fifo.obj: cannot read: a FIFO, not a regular file"},
+      {{"--palette", "/dev/zero"}, "/dev/zero: cannot read: a character device, not a regular file"},
+      {{"--palette", dir / "fifo.obj"}, dir / "fifo.obj: cannot read: a FIFO, not a regular file"},
+      {{"--palette", dir / "huge.gpl"},
+       dir / "huge.gpl: cannot read: 1048577 bytes, larger than the limit of 1048576 bytes"},
+      {{"--scene", dir / "zero_mesh.toml"}, "/dev/zero: cannot read: a character device"},
+      {{"--scene", dir / "fifo_mesh.toml"}, dir / "fifo.obj: cannot read: a FIFO"},
+      {{"--scene", "/dev/zero"}, "/dev/zero: cannot read: a character device"},
+      {{"--mesh", dir / "zero_mtl.obj"}, "/dev/zero: cannot read: a character device"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"render"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    args.insert(args.end(), {"--out", dir / "out.png"});
+    const RunResult r = run_mode13(args, MODE13_SOURCE_DIR, kHangSeconds);
+    EXPECT_EQ(r.status, 1) << c.args[1] << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, c.says)) << c.args[1] << "\n" << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out.png"));
+}
+
+// Materials at the command line: a missing library and an unknown `usemtl` are warnings
+// naming the OBJ's line (the mesh draws); a malformed library is an error naming its line.
+TEST(CliHostile, MaterialLibrariesWarnOrFailNamingTheirLines) {
+  TempDir dir;
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  write_bytes(dir / "missing.obj", tri + "mtllib none.mtl\nusemtl A\nf 1 2 3\n");
+  RunResult r = run_mode13({"render", "--mesh", dir / "missing.obj", "--indices", dir / "ok.raw"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "warning: " + dir / "missing.obj:4: material library `none.mtl` not found"))
+      << r.err;
+  EXPECT_TRUE(contains(r.err, "warning: " + dir / "missing.obj:5: usemtl `A`: no such material")) << r.err;
+  write_bytes(dir / "bad.mtl", "newmtl A\nKd 0.5 1.5 0\n");
+  write_bytes(dir / "bad.obj", tri + "mtllib bad.mtl\nusemtl A\nf 1 2 3\n");
+  r = run_mode13({"render", "--mesh", dir / "bad.obj", "--indices", dir / "no.raw"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, dir / "bad.mtl:2: `Kd` value `1.5` outside 0..1 (expected")) << r.err;
+  write_bytes(dir / "binary.mtl", std::string("newmtl A\n\0\0\0", 12));
+  write_bytes(dir / "binary.obj", tri + "mtllib binary.mtl\nf 1 2 3\n");
+  r = run_mode13({"render", "--mesh", dir / "binary.obj", "--indices", dir / "no.raw"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, dir / "binary.mtl:2: binary data (a NUL byte)")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "no.raw"));
 }
 
 TEST(CliHostile, AMeshBeyondTheViewRangeExitsOneSayingWhy) {
