@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mode13/obj.hpp"
 #include "mode13/palette.hpp"
@@ -71,8 +72,14 @@ void obj(const uint8_t* data, size_t size) {
   const std::string name = "fuzz.obj";
   Warnings warnings;
   MeshData loaded;
+  // Libraries without a disk: `m.mtl` is found, any other name is not.
+  const MtlReader read_mtl = [](const std::string& library) {
+    if (library != "m.mtl") return MtlText{false, library + ": not found", {}};
+    return MtlText{true, "m.mtl", "newmtl A\nKd 1 0 0\nnewmtl B\nKd 0.5\n"};
+  };
   try {
-    loaded = parse_obj(std::string_view(reinterpret_cast<const char*>(data), size), name, warnings);
+    loaded = parse_obj(std::string_view(reinterpret_cast<const char*>(data), size), name, warnings,
+                       read_mtl);
   } catch (const LoadError& e) {
     expect_named(e, name);
     return;
@@ -82,6 +89,9 @@ void obj(const uint8_t* data, size_t size) {
       broken("polygon of " + std::to_string(poly.corners.size()) + " corners after cleaning");
     for (uint32_t c : poly.corners)
       if (c >= loaded.positions.size()) broken("corner index out of range after parsing");
+    if (poly.material != kNoMaterial &&
+        (poly.material < 0 || static_cast<size_t>(poly.material) >= loaded.materials.size()))
+      broken("polygon material " + std::to_string(poly.material) + " out of range");
   }
   const uint32_t h = hash(data, size);
   for (bool fit : {true, false}) {
@@ -110,6 +120,43 @@ void obj(const uint8_t* data, size_t size) {
     p.light.kind = LightKind::Point;
     p.light.position = {kPosOne, 2 * kPosOne, kPosOne};
     if (p.light.position != Vec3Pos{0, 0, -p.distance}) draw_checked(mesh, p);
+  }
+}
+
+void mtl(const uint8_t* data, size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  Warnings warnings;
+  std::vector<MaterialData> materials;
+  try {
+    materials = parse_mtl(text, "fuzz.mtl", warnings);
+  } catch (const LoadError& e) {
+    expect_named(e, "fuzz.mtl:");
+  }
+  for (const MaterialData& m : materials) {
+    if (m.name.empty()) broken("a material without a name");
+    for (double v : m.kd)
+      if (!(v >= 0 && v <= 1)) broken("Kd " + std::to_string(v) + " outside 0..1 accepted");
+  }
+  const MtlReader read_mtl = [&](const std::string& library) {
+    if (library != "fuzz.mtl") return MtlText{false, library + ": not found", {}};
+    return MtlText{true, "fuzz.mtl", std::string(text)};
+  };
+  const std::string obj =
+      "mtllib fuzz.mtl gone.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\n"
+      "usemtl " + (materials.empty() ? std::string("A") : materials.front().name) +
+      "\nf 1 3 4\nusemtl no such name\nf 2 3 4 1\n";
+  MeshData mesh;
+  try {
+    mesh = parse_obj(obj, "fuzz.obj", warnings, read_mtl);
+  } catch (const LoadError& e) {
+    if (!materials.empty()) broken(std::string("parse_obj refused a library parse_mtl read: ") + e.what());
+    expect_named(e, "fuzz.mtl:");
+    return;
+  }
+  if (mesh.materials.size() != materials.size()) broken("parse_obj read other materials than parse_mtl");
+  for (const PolygonData& p : mesh.polygons) {
+    if (p.material != kNoMaterial && static_cast<size_t>(p.material) >= mesh.materials.size())
+      broken("polygon material out of range");
   }
 }
 

@@ -15,6 +15,11 @@ namespace mode13::fuzz {
 // Gouraud, depth-tested or not, fitted and --no-fit when in range.
 void obj(const uint8_t* data, size_t size);
 
+// parse_mtl on the bytes, then parse_obj (and clean_polygons) of a small mesh whose
+// `mtllib` names them (and a library that is not found), with `usemtl` of defined and
+// undefined names: every polygon's material must index the materials read, or be none.
+void mtl(const uint8_t* data, size_t size);
+
 // parse_palette (.gpl and JASC-PAL); a palette read must write and read back unchanged.
 void palette(const uint8_t* data, size_t size);
 

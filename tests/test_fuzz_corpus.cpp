@@ -32,5 +32,6 @@ int replay(const std::string& target, Body body) {
 }  // namespace
 
 TEST(FuzzCorpus, Obj) { EXPECT_GT(replay("obj", mode13::fuzz::obj), 10); }
+TEST(FuzzCorpus, Mtl) { EXPECT_GT(replay("mtl", mode13::fuzz::mtl), 5); }
 TEST(FuzzCorpus, Palette) { EXPECT_GT(replay("palette", mode13::fuzz::palette), 5); }
 TEST(FuzzCorpus, Vec3) { EXPECT_GT(replay("vec3", mode13::fuzz::vec3), 5); }
