@@ -85,10 +85,11 @@ Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners,
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], p[k]);
       hi[k] = std::max(hi[k], p[k]);
-      centroid[k] += p[k] / static_cast<double>(n);
+      centroid[k] += p[k];
       largest = std::max(largest, std::abs(p[k]));
     }
   }
+  for (double& v : centroid) v /= static_cast<double>(n);
   s.size = length(sub(hi, lo));
   // Newell's method, about the centroid to keep the products small.
   for (size_t i = 0; i < n; ++i) {
@@ -148,8 +149,8 @@ Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners,
   double total_turn = 0;
   s.convex = m >= 3;
   for (size_t i = 0; i < m && s.convex; ++i) {
-    Vec2d e1 = sub2(path[i], path[(i + m - 1) % m]);
-    Vec2d e2 = sub2(path[(i + 1) % m], path[i]);
+    Vec2d e1 = sub2(path[i], path[i == 0 ? m - 1 : i - 1]);
+    Vec2d e2 = sub2(path[i + 1 < m ? i + 1 : 0], path[i]);
     const double turn = cross2(e1, e2);
     const double along = e1.x * e2.x + e1.y * e2.y;
     if (turn < -turn_eps || (std::abs(turn) <= turn_eps && along <= 0)) s.convex = false;

@@ -16,6 +16,7 @@
 #include "mode13/files.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +34,22 @@ std::string where(const std::string& name, int line) {
   return name + ":" + std::to_string(line) + ": ";
 }
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
+// Each byte's class, looked up once per byte: the parser's inner loops.
+enum : uint8_t { kSpace = 1, kBinary = 2 };
+constexpr std::array<uint8_t, 256> kByteClass = [] {
+  std::array<uint8_t, 256> t{};
+  for (int c : {' ', '\t', '\v', '\f'}) t[static_cast<size_t>(c)] = kSpace;
+  // Bytes that never occur in a text file: NUL and the other control characters (tab, line
+  // feed, vertical tab, form feed and carriage return are text).
+  for (int c = 0; c < 0x20; ++c) {
+    if (c != '\t' && c != '\n' && c != '\v' && c != '\f' && c != '\r') t[static_cast<size_t>(c)] = kBinary;
+  }
+  t[0x7f] = kBinary;
+  return t;
+}();
+
+bool is_space(char c) { return kByteClass[static_cast<unsigned char>(c)] & kSpace; }
+bool is_binary_byte(char c) { return kByteClass[static_cast<unsigned char>(c)] & kBinary; }
 
 // One line's whitespace-separated tokens, taken one at a time; a `#` ends the line.
 class Tokens {
@@ -66,7 +82,7 @@ class Tokens {
 
 // The whole token as a double, or false. from_chars rejects a leading '+'; OBJ writers
 // occasionally emit one, so it is skipped here.
-bool parse_double(std::string_view token, double& value) {
+bool parse_double_slow(std::string_view token, double& value) {
   std::string_view t = token;
   if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
   const char* end = t.data() + t.size();
@@ -80,7 +96,49 @@ bool parse_double(std::string_view token, double& value) {
   return ec == std::errc() && ptr == end;
 }
 
+// parse_double_slow, with a fast path for the common form [-]digits[.digits] of at most 15
+// digits: the digits as an integer m < 10^15 and m / 10^k are exact doubles for k <= 22, so
+// that their one division is correctly rounded, as from_chars is (Clinger's fast path).
+bool parse_double(std::string_view t, double& value) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  size_t i = 0;
+  const bool negative = !t.empty() && t[0] == '-';
+  if (negative) ++i;
+  uint64_t m = 0;
+  int digits = 0, decimals = 0;
+  bool point = false;
+  for (; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c >= '0' && c <= '9') {
+      m = m * 10 + static_cast<uint64_t>(c - '0');
+      ++digits;
+      if (point) ++decimals;
+    } else if (c == '.' && !point) {
+      point = true;
+    } else {
+      break;
+    }
+  }
+  if (i == t.size() && digits > 0 && digits <= 15) {
+    const double v = static_cast<double>(m) / kPow10[decimals];
+    value = negative ? -v : v;
+    return true;
+  }
+  return parse_double_slow(t, value);
+}
+
 bool parse_int(std::string_view t, long long& value) {
+  // The common case, a plain index of up to 9 digits, without from_chars.
+  if (!t.empty() && t.size() <= 9) {
+    long long v = 0;
+    size_t i = 0;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') v = v * 10 + (t[i++] - '0');
+    if (i == t.size()) {
+      value = v;
+      return true;
+    }
+  }
   if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
   const char* end = t.data() + t.size();
   auto [ptr, ec] = std::from_chars(t.data(), end, value);
@@ -99,12 +157,6 @@ std::string valid_range(size_t n) {
   return std::to_string(1) + ".." + std::to_string(n) + " or -" + std::to_string(n) + "..-1";
 }
 
-// Bytes that never occur in a text file: NUL and the other control characters (tab, line
-// feed, vertical tab, form feed and carriage return are text).
-bool is_binary_byte(unsigned char c) {
-  return c == 0x7f || (c < 0x20 && c != '\t' && c != '\n' && c != '\v' && c != '\f' && c != '\r');
-}
-
 // Calls `each(row, line)` for every line of `text` (1-based, \r\n taken as \n), after
 // refusing binary data: LoadError "NAME:LINE: binary data (...) (expected a text KIND file)".
 template <class Each>
@@ -119,7 +171,7 @@ void for_each_line(std::string_view text, const std::string& name, const char* k
     ++line;
     if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
     for (char c : row) {
-      if (is_binary_byte(static_cast<unsigned char>(c))) {
+      if (is_binary_byte(c)) {
         throw LoadError(where(name, line) + "binary data (" +
                         (c == 0 ? std::string("a NUL byte")
                                 : "control character " + std::to_string(static_cast<unsigned char>(c))) +
@@ -222,16 +274,19 @@ void parse_face(Tokens& tok, const std::string& name, int line, int32_t material
   if (n_vertices == 0) {
     throw LoadError(where(name, line) + "`f` record before any `v` record (expected vertices first)");
   }
-  size_t count = 0;
-  for (Tokens probe = tok; !probe.next().empty();) ++count;
-  if (count < 3) {
-    throw LoadError(where(name, line) + "face with " + std::to_string(count) +
-                    " vertices (expected at least 3)");
-  }
+  // A face of fewer than three corners is that error before any of its corners' errors.
+  const auto too_few = [&](Tokens rest, size_t read) {
+    while (!rest.next().empty()) ++read;
+    if (read < 3) {
+      throw LoadError(where(name, line) + "face with " + std::to_string(read) +
+                      " vertices (expected at least 3)");
+    }
+  };
+  const Tokens corners = tok;
   PolygonData poly;
   poly.line = line;
   poly.material = material;
-  poly.corners.reserve(count);
+  poly.corners.reserve(4);
   for (std::string_view corner = tok.next(); !corner.empty(); corner = tok.next()) {
     // v, v/vt, v//vn, v/vt/vn: up to three fields; vt and vn must be integers when present
     // (their values are not used).
@@ -253,10 +308,12 @@ void parse_face(Tokens& tok, const std::string& name, int line, int32_t material
       if (!fields[f].empty() && !parse_int(fields[f], ignored)) malformed = true;
     }
     if (malformed) {
+      too_few(corners, 0);
       throw LoadError(where(name, line) + "malformed face corner " + backticked(corner) +
                       " (expected v, v/vt, v//vn or v/vt/vn with integer indices)");
     }
     const long long n = static_cast<long long>(n_vertices);
+    if (index == 0 || index > n || index < -n) too_few(corners, 0);
     if (index == 0) {
       throw LoadError(where(name, line) + "vertex index 0 (expected " + valid_range(n_vertices) +
                       "; OBJ indices start at 1)");
@@ -268,6 +325,7 @@ void parse_face(Tokens& tok, const std::string& name, int line, int32_t material
     }
     poly.corners.push_back(static_cast<uint32_t>(index > 0 ? index - 1 : n + index));
   }
+  too_few(tok, poly.corners.size());
   mesh.polygons.push_back(std::move(poly));
 }
 
