@@ -1,37 +1,70 @@
 cmake_minimum_required(VERSION 3.25)
-project(mode13 LANGUAGES CXX VERSION 0.1)
+project(mode13 LANGUAGES CXX VERSION 0.1.0
+        DESCRIPTION "An integer-only, DOS-style 3D demo engine (320x200, 256 colours)")
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+# As the top-level project mode13 builds everything; as a subproject (add_subdirectory,
+# FetchContent) only its libraries and the executable, and it installs nothing unless asked
+# (fmt's FMT_MASTER_PROJECT). Nothing here sets a flag, a build type or a standard for the
+# parent: warnings and the C++ standard are properties of mode13's own targets.
+option(MODE13_BUILD_TESTS "Build the tests (ctest)" ${PROJECT_IS_TOP_LEVEL})
+option(MODE13_BUILD_EXAMPLES "Build examples/" ${PROJECT_IS_TOP_LEVEL})
+option(MODE13_BUILD_BENCHMARKS "Build benchmarks/ (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(MODE13_BUILD_TOOLS "Build the asset generator in tools/" ${PROJECT_IS_TOP_LEVEL})
+option(MODE13_INSTALL "Generate the install rules and the CPack package" ${PROJECT_IS_TOP_LEVEL})
+option(MODE13_BUILD_PLATFORM
+       "Build the platform layer (GLFW window, OSMesa offscreen, GIF, the mode13 executable)" ON)
+
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
-add_compile_options(-Wall -Wextra -Wpedantic)
+include(GNUInstallDirs)
 include(cmake/checks.cmake)  # MODE13_SANITIZE, MODE13_FUZZ
 
-find_package(PkgConfig REQUIRED)
-find_package(PNG REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Every mode13 target: C++20 (public: the headers need it) and, inside mode13 only, warnings.
+function(mode13_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
 
-# The per-frame pipeline: integer arithmetic only (tests/check_no_float.sh proves it).
-add_library(mode13_core STATIC
+# A library target mode13_NAME, exported as mode13::NAME (an alias makes the same name work
+# in a parent project's build).
+function(mode13_library name)
+  add_library(mode13_${name} STATIC ${ARGN})
+  add_library(mode13::${name} ALIAS mode13_${name})
+  set_target_properties(mode13_${name} PROPERTIES EXPORT_NAME ${name})
+  mode13_target_defaults(mode13_${name})
+endfunction()
+
+find_package(PNG REQUIRED)
+find_package(tomlplusplus 3 CONFIG REQUIRED)
+
+# <mode13/version.hpp>, from the project version (generated into the build tree).
+set(MODE13_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+configure_file(cmake/version.hpp.in ${MODE13_GENERATED_INCLUDE}/mode13/version.hpp @ONLY)
+
+# The per-frame pipeline: integer arithmetic only (tests/check_no_float.sh proves it), and no
+# platform header (tests/check_core_headers.sh).
+mode13_library(core
   src/core/angle.cpp
   src/core/vec.cpp
   src/core/raster.cpp
   src/core/pipeline.cpp)
-target_include_directories(mode13_core PUBLIC include)
+target_include_directories(mode13_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${MODE13_GENERATED_INCLUDE}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 # Loading: OBJ files, built-in shapes, fitting, normals, palettes, scene options.
 # Floating point is allowed here.
-add_library(mode13_load STATIC
+mode13_library(load
   src/load/files.cpp
   src/load/obj.cpp
   src/load/clean.cpp
   src/load/shapes.cpp
   src/load/prepare.cpp
   src/load/palette.cpp
+  src/load/palette_effects.cpp
   src/load/ramp_spec.cpp
   src/load/live_palette.cpp
   src/load/scene.cpp
@@ -40,8 +73,7 @@ target_link_libraries(mode13_load PUBLIC mode13_core)
 # Ramp specs are TOML (toml++). The built-in palette is assets/palettes/default.toml,
 # embedded at configure time as a string literal in a generated header (CMake re-runs when
 # the file changes).
-pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
-target_link_libraries(mode13_load PRIVATE PkgConfig::TOMLPLUSPLUS)
+target_link_libraries(mode13_load PRIVATE tomlplusplus::tomlplusplus)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS assets/palettes/default.toml)
 file(READ assets/palettes/default.toml MODE13_DEFAULT_PALETTE_SPEC)
 configure_file(cmake/default_palette_spec.hpp.in
@@ -49,54 +81,100 @@ configure_file(cmake/default_palette_spec.hpp.in
 target_include_directories(mode13_load PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Files out: PNG (libpng) and raw frames.
-add_library(mode13_io STATIC src/io/image_io.cpp)
+mode13_library(io src/io/image_io.cpp)
 target_link_libraries(mode13_io PUBLIC mode13_load PNG::PNG)
-
-# Platform: the presenter (OpenGL, shared), its two targets (GLFW window, OSMesa offscreen),
-# GIF output, the overlay font. It links neither libGL nor libOSMesa: GLFW dlopens libGL,
-# offscreen_osmesa.cpp dlopens libOSMesa, and the presenter takes GL through their
-# get-proc-address, so the two sets of gl* symbols never meet (include/mode13/present.hpp).
-find_package(glfw3 3.3 CONFIG REQUIRED)
-find_package(GIF REQUIRED)
-add_library(mode13_platform STATIC
-  src/platform/presenter_gl.cpp
-  src/platform/offscreen_osmesa.cpp
-  src/platform/llvmpipe_timer.cpp
-  src/platform/window_glfw.cpp
-  src/platform/gif.cpp
-  src/platform/overlay.cpp
-  src/platform/swatch.cpp)
-target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
 
 # The double-precision reference renderer and the error metrics: the yardstick of
 # `mode13 bench` and of the tests. Floating point is allowed here.
-add_library(mode13_reference STATIC
+mode13_library(reference
   src/reference/reference.cpp
   src/reference/error_metrics.cpp
   src/reference/measure.cpp)
 target_link_libraries(mode13_reference PUBLIC mode13_load)
 
-add_executable(mode13 src/app/main.cpp src/app/render_command.cpp
-  src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp
-  src/app/palette_command.cpp src/app/report.cpp)
-target_link_libraries(mode13 PRIVATE mode13_io mode13_platform mode13_reference CLI11::CLI11)
-# `mode13 bench` finds assets/l_prism.obj here unless given --assets.
-target_compile_definitions(mode13 PRIVATE MODE13_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+set(mode13_exported core load io reference)
 
-# Writes the built-in shapes and palette into assets/ (tools/make_assets).
-add_executable(make_assets tools/make_assets.cpp)
-target_link_libraries(make_assets PRIVATE mode13_io)
+# Platform: the presenter (OpenGL, shared), its two targets (GLFW window, OSMesa offscreen),
+# GIF output, the overlay font, and the executable built on them. It links neither libGL nor
+# libOSMesa: GLFW dlopens libGL, offscreen_osmesa.cpp dlopens libOSMesa, and the presenter
+# takes GL through their get-proc-address, so the two sets of gl* symbols never meet
+# (include/mode13/present.hpp). Everything that needs a platform library is in this block.
+if(MODE13_BUILD_PLATFORM)
+  find_package(glfw3 3.3 CONFIG REQUIRED)
+  find_package(GIF REQUIRED)
+  find_package(CLI11 CONFIG REQUIRED)
+  mode13_library(platform
+    src/platform/presenter_gl.cpp
+    src/platform/offscreen_osmesa.cpp
+    src/platform/llvmpipe_timer.cpp
+    src/platform/window_glfw.cpp
+    src/platform/gif.cpp
+    src/platform/overlay.cpp
+    src/platform/swatch.cpp)
+  target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
+  list(APPEND mode13_exported platform)
 
-# Stage micro-benchmarks (Google Benchmark), run by hand: build-dir/benchmarks/mode13_stages.
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_subdirectory(benchmarks)
+  add_executable(mode13 src/app/main.cpp src/app/render_command.cpp
+    src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp
+    src/app/palette_command.cpp src/app/report.cpp src/app/data_dir.cpp)
+  mode13_target_defaults(mode13)
+  target_link_libraries(mode13 PRIVATE mode13_io mode13_platform mode13_reference CLI11::CLI11)
+  # Run-time files (`mode13 bench`'s l_prism.obj) are found relative to the executable:
+  # installed, DATADIR/mode13 as seen from BINDIR; in the build tree, share/mode13 next to it
+  # (copied there from assets/ below). Never a path of the machine that built it.
+  file(RELATIVE_PATH mode13_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+       ${CMAKE_INSTALL_FULL_DATADIR}/mode13)
+  target_compile_definitions(mode13 PRIVATE
+    MODE13_DATA_FROM_BIN="${mode13_data_from_bin}")
 endif()
 
-include(CTest)
-if(BUILD_TESTING)
-  add_subdirectory(tests)
+# The run-time files: the OBJ meshes, palettes and scene files of assets/ (not the font's
+# source art, which is compiled in). Copied into the build tree's share/mode13 at build time
+# and installed to DATADIR/mode13.
+file(GLOB mode13_data RELATIVE ${PROJECT_SOURCE_DIR}/assets CONFIGURE_DEPENDS
+     assets/*.obj assets/palettes/* assets/scenes/*)
+set(mode13_data_copies)
+foreach(f IN LISTS mode13_data)
+  set(to ${CMAKE_CURRENT_BINARY_DIR}/share/mode13/${f})
+  add_custom_command(OUTPUT ${to}
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/assets/${f} ${to}
+    DEPENDS ${PROJECT_SOURCE_DIR}/assets/${f} VERBATIM)
+  list(APPEND mode13_data_copies ${to})
+endforeach()
+add_custom_target(mode13_data ALL DEPENDS ${mode13_data_copies})
+if(TARGET mode13)
+  add_dependencies(mode13 mode13_data)
+endif()
+
+if(MODE13_BUILD_TOOLS)
+  # Writes the built-in shapes and palette into assets/ (tools/make_assets).
+  add_executable(make_assets tools/make_assets.cpp)
+  mode13_target_defaults(make_assets)
+  target_link_libraries(make_assets PRIVATE mode13_io)
+endif()
+
+# Stage micro-benchmarks (Google Benchmark), run by hand: build-dir/benchmarks/mode13_stages.
+if(MODE13_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(benchmarks)
+  endif()
+endif()
+
+if(MODE13_BUILD_EXAMPLES AND MODE13_BUILD_PLATFORM)
+  add_subdirectory(examples)
+endif()
+
+if(MODE13_BUILD_TESTS)
+  include(CTest)
+  if(BUILD_TESTING)
+    add_subdirectory(tests)
+  endif()
 endif()
 if(MODE13_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+if(MODE13_INSTALL)
+  include(cmake/install.cmake)
 endif()

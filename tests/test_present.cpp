@@ -6,9 +6,9 @@
 #include <memory>
 
 #include "../src/platform/font8x8.hpp"
-#include "../src/platform/gif.hpp"
-#include "../src/platform/offscreen.hpp"
-#include "../src/platform/overlay.hpp"
+#include "mode13/platform/gif.hpp"
+#include "mode13/platform/offscreen.hpp"
+#include "mode13/platform/overlay.hpp"
 #include "support.hpp"
 #include "mode13/present.hpp"
 
@@ -210,6 +210,37 @@ TEST(Gif, WritesFramesThatGiflibDecodesIndexForIndex) {
   GraphicsControlBlock control{};
   ASSERT_EQ(DGifSavedExtensionToGCB(gif, 1, &control), GIF_OK);
   EXPECT_EQ(control.DelayTime, 2);
+  DGifCloseFile(gif, &error);
+}
+
+TEST(Gif, AFrameMayCarryItsOwnPalette) {
+  testing::TempDir dir;
+  const Palette palette = test_palette();
+  Palette other = palette;
+  for (Rgb& c : other.colors) c = {static_cast<uint8_t>(255 - c.r), c.b, c.g};
+  std::vector<uint8_t> a(16 * 8);
+  for (size_t i = 0; i < a.size(); ++i) a[i] = static_cast<uint8_t>(i * 2);
+  {
+    platform::GifWriter gif(16, 8, palette, 4);
+    gif.add_frame(a.data());
+    gif.add_frame(a.data(), other);
+    gif.write(dir / "t.gif");
+  }
+  int error = 0;
+  GifFileType* gif = DGifOpenFileName((dir / "t.gif").c_str(), &error);
+  ASSERT_NE(gif, nullptr);
+  ASSERT_EQ(DGifSlurp(gif), GIF_OK);
+  ASSERT_EQ(gif->ImageCount, 2);
+  EXPECT_EQ(gif->SavedImages[0].ImageDesc.ColorMap, nullptr);  // the global table
+  const ColorMapObject* local = gif->SavedImages[1].ImageDesc.ColorMap;
+  ASSERT_NE(local, nullptr);
+  ASSERT_EQ(local->ColorCount, 256);
+  for (int i = 0; i < 256; ++i) {
+    EXPECT_EQ(local->Colors[i].Red, other.colors[i].r);
+    EXPECT_EQ(local->Colors[i].Green, other.colors[i].g);
+    EXPECT_EQ(local->Colors[i].Blue, other.colors[i].b);
+  }
+  EXPECT_TRUE(std::equal(a.begin(), a.end(), gif->SavedImages[1].RasterBits));
   DGifCloseFile(gif, &error);
 }
 

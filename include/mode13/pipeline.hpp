@@ -52,14 +52,21 @@ inline constexpr int64_t kGuardPixels = 8192;
 
 enum class LightKind { Point, Sun };
 
+// The sun of `mode13 render`: (-1, 1, 1) normalised, round(4096 / sqrt 3) = 2365 a component.
+inline constexpr Vec3Q12 kDefaultSunDirection{Q12::from_raw(-2365), Q12::from_raw(2365),
+                                              Q12::from_raw(2365)};
+
 struct Light {
   LightKind kind = LightKind::Sun;
-  Vec3Pos position;     // Point: view space
-  Vec3Q12 direction;    // Sun: unit vector towards the light, view space
+  Vec3Pos position;     // Point: view space; never the object's centre
+  Vec3Q12 direction = kDefaultSunDirection;  // Sun: unit vector towards the light, view
+                                             // space (length 4096, within 1/64 of it)
 };
 
 enum class DepthTest { Auto, On, Off };  // Auto: on unless the mesh is closed and convex
 
+// A default DrawParams draws what `mode13 render` draws by default: the object at distance 3,
+// Gouraud, the sun (-1, 1, 1), ambient 3, ramp 1. check_draw_params lists what must hold.
 struct DrawParams {
   Quality quality;
   Angle pitch, yaw, roll;
@@ -118,6 +125,24 @@ struct Workspace {
   bool last_frame_covered = false;      // render_scene's last frame (SceneSkips::background)
 };
 
+// Preconditions. Every entry point below that takes a mesh and DrawParams (draw_mesh,
+// render_frame, render_scene, object_bounds, light_per_object, gouraud_vertex_shades) calls
+// check_draw_params and throws std::invalid_argument, naming the problem, when:
+//   ambient or ramp is outside 0..15; a sun's direction is not of unit length (within 1/64;
+//   a zero direction included); a point light sits at the object's centre; the mesh is drawn
+//   Gouraud without one vertex normal per position (PrepareOptions::vertex_normals);
+//   scene_in_range fails; a Quality field or Mesh::pos_bits is outside its range.
+// The mesh's own structure (corner counts and indices, polygon ramps) is a precondition
+// checked by assert in draw_mesh (O(corners), so not per frame in a release build); call
+// check_mesh once on a mesh you built yourself. A mesh with no positions or polygons draws
+// nothing. A default Frame, DepthBuffer and Workspace are ready to use.
+void check_draw_params(const Mesh& mesh, const DrawParams& params);
+
+// Throws std::invalid_argument unless every polygon has 3..kMaxPolygonCorners corners inside
+// Mesh::corners, every corner names a position, every polygon's ramp is 0..15 or kObjectRamp,
+// vertex_normals is empty or one per position, and radius >= 0.
+void check_mesh(const Mesh& mesh);
+
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params);
 
 // The object's centre in view space, kPosBits: params.position, else (0, 0, -distance).
@@ -154,8 +179,8 @@ std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& p
 // LoadError. (Positions are bounded by the same kMaxCoord per component at load.)
 bool scene_in_range(const Mesh& mesh, const DrawParams& params);
 
-// Draws the mesh over what the frame holds (scene_in_range(mesh, params) must hold). Clears nothing: a caller with a depth test
-// clears the depth buffer once per frame (render_frame does both).
+// Draws the mesh over what the frame holds (check_draw_params). Clears nothing: a caller with
+// a depth test clears the depth buffer once per frame (render_frame does both).
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work);
 
@@ -164,7 +189,8 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
 DrawStats render_frame(const Mesh& mesh, const DrawParams& params, uint8_t background,
                        Frame& frame, DepthBuffer& depth, Workspace& work);
 
-// One object of a scene: its mesh and its own transform, light and colours.
+// One object of a scene: its mesh (never null: std::invalid_argument) and its own
+// transform, light and colours.
 struct SceneItem {
   const Mesh* mesh = nullptr;
   DrawParams params;

@@ -23,11 +23,7 @@
 #include "mode13/present.hpp"
 #include "mode13/raster.hpp"
 #include "../platform/llvmpipe_timer.hpp"
-#include "../platform/offscreen.hpp"
-
-#ifndef MODE13_ASSETS_DIR
-#define MODE13_ASSETS_DIR "assets"
-#endif
+#include "mode13/platform/offscreen.hpp"
 
 namespace mode13::app {
 namespace {
@@ -387,7 +383,7 @@ Command add_bench_command(CLI::App& app) {
   struct State {
     std::string scenes = "torus,heavy_torus,sphere,cube,l_prism";
     bool quick = false, llvmpipe = true;
-    std::string csv, png, assets = MODE13_ASSETS_DIR;
+    std::string csv, png, assets = data_dir();  // empty: none found
     std::string scene_file;
     int lanes = 0;  // 0: the widest span loop the processor runs
   };
@@ -400,7 +396,7 @@ Command add_bench_command(CLI::App& app) {
   c->add_flag("--quick", state->quick, "fewer poses and runs (well under a minute)");
   CLI::Option* csv = c->add_option("--csv", state->csv, "write the table as CSV");
   CLI::Option* png = c->add_option("--plot", state->png, "plot run time against error as PNG (gnuplot)");
-  c->add_option("--assets", state->assets, "the assets directory (for l_prism.obj)");
+  c->add_option("--assets", state->assets, "the folder of l_prism.obj (default: the installed run-time files)");
   CLI::Option* llvmpipe = c->add_flag("!--no-llvmpipe", state->llvmpipe,
                                       "skip the side-by-side with Mesa's llvmpipe (OSMesa, one thread)");
   c->add_option("--lanes", state->lanes,
@@ -431,6 +427,11 @@ Command add_bench_command(CLI::App& app) {
         std::string name;
         std::getline(list, name, ',');
         if (!name.empty()) wanted.push_back(name);
+      }
+      if (s.assets.empty()) {
+        std::cerr << "mode13 bench: cannot find the run-time files (share/mode13 beside the "
+                     "executable or ../share/mode13); name their folder with --assets\n";
+        return kExitBadInput;
       }
       std::vector<MeasureScene> scenes;
       for (MeasureScene& scene : standard_scenes(s.assets, poses)) {

@@ -8,8 +8,8 @@
 #include <iostream>
 #include <memory>
 
-#include "../platform/gif.hpp"
-#include "../platform/offscreen.hpp"
+#include "mode13/platform/gif.hpp"
+#include "mode13/platform/offscreen.hpp"
 #include "commands.hpp"
 #include "mode13/image_io.hpp"
 #include "mode13/present.hpp"

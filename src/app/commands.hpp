@@ -22,6 +22,11 @@ inline constexpr int kExitUsage = 2;
 
 using Command = std::function<int()>;
 
+// The folder of the run-time files (meshes, palettes, scene files), found relative to the
+// executable: DATADIR/mode13 of an installed copy, share/mode13 beside it in the build tree.
+// Empty when there is none.
+std::string data_dir();
+
 // Runs a subcommand's body and turns what it throws into the exit status, reported on
 // stderr: bad input (LoadError, IoError — the message names file:line) and a failing GL
 // exit 1; options that cannot be used together (std::invalid_argument) exit 2.

@@ -18,8 +18,8 @@
 #include <optional>
 #include <sstream>
 
-#include "../platform/overlay.hpp"
-#include "../platform/window.hpp"
+#include "mode13/platform/overlay.hpp"
+#include "mode13/platform/window.hpp"
 #include "commands.hpp"
 #include "mode13/image_io.hpp"
 #include "mode13/live_palette.hpp"

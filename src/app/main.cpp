@@ -3,11 +3,12 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "mode13/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace mode13::app;
   CLI::App app{"mode13 — an integer-only, DOS-style 3D demo engine (320x200, 256 colours)"};
-  app.set_version_flag("--version", "mode13 0.1");
+  app.set_version_flag("--version", std::string("mode13 ") + mode13::kVersionString);
   app.require_subcommand(1);
   Command render = add_render_command(app);
   Command capture = add_capture_command(app);

@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <stdexcept>
+#include <string>
 
 namespace mode13 {
 namespace {
@@ -340,6 +342,72 @@ int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out,
 
 }  // namespace
 
+void check_draw_params(const Mesh& mesh, const DrawParams& params) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("DrawParams: " + what); };
+  if (params.ambient < 0 || params.ambient > kMaxShade)
+    fail("ambient " + std::to_string(params.ambient) + " is outside 0..15");
+  if (params.ramp < 0 || params.ramp >= kRamps)
+    fail("ramp " + std::to_string(params.ramp) + " is outside 0..15");
+  const Light& light = params.light;
+  if (light.kind == LightKind::Sun) {
+    // |d|^2 within (4096 (1 +- 1/64))^2: a zero or tiny direction would be divided by, and
+    // the view-space normal modes dot with it as it is.
+    const Vec3Q12 d = light.direction;
+    const int64_t length2 = dot_q24(d, d);
+    constexpr int64_t kLow = (kQ12One - kQ12One / 64) * (kQ12One - kQ12One / 64);
+    constexpr int64_t kHigh = (kQ12One + kQ12One / 64) * (kQ12One + kQ12One / 64);
+    if (length2 < kLow || length2 > kHigh)
+      fail("the sun's direction must be a unit vector (Q12, length 4096)");
+  } else if (light.position == object_position(params)) {
+    fail("the point light sits at the object's centre");
+  }
+  if (params.shading == Shading::Gouraud && mesh.vertex_normals.size() != mesh.positions.size())
+    fail("a mesh drawn Gouraud needs one vertex normal per position "
+         "(PrepareOptions::vertex_normals)");
+  const Quality& q = params.quality;
+  if (q.subpixel_bits < kMinSubpixelBits || q.subpixel_bits > kMaxSubpixelBits ||
+      q.shade_bits < kMinShadeBits || q.shade_bits > kMaxShadeBits ||
+      q.sine_bits < kMinSineBits || q.sine_bits > kSineTableBits)
+    fail("a Quality field is outside its range (quality.hpp)");
+  if (mesh.pos_bits < kMinPosBits || mesh.pos_bits > kMaxPosBits)
+    fail("Mesh::pos_bits " + std::to_string(mesh.pos_bits) + " is outside 8..16");
+  if (!scene_in_range(mesh, params))
+    fail("the object lies beyond the scene's range (scene_in_range: radius + |position| <= 16384)");
+}
+
+void check_mesh(const Mesh& mesh) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("Mesh: " + what); };
+  if (mesh.radius < 0) fail("negative radius");
+  if (!mesh.vertex_normals.empty() && mesh.vertex_normals.size() != mesh.positions.size())
+    fail("vertex_normals must be empty or one per position");
+  for (size_t k = 0; k < mesh.polygons.size(); ++k) {
+    const Polygon& polygon = mesh.polygons[k];
+    const std::string name = "polygon " + std::to_string(k);
+    if (polygon.count < 3 || polygon.count > kMaxPolygonCorners)
+      fail(name + " has " + std::to_string(polygon.count) + " corners (3..64)");
+    if (polygon.first > mesh.corners.size() || polygon.count > mesh.corners.size() - polygon.first)
+      fail(name + "'s corners run past Mesh::corners");
+    for (uint32_t c = polygon.first; c < polygon.first + polygon.count; ++c)
+      if (mesh.corners[c] >= mesh.positions.size()) fail(name + " names a missing position");
+    if (polygon.ramp >= kRamps && polygon.ramp != 0xFF)  // 0xFF: kObjectRamp (mesh_data.hpp)
+      fail(name + "'s ramp " + std::to_string(polygon.ramp) + " is outside 0..15");
+  }
+}
+
+namespace {
+
+// check_mesh as a bool, for assert.
+[[maybe_unused]] bool mesh_is_valid(const Mesh& mesh) {
+  try {
+    check_mesh(mesh);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+}  // namespace
+
 Vec3Pos object_position(const DrawParams& params) {
   return params.position ? *params.position : Vec3Pos{0, 0, -params.distance};
 }
@@ -401,7 +469,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
 }  // namespace
 
 Bounds object_bounds(const Mesh& mesh, const DrawParams& params) {
-  assert(scene_in_range(mesh, params));
+  check_draw_params(mesh, params);
   const Vec3Pos c = mesh_origin(mesh, params);
   // Every drawn corner lies within r of the centre: a rotated position within radius
   // (1 + 3.7e-4) + 1 (the matrix entries within 0.51/4096 of exact, then rounding), a clip
@@ -426,6 +494,7 @@ Bounds object_bounds(const Mesh& mesh, const DrawParams& params) {
 }
 
 bool light_per_object(const Mesh& mesh, const DrawParams& params) {
+  check_draw_params(mesh, params);
   const Quality& q = params.quality;
   const Mat3 r = rotation(params.pitch, params.yaw, params.roll, q.sine_bits);
   const Lighting lighting = make_lighting(params.light, r, object_position(params), q, mesh,
@@ -436,7 +505,9 @@ bool light_per_object(const Mesh& mesh, const DrawParams& params) {
 int64_t auto_light_distance(const Mesh& mesh) { return kAutoLightRatio * auto_radius(mesh); }
 
 std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& params) {
-  assert(mesh.vertex_normals.size() == mesh.positions.size());
+  DrawParams gouraud = params;
+  gouraud.shading = Shading::Gouraud;
+  check_draw_params(mesh, gouraud);
   const Mat3 r = rotation(params.pitch, params.yaw, params.roll, params.quality.sine_bits);
   const Lighting lighting = make_lighting(params.light, r, object_position(params), params.quality,
                                           mesh, true);
@@ -458,6 +529,8 @@ std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& p
 
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work) {
+  assert(mesh_is_valid(mesh));
+  // check_draw_params: in object_bounds.
   // An object whose bounding sphere is inside every clip plane needs no clip test (the
   // standard torus, most objects); the frame and the stats are the same either way.
   const bool inside = object_bounds(mesh, params) == Bounds::Inside;
@@ -667,6 +740,11 @@ DrawStats draw_scene(std::span<const SceneItem> items, Frame& frame, DepthBuffer
 
 DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Frame& frame,
                        DepthBuffer& depth, Workspace& work, const SceneSkips& skips) {
+  for (const SceneItem& item : items) {
+    if (item.mesh == nullptr) throw std::invalid_argument("SceneItem: no mesh");
+    assert(mesh_is_valid(*item.mesh));
+    check_draw_params(*item.mesh, item.params);
+  }
   const bool skip_clear = skips.background && work.last_frame_covered;
   if (!skip_clear) frame.clear(background);
   DrawStats stats = draw_scene(items, frame, depth, work, skips);

@@ -1,5 +1,5 @@
 // Animated GIF through giflib's encoder, into memory, then written atomically.
-#include "gif.hpp"
+#include "mode13/platform/gif.hpp"
 
 #include <gif_lib.h>
 
@@ -60,7 +60,13 @@ GifWriter::~GifWriter() {
   }
 }
 
-void GifWriter::add_frame(const uint8_t* indices) {
+void GifWriter::add_frame(const uint8_t* indices) { add_frame_with(indices, nullptr); }
+
+void GifWriter::add_frame(const uint8_t* indices, const Palette& palette) {
+  add_frame_with(indices, &palette);
+}
+
+void GifWriter::add_frame_with(const uint8_t* indices, const Palette* palette) {
   Impl& m = *impl_;
   GraphicsControlBlock control{};
   control.DisposalMode = DISPOSE_DO_NOT;
@@ -70,8 +76,16 @@ void GifWriter::add_frame(const uint8_t* indices) {
   EGifGCBToExtension(&control, extension);
   if (EGifPutExtension(m.gif, GRAPHICS_EXT_FUNC_CODE, 4, extension) != GIF_OK)
     m.fail("frame delay", m.gif->Error);
-  if (EGifPutImageDesc(m.gif, 0, 0, m.width, m.height, false, nullptr) != GIF_OK)
-    m.fail("image descriptor", m.gif->Error);
+  ColorMapObject* local = nullptr;
+  if (palette) {
+    std::array<GifColorType, 256> colors{};
+    for (int i = 0; i < 256; ++i)
+      colors[i] = {palette->colors[i].r, palette->colors[i].g, palette->colors[i].b};
+    local = GifMakeMapObject(256, colors.data());
+  }
+  const int put = EGifPutImageDesc(m.gif, 0, 0, m.width, m.height, false, local);
+  GifFreeMapObject(local);
+  if (put != GIF_OK) m.fail("image descriptor", m.gif->Error);
   for (int y = 0; y < m.height; ++y) {
     // giflib takes a non-const row but does not write to it.
     auto* row = const_cast<GifPixelType*>(indices + static_cast<size_t>(y) * m.width);

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "offscreen.hpp"
+#include "mode13/platform/offscreen.hpp"
 
 namespace mode13::platform {
 namespace {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "offscreen.hpp"
+#include "mode13/platform/offscreen.hpp"
 
 namespace mode13::platform {
 namespace {

@@ -1,4 +1,4 @@
-#include "overlay.hpp"
+#include "mode13/platform/overlay.hpp"
 
 #include "font8x8.hpp"
 

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <string>
 
-#include "window.hpp"
+#include "mode13/platform/window.hpp"
 
 namespace mode13::platform {
 namespace {

@@ -1,4 +1,5 @@
 #pragma once
+// mode13/platform/window.hpp (mode13::platform)
 // The window target: a resizable GLFW window with a GL 2.1 context and vsync, its input
 // turned into a few plain events. The app sees no GLFW type.
 #include <functional>

@@ -1,4 +1,5 @@
 #pragma once
+// mode13/platform/offscreen.hpp (mode13::platform)
 // The offscreen target: an OSMesa context rendering into a buffer in memory (no display).
 // libOSMesa is loaded at run time (dlopen), and GL reaches the presenter only through
 // OSMesaGetProcAddress; see offscreen_osmesa.cpp for why.

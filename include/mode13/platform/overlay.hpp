@@ -1,4 +1,5 @@
 #pragma once
+// mode13/platform/overlay.hpp (mode13::platform)
 // Text drawn into the index frame itself (the demo's overlay), with the 8x8 font.
 //   Units: frame pixels; (x, y) is the top-left corner of the first glyph. Each glyph
 //   advances 8 pixels; '\n' starts a new line 9 pixels down at x. A character outside

@@ -1,0 +1,82 @@
+# Install rules, the CMake package, pkg-config and the Debian package (CPack). Included by
+# the top-level CMakeLists.txt when MODE13_INSTALL is on. Nothing installed names a path of
+# the build machine: the package config finds itself and its dependencies from where it
+# lies, the executable finds DATADIR/mode13 from where it lies.
+include(CMakePackageConfigHelpers)
+
+set(MODE13_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mode13)
+
+list(TRANSFORM mode13_exported PREPEND mode13_ OUTPUT_VARIABLE mode13_exported_targets)
+install(TARGETS ${mode13_exported_targets} EXPORT mode13Targets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TARGET mode13)
+  install(TARGETS mode13 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# Public headers; the platform ones only with the platform layer.
+set(mode13_header_excludes)
+if(NOT MODE13_BUILD_PLATFORM)
+  set(mode13_header_excludes PATTERN present.hpp EXCLUDE PATTERN platform EXCLUDE)
+endif()
+install(DIRECTORY include/mode13 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN *.hpp ${mode13_header_excludes})
+install(FILES ${MODE13_GENERATED_INCLUDE}/mode13/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mode13)
+
+# Run-time files: meshes, palettes, scene files.
+foreach(f IN LISTS mode13_data)
+  get_filename_component(dir ${f} DIRECTORY)
+  install(FILES assets/${f} DESTINATION ${CMAKE_INSTALL_DATADIR}/mode13/${dir})
+endforeach()
+install(FILES README.md docs/guide.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# The CMake package: mode13Config.cmake (finds the dependencies), its version file, and the
+# exported targets mode13::core, ::load, ::io, ::reference, ::platform.
+install(EXPORT mode13Targets NAMESPACE mode13:: FILE mode13Targets.cmake
+        DESTINATION ${MODE13_CMAKE_DIR})
+configure_package_config_file(cmake/mode13Config.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/mode13Config.cmake INSTALL_DESTINATION ${MODE13_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mode13ConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mode13Config.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/mode13ConfigVersion.cmake
+        DESTINATION ${MODE13_CMAKE_DIR})
+
+# mode13.pc from the same variables. The libraries are static, so their dependencies go in
+# Requires and Libs (not .private): `pkg-config --libs mode13` links a program as it is.
+set(MODE13_PC_LIBS "-lmode13_io -lmode13_reference -lmode13_load -lmode13_core")
+set(MODE13_PC_REQUIRES "libpng16, tomlplusplus")
+if(MODE13_BUILD_PLATFORM)
+  set(MODE13_PC_LIBS "-lmode13_platform ${MODE13_PC_LIBS}")
+  string(APPEND MODE13_PC_REQUIRES ", glfw3, libgif")
+  set(MODE13_PC_EXTRA_LIBS "${CMAKE_DL_LIBS}")
+  if(MODE13_PC_EXTRA_LIBS)
+    set(MODE13_PC_EXTRA_LIBS "-l${MODE13_PC_EXTRA_LIBS}")
+  endif()
+endif()
+# The prefix as seen from the .pc file's own folder, so that the file works wherever the
+# tree is installed (cmake --install --prefix, the .deb, dpkg -x into a scratch root).
+file(RELATIVE_PATH MODE13_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" MODE13_PC_TO_PREFIX "${MODE13_PC_TO_PREFIX}")
+configure_file(cmake/mode13.pc.in ${CMAKE_CURRENT_BINARY_DIR}/mode13.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mode13.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The Debian package: `cpack -G DEB --config build/CPackConfig.cmake` (tools/package).
+set(CPACK_PACKAGE_NAME mode13)
+set(CPACK_PACKAGE_VENDOR "mode13")
+set(CPACK_PACKAGE_CONTACT "mode13 maintainers <mode13@example.org>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${CPACK_PACKAGE_CONTACT}")
+# Declared by hand (checked by tests/test_package.sh): what the executable and the static
+# libraries load, and Mesa's drivers for the window (GLFW dlopens libGL) and OSMesa (dlopened).
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+    "libc6, libstdc++6, libgcc-s1, libpng16-16, libtomlplusplus3")
+if(MODE13_BUILD_PLATFORM)
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
+         ", libglfw3, libgif7, libosmesa6, libgl1, libgl1-mesa-dri")
+endif()
+include(CPack)
