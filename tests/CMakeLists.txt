@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 include(GoogleTest)
 
 # What every test program shares (support.hpp), built once.
@@ -19,7 +21,7 @@ function(mode13_test name)
 endfunction()
 
 mode13_test(test_core test_fixed.cpp test_angle.cpp test_vec.cpp test_raster.cpp
-            test_pipeline.cpp)
+            test_pipeline.cpp test_library.cpp)
 mode13_test(test_load test_obj.cpp test_prepare.cpp test_shapes.cpp)
 mode13_test(test_palette_io test_palette.cpp test_image_io.cpp)
 # Issue 6: numerical stress (guarded frames, limits, grazing, slivers, 10^6 frames), and
@@ -36,6 +38,11 @@ target_link_libraries(test_accuracy PRIVATE PkgConfig::OSMESA)
 
 add_test(NAME core_has_no_floating_point
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_float.sh $<TARGET_FILE:mode13_core>)
+# The core includes no header of a platform or file-format library, nor of mode13's other
+# layers (issue 13, item 9).
+add_test(NAME core_includes_no_platform_header
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_headers.sh ${CMAKE_CXX_COMPILER}
+                 ${PROJECT_SOURCE_DIR} ${MODE13_GENERATED_INCLUDE})
 
 # The presenter (OSMesa target), the overlay font and GIF output, in process; capture and
 # the demo through the executable. test_demo starts its own Xvfb.
@@ -71,3 +78,35 @@ add_dependencies(test_ramp_spec mode13)
 # (LightMode::Auto's bound, SceneSkips::relight).
 mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp)
 add_dependencies(test_scene mode13)
+
+# Issue 13: the library as others use it. The consumer project (tests/consumer/) built
+# against a scratch install with find_package and with pkg-config; the Debian package built,
+# inspected, unpacked and run. Each configures and builds outside this build tree.
+add_test(NAME consumer_find_package_and_pkg_config
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/consumer-work ${MODE13_SANITIZE})
+set_tests_properties(consumer_find_package_and_pkg_config PROPERTIES RUN_SERIAL ON)
+if(NOT MODE13_SANITIZE)  # a package of a sanitizer build is no package
+  add_test(NAME debian_package
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_package.sh ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/package-work ${PROJECT_VERSION})
+  set_tests_properties(debian_package PROPERTIES RUN_SERIAL ON)
+endif()
+
+# The examples, run as a user runs them (tests/check_examples.sh); palette_effects' GIF is
+# decoded by test_capture.
+if(TARGET hello_frame)
+  add_test(NAME example_hello_frame
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh hello_frame
+                   $<TARGET_FILE:hello_frame> $<TARGET_FILE:mode13> ${CMAKE_CURRENT_BINARY_DIR}/example-hello)
+  add_test(NAME example_ci_check
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh ci_check
+                   $<TARGET_FILE:ci_check> $<TARGET_FILE:mode13> ${CMAKE_CURRENT_BINARY_DIR}/example-ci
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/ci_check_sphere.raw)
+  add_test(NAME example_own_loop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh own_loop
+                   $<TARGET_FILE:own_loop> ${PROJECT_SOURCE_DIR}/assets/l_prism.obj)
+  add_dependencies(test_capture palette_effects)
+  target_compile_definitions(test_capture PRIVATE
+    MODE13_PALETTE_EFFECTS_EXE="$<TARGET_FILE:palette_effects>")
+endif()

@@ -1,8 +1,12 @@
 // `mode13 capture` as a user runs it: OSMesa and the presenter against `mode13 render`.
 #include <gif_lib.h>
+#include <algorithm>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include "mode13/frame.hpp"
+#include "mode13/palette.hpp"
 #include "support.hpp"
 
 namespace mode13::testing {
@@ -207,6 +211,43 @@ TEST(Capture, BadUsageAndBadInput) {
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("bad.toml:2"), std::string::npos) << bad.err;
 }
+
+#ifdef MODE13_PALETTE_EFFECTS_EXE
+// examples/palette_effects.cpp: one set of indices, a palette per GIF frame — from black,
+// through the default palette with ramp 3 turning, to white.
+TEST(PaletteEffectsExample, FadesAndCyclesThroughThePaletteOnly) {
+  TempDir dir;
+  const std::string gif_path = dir / "effects.gif";
+  ASSERT_EQ(std::system((std::string(MODE13_PALETTE_EFFECTS_EXE) + " " + gif_path + " >/dev/null").c_str()), 0);
+  int error = 0;
+  GifFileType* gif = DGifOpenFileName(gif_path.c_str(), &error);
+  ASSERT_NE(gif, nullptr);
+  ASSERT_EQ(DGifSlurp(gif), GIF_OK);
+  ASSERT_EQ(gif->ImageCount, 9 + 30 + 9);
+  EXPECT_EQ(gif->SWidth, 640);
+  const size_t pixels = 640 * 480;
+  const Palette base = default_palette();
+  for (int k = 0; k < gif->ImageCount; ++k) {
+    const SavedImage& image = gif->SavedImages[k];
+    ASSERT_NE(image.ImageDesc.ColorMap, nullptr) << "frame " << k;
+    EXPECT_TRUE(std::equal(image.RasterBits, image.RasterBits + pixels, gif->SavedImages[0].RasterBits))
+        << "frame " << k << "'s indices differ from the first's";
+  }
+  auto colour = [&](int k, int i) { return gif->SavedImages[k].ImageDesc.ColorMap->Colors[i]; };
+  for (int i = 0; i < 256; ++i) {
+    EXPECT_EQ(colour(0, i).Red + colour(0, i).Green + colour(0, i).Blue, 0) << i;
+    EXPECT_EQ(colour(8, i).Green, base.colors[i].g) << i;
+    EXPECT_EQ(colour(47, i).Red + colour(47, i).Green + colour(47, i).Blue, 3 * 255) << i;
+  }
+  // Ramp 3 turning: shade 2 of frame 9 (one step) shows shade 1's colour.
+  EXPECT_EQ(colour(9, palette_index(3, 2)).Red, base.colors[palette_index(3, 1)].r);
+  EXPECT_EQ(colour(9, palette_index(3, 2)).Blue, base.colors[palette_index(3, 1)].b);
+  // The torus is there, in ramp 3.
+  const uint8_t* raster = gif->SavedImages[0].RasterBits;
+  EXPECT_GT(std::count_if(raster, raster + pixels, [](uint8_t i) { return i / 16 == 3; }), 20000);
+  DGifCloseFile(gif, &error);
+}
+#endif
 
 }  // namespace
 }  // namespace mode13::testing

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Runs one example as a user would and checks what it made (examples/).
+#   check_examples.sh hello_frame HELLO_FRAME MODE13 WORK
+#       its PNG is byte for byte `mode13 render --yaw 30`'s (the same defaults, the same frame)
+#   check_examples.sh ci_check CI_CHECK MODE13 WORK EXPECTED.raw
+#       passes on the stored frame, which is `mode13 render`'s of the same scene, and fails
+#       (exit 1) on a copy with one byte changed
+#   check_examples.sh own_loop OWN_LOOP MESH.obj
+#       in an Xvfb of its own, the window loop ends by itself after --frames 30
+set -euo pipefail
+example=${1:?usage: see the comment at the top}
+case $example in
+  hello_frame)
+    exe=$2 mode13=$3 work=$4
+    rm -rf "$work" && mkdir -p "$work" && cd "$work"
+    "$exe" hello.png
+    "$mode13" render --yaw 30 --out render.png >/dev/null
+    cmp hello.png render.png
+    echo "hello_frame: hello.png is mode13 render's frame" ;;
+  ci_check)
+    exe=$2 mode13=$3 work=$4 expected=$5
+    rm -rf "$work" && mkdir -p "$work" && cd "$work"
+    "$mode13" render --shape sphere --shading flat --yaw 20 --light -2,2,0 --ramp 4 \
+      --indices render.raw >/dev/null
+    cmp "$expected" render.raw
+    "$exe" "$expected" actual.raw
+    cmp actual.raw render.raw
+    cp "$expected" broken.raw
+    printf '\x07' | dd of=broken.raw bs=1 seek=32160 conv=notrunc status=none
+    if "$exe" broken.raw 2>err.txt; then echo "FAIL: ci_check passed a changed frame"; exit 1; fi
+    grep -q 'pixel (160, 100)' err.txt || { echo "FAIL: no pixel named:"; cat err.txt; exit 1; }
+    echo "ci_check: passes the stored frame, fails a changed one" ;;
+  own_loop)
+    exe=$2 mesh=$3
+    out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" "$mesh" --frames 30)
+    echo "$out"
+    [[ $out == *"own_loop: 30 frames"* ]] || { echo "FAIL: own_loop did not draw its 30 frames"; exit 1; }
+    ;;
+  *) echo "unknown example $example"; exit 2 ;;
+esac
