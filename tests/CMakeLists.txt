@@ -110,3 +110,7 @@ if(TARGET hello_frame)
   target_compile_definitions(test_capture PRIVATE
     MODE13_PALETTE_EFFECTS_EXE="$<TARGET_FILE:palette_effects>")
 endif()
+# mode13 taken in by add_subdirectory: nothing but its libraries and flags of its own (configure only).
+add_test(NAME subproject_leaks_nothing
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_subproject.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/subproject-work)
