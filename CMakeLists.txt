@@ -161,6 +161,7 @@ if(MODE13_BUILD_BENCHMARKS)
   endif()
 endif()
 
+# Before the tests, which run them.
 if(MODE13_BUILD_EXAMPLES AND MODE13_BUILD_PLATFORM)
   add_subdirectory(examples)
 endif()

@@ -382,15 +382,15 @@ void check_mesh(const Mesh& mesh) {
     fail("vertex_normals must be empty or one per position");
   for (size_t k = 0; k < mesh.polygons.size(); ++k) {
     const Polygon& polygon = mesh.polygons[k];
-    const std::string name = "polygon " + std::to_string(k);
+    auto name = [k] { return "polygon " + std::to_string(k); };  // built only to fail
     if (polygon.count < 3 || polygon.count > kMaxPolygonCorners)
-      fail(name + " has " + std::to_string(polygon.count) + " corners (3..64)");
+      fail(name() + " has " + std::to_string(polygon.count) + " corners (3..64)");
     if (polygon.first > mesh.corners.size() || polygon.count > mesh.corners.size() - polygon.first)
-      fail(name + "'s corners run past Mesh::corners");
+      fail(name() + "'s corners run past Mesh::corners");
     for (uint32_t c = polygon.first; c < polygon.first + polygon.count; ++c)
-      if (mesh.corners[c] >= mesh.positions.size()) fail(name + " names a missing position");
+      if (mesh.corners[c] >= mesh.positions.size()) fail(name() + " names a missing position");
     if (polygon.ramp >= kRamps && polygon.ramp != 0xFF)  // 0xFF: kObjectRamp (mesh_data.hpp)
-      fail(name + "'s ramp " + std::to_string(polygon.ramp) + " is outside 0..15");
+      fail(name() + "'s ramp " + std::to_string(polygon.ramp) + " is outside 0..15");
   }
 }
 
