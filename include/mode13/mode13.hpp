@@ -2,9 +2,9 @@
 // mode13/mode13.hpp — every public header of the engine in one include.
 //   mode13::core       fixed.hpp angle.hpp vec.hpp frame.hpp mesh.hpp quality.hpp raster.hpp
 //                      pipeline.hpp (the per-frame pipeline, integer only)
-//   mode13::load       mesh_data.hpp files.hpp obj.hpp shapes.hpp prepare.hpp palette.hpp
-//                      palette_effects.hpp ramp_spec.hpp live_palette.hpp scene.hpp
-//                      scene_file.hpp
+//   mode13::load       mesh_data.hpp files.hpp obj.hpp materials.hpp shapes.hpp prepare.hpp
+//                      palette.hpp palette_effects.hpp ramp_spec.hpp live_palette.hpp
+//                      scene.hpp scene_file.hpp
 //   mode13::io         image_io.hpp (PNG and raw frames)
 //   mode13::reference  reference.hpp error_metrics.hpp measure.hpp (double precision)
 //   mode13::platform   present.hpp platform/window.hpp platform/offscreen.hpp platform/gif.hpp
@@ -23,6 +23,7 @@
 
 #include "mode13/files.hpp"
 #include "mode13/live_palette.hpp"
+#include "mode13/materials.hpp"
 #include "mode13/mesh_data.hpp"
 #include "mode13/obj.hpp"
 #include "mode13/palette.hpp"

@@ -389,7 +389,7 @@ void check_mesh(const Mesh& mesh) {
       fail(name() + "'s corners run past Mesh::corners");
     for (uint32_t c = polygon.first; c < polygon.first + polygon.count; ++c)
       if (mesh.corners[c] >= mesh.positions.size()) fail(name() + " names a missing position");
-    if (polygon.ramp >= kRamps && polygon.ramp != 0xFF)  // 0xFF: kObjectRamp (mesh_data.hpp)
+    if (polygon.ramp >= kRamps && polygon.ramp != kObjectRamp)
       fail(name() + "'s ramp " + std::to_string(polygon.ramp) + " is outside 0..15");
   }
 }
@@ -619,7 +619,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   DepthBuffer* depth_buffer = uses_depth_test(mesh, params) ? &depth : nullptr;
   FillStyle style;
   style.shading = params.shading;
-  style.base = palette_index(params.ramp, 0);
+  const uint8_t object_base = palette_index(params.ramp, 0);
   style.subpixel_bits = quality.subpixel_bits;
   style.shade_bits = quality.shade_bits;
   style.dither = quality.dither;
@@ -684,6 +684,8 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       style.flat_shade = static_cast<uint8_t>(flat_shade(n_dot_l, params.ambient));
       if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, params.ambient, quality.shade_bits);
     }
+    assert(polygon.ramp == kObjectRamp || polygon.ramp < kRamps);
+    style.base = polygon.ramp == kObjectRamp ? object_base : palette_index(polygon.ramp, 0);
     if (fill_convex(corners.data(), n, style, frame, depth_buffer)) stats.covered = true;
     ++stats.drawn;
   }
