@@ -129,11 +129,11 @@ if(MODE13_BUILD_PLATFORM)
     MODE13_DATA_FROM_BIN="${mode13_data_from_bin}")
 endif()
 
-# The run-time files: the OBJ meshes, palettes and scene files of assets/ (not the font's
-# source art, which is compiled in). Copied into the build tree's share/mode13 at build time
-# and installed to DATADIR/mode13.
+# The run-time files: the OBJ meshes and their materials, palettes and scene files of
+# assets/ (not the font's source art, which is compiled in). Copied into the build tree's
+# share/mode13 at build time and installed to DATADIR/mode13.
 file(GLOB mode13_data RELATIVE ${PROJECT_SOURCE_DIR}/assets CONFIGURE_DEPENDS
-     assets/*.obj assets/palettes/* assets/scenes/*)
+     assets/*.obj assets/*.mtl assets/palettes/* assets/scenes/*)
 set(mode13_data_copies)
 foreach(f IN LISTS mode13_data)
   set(to ${CMAKE_CURRENT_BINARY_DIR}/share/mode13/${f})
@@ -167,7 +167,8 @@ if(MODE13_BUILD_EXAMPLES AND MODE13_BUILD_PLATFORM)
   add_subdirectory(examples)
 endif()
 
-if(MODE13_BUILD_TESTS)
+# The suite drives the mode13 executable, which needs the platform layer (for now).
+if(MODE13_BUILD_TESTS AND MODE13_BUILD_PLATFORM)
   include(CTest)
   if(BUILD_TESTING)
     add_subdirectory(tests)

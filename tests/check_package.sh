@@ -37,6 +37,7 @@ if grep -v '^\./usr/' <<<"$contents" | grep -v '^\./$'; then
   echo "FAIL: the files above lie outside /usr"; exit 1
 fi
 for f in ./usr/bin/mode13 ./usr/share/mode13/l_prism.obj ./usr/share/mode13/palettes/default.toml \
+         ./usr/share/mode13/colour_cube.mtl ./usr/share/mode13/scenes/colours.toml \
          ./usr/include/mode13/mode13.hpp ./usr/include/mode13/version.hpp; do
   grep -qxF "$f" <<<"$contents" || { echo "FAIL: $f is not in the package"; exit 1; }
 done
@@ -50,6 +51,8 @@ cd "$work"
 "$root/usr/bin/mode13" --version
 "$root/usr/bin/mode13" render --indices "$work/render.raw"
 [[ $(stat -c %s "$work/render.raw") == 64000 ]] || { echo "FAIL: render.raw is not 64000 bytes"; exit 1; }
+"$root/usr/bin/mode13" render --scene "$root/usr/share/mode13/scenes/colours.toml" --indices "$work/colours.raw"
+[[ $(stat -c %s "$work/colours.raw") == 64000 ]] || { echo "FAIL: colours.raw is not 64000 bytes"; exit 1; }
 "$root/usr/bin/mode13" bench --quick --scenes l_prism --no-llvmpipe >"$work/bench.txt" 2>"$work/bench.err"
 grep -q l_prism "$work/bench.txt" || { echo "FAIL: bench printed no l_prism row"; exit 1; }
 echo "package: fields, contents and the unpacked mode13 all good"

@@ -33,6 +33,7 @@ if [[ $sanitize != ON ]]; then
 fi
 for f in bin/mode13 include/mode13/mode13.hpp include/mode13/version.hpp \
          include/mode13/platform/window.hpp share/mode13/l_prism.obj share/mode13/palettes/default.toml \
+         share/mode13/colour_cube.mtl share/mode13/scenes/colours.toml \
          lib/cmake/mode13/mode13Config.cmake lib/cmake/mode13/mode13ConfigVersion.cmake \
          lib/cmake/mode13/mode13Targets.cmake lib/pkgconfig/mode13.pc lib/libmode13_core.a; do
   [[ -e $prefix/$f ]] || { echo "FAIL: $f not installed"; exit 1; }
@@ -56,4 +57,7 @@ cmp "$work/cmake.png" "$work/pkg-config.png"
 # The installed executable, run from elsewhere.
 (cd "$work" && "$prefix/bin/mode13" render --indices "$work/render.raw" --out "$work/render.png")
 [[ $(stat -c %s "$work/render.raw") == 64000 ]] || { echo "FAIL: render.raw is not 64000 bytes"; exit 1; }
+# An installed scene file with its installed meshes and materials.
+"$prefix/bin/mode13" render --scene "$prefix/share/mode13/scenes/colours.toml" --indices "$work/colours.raw"
+[[ $(stat -c %s "$work/colours.raw") == 64000 ]] || { echo "FAIL: colours.raw is not 64000 bytes"; exit 1; }
 echo "consumer: find_package, pkg-config and the installed mode13 render all work"
