@@ -51,6 +51,15 @@ std::vector<std::string_view> tokens_of(std::string_view line) {
 bool parse_double(std::string_view token, double& value) {
   std::string_view t = token;
   if (t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+') t.remove_prefix(1);
+#if !defined(__cpp_lib_to_chars)
+  // libc++ 14 (Emscripten 3.1.6's, the browser build) has no floating-point from_chars:
+  // strtod reads the same tokens, less the hex floats that the general format refuses.
+  if (t.empty() || t.find_first_of("xX") != std::string_view::npos) return false;
+  const std::string text(t);
+  char* stop = nullptr;
+  value = std::strtod(text.c_str(), &stop);
+  return stop == text.c_str() + text.size();
+#else
   const char* end = t.data() + t.size();
   auto [ptr, ec] = std::from_chars(t.data(), end, value, std::chars_format::general);
   if (ec == std::errc::result_out_of_range && ptr == end) {
@@ -60,6 +69,7 @@ bool parse_double(std::string_view token, double& value) {
     return true;
   }
   return ec == std::errc() && ptr == end;
+#endif
 }
 
 bool parse_int(std::string_view t, long long& value) {

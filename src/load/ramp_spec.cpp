@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 
 #include "mode13/files.hpp"
@@ -254,8 +255,18 @@ std::string hex(Rgb c) {
 // Shortest text that reads back as the same double.
 std::string number_text(double v) {
   char s[32];
+#if !defined(__cpp_lib_to_chars)
+  // libc++ 14 (the browser build's) has no floating-point to_chars: the fewest %g digits
+  // that read back as v, the same text for the values a spec holds.
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(s, sizeof s, "%.*g", digits, v);
+    if (std::strtod(s, nullptr) == v) break;
+  }
+  std::string t(s);
+#else
   const auto end = std::to_chars(s, s + sizeof s, v).ptr;
   std::string t(s, end);
+#endif
   if (t.find_first_of(".e") == std::string::npos) t += ".0";  // TOML: keep it a float
   return t;
 }
