@@ -25,6 +25,10 @@
 #include "mode13/live_palette.hpp"
 #include "mode13/present.hpp"
 
+#ifdef __EMSCRIPTEN__
+#include <emscripten.h>
+#endif
+
 namespace mode13::app {
 namespace {
 
@@ -96,6 +100,8 @@ struct Demo {
   SceneOptions scene;  // with a scene file: its light and ambient, and the editor's ramp
   std::string scene_path;
   double quit_after = 0;
+  int start_frame = 0;      // --frame: the spin frame shown first
+  bool no_overlay = false;  // --no-overlay: start with the overlay off (H brings it back)
 
   std::unique_ptr<FrameSource> source;  // a scene file's objects, when scene_path is set
   std::optional<Shading> all_shading;   // a scene file's: every object's, else the file's
@@ -336,7 +342,20 @@ struct Demo {
                         kInk, kShadow);
   }
 
-  int run() {
+  // The loop's state between frames: step() is one turn of the loop, called by the
+  // desktop's while loop and, in the browser, by emscripten_set_main_loop.
+  std::unique_ptr<platform::Window> window;
+  std::unique_ptr<Presenter> presenter;
+  bool redraw = true;  // something changed since the last frame drawn
+  double last = 0, fps_since = 0, fps = 0;
+  int fps_frames = 0;
+  long render_us = 0, present_us = 0;  // shown: means over the last window
+  long render_sum_us = 0, present_sum_us = 0, present_samples = 0;
+  bool first = true, message_shown = false;
+  int drawn_width = 0, drawn_height = 0;
+
+  // Loads the scene and opens the window. kExitOk, or kExitBadInput with no display.
+  int start() {
     Warnings warnings;
     if (!scene_path.empty()) {
       source = std::make_unique<FrameSource>(scene, scene_path, warnings, /*any_shading=*/true);
@@ -355,7 +374,7 @@ struct Demo {
     }
 
     std::string no_display;
-    auto window = platform::Window::open("mode13", 4 * kFrameWidth, 4 * kFrameWidth * 3 / 4, no_display);
+    window = platform::Window::open("mode13", 4 * kFrameWidth, 4 * kFrameWidth * 3 / 4, no_display);
     if (!window) {
       std::cerr << "mode13 demo: no display to open a window on (" << no_display << ").\n"
                 << "To render without a display, use mode13 capture, e.g.\n"
@@ -363,20 +382,19 @@ struct Demo {
                 << "--frames 120 --out spin.gif\n";
       return kExitBadInput;
     }
-    Presenter presenter(window->get_proc());
-    presenter.set_palette(live->palette());
+    presenter = std::make_unique<Presenter>(window->get_proc());
+    presenter->set_palette(live->palette());
     // Paused, with nothing changed since the last frame drawn, the demo neither renders nor
     // presents: it sleeps until an event (any of these) or the next palette check.
-    bool redraw = true;
-    window->events.key = [&](Key k, bool alt) { redraw = true; on_key(k, alt, *window); };
-    window->events.text = [&](char32_t c) { redraw = true; on_text(c); };
-    window->events.refresh = [&] { redraw = true; };
-    window->events.drag = [&](double dx, double dy) {
+    window->events.key = [this](Key k, bool alt) { redraw = true; on_key(k, alt, *window); };
+    window->events.text = [this](char32_t c) { redraw = true; on_text(c); };
+    window->events.refresh = [this] { redraw = true; };
+    window->events.drag = [this](double dx, double dy) {
       redraw = true;
       drag_yaw += dx * kDegreesPerDragPixel;
       drag_pitch += dy * kDegreesPerDragPixel;
     };
-    window->events.drop = [&](const std::string& path) {
+    window->events.drop = [this](const std::string& path) {
       redraw = true;
       if (source) {
         say("the scene file sets the meshes: dropping an OBJ is off (" + path + ")", false);
@@ -386,99 +404,122 @@ struct Demo {
       o.mesh_path = path;
       load_mesh(o);
     };
+    spin = start_frame;
+    if (no_overlay) overlay = 2;
+    last = fps_since = window->time();
+    return kExitOk;
+  }
 
-    double last = window->time(), fps_since = last, fps = 0;
-    int fps_frames = 0;
-    long render_us = 0, present_us = 0;                 // shown: means over the last window
-    long render_sum_us = 0, present_sum_us = 0, present_samples = 0;
-    bool first = true, message_shown = false;
-    int drawn_width = 0, drawn_height = 0;
-    while (!window->should_close()) {
-      now = window->time();
-      if (quit_after > 0 && now >= quit_after) break;
-      if (!paused) spin += (now - last) * kSpinFramesPerSecond;
-      last = now;
-      if (check_palette(presenter)) redraw = true;
-      int width = 0, height = 0;
-      window->framebuffer_size(width, height);
-      const bool message_showing = now < message_until;
-      if (paused && !redraw && !screenshot && message_showing == message_shown &&
-          width == drawn_width && height == drawn_height) {
-        double wait = kPaletteCheckSeconds;
-        if (quit_after > 0) wait = std::min(wait, quit_after - now);
-        if (message_showing) wait = std::min(wait, message_until - now);  // to take it down
-        window->wait_events(std::max(0.0, wait));
-        // Idle time is no frame time: the fps window starts again when drawing resumes.
-        fps_since = window->time();
-        fps_frames = 0;
-        render_sum_us = present_sum_us = present_samples = 0;
-        continue;
-      }
-      redraw = false;
-      message_shown = message_showing;
-      drawn_width = width;
-      drawn_height = height;
+  // One turn of the loop: renders and presents a frame unless paused with nothing changed.
+  // False once the loop should end (the window closed, --quit-after passed).
+  bool step() {
+    if (window->should_close()) return false;
+    now = window->time();
+    if (quit_after > 0 && now >= quit_after) return false;
+    if (!paused) spin += (now - last) * kSpinFramesPerSecond;
+    last = now;
+    if (check_palette(*presenter)) redraw = true;
+    int width = 0, height = 0;
+    window->framebuffer_size(width, height);
+    const bool message_showing = now < message_until;
+    if (paused && !redraw && !screenshot && message_showing == message_shown &&
+        width == drawn_width && height == drawn_height) {
+      double wait = kPaletteCheckSeconds;
+      if (quit_after > 0) wait = std::min(wait, quit_after - now);
+      if (message_showing) wait = std::min(wait, message_until - now);  // to take it down
+      window->wait_events(std::max(0.0, wait));
+      // Idle time is no frame time: the fps window starts again when drawing resumes.
+      fps_since = window->time();
+      fps_frames = 0;
+      render_sum_us = present_sum_us = present_samples = 0;
+      return true;
+    }
+    redraw = false;
+    message_shown = message_showing;
+    drawn_width = width;
+    drawn_height = height;
 
-      // Render: the integer pipeline alone, after the doubles of the pose are turned into
-      // its parameters.
-      DrawStats stats;
-      std::chrono::steady_clock::time_point start;
-      if (source) {
-        const std::vector<SceneItem> items = source->items(view());
-        start = std::chrono::steady_clock::now();
-        stats = source->render_items(items, *frame, *depth, work);
-      } else {
-        SceneOptions pose = scene;
-        pose.yaw += kSpinYawPerFrame * spin + drag_yaw;
-        pose.pitch += kSpinPitchPerFrame * spin + drag_pitch;
-        const DrawParams params = draw_params(pose, 0);
-        start = std::chrono::steady_clock::now();
-        stats = render_frame(mesh, params, 0, *frame, *depth, work);
-      }
-      render_sum_us += microseconds_since(start);
-      if (fps == 0) render_us = render_sum_us / (fps_frames + 1);  // until the first window ends
-      if (screenshot) {
-        screenshot = false;
-        const std::string path = free_screenshot_path();
-        try {
-          write_png(path, *frame, live->palette());
-          say("screenshot: " + path, false);
-        } catch (const IoError& e) {
-          say(e.what(), true);
-        }
-      }
-      draw_overlay(fps, render_us, present_us, stats);
-
-      // Present: the presenter's draw and a glFinish, so that the GL's work is counted and
-      // the swap's wait for vsync is not.
-      const auto present_start = std::chrono::steady_clock::now();
-      presenter.draw(*frame, width, height, Aspect::Display4x3);
-      presenter.finish();
-      present_sum_us += microseconds_since(present_start);
-      ++present_samples;
-      if (fps == 0) present_us = present_sum_us / present_samples;
-      window->swap_buffers();
-      if (first) {
-        const std::string what =
-            source ? scene_path + " (" + std::to_string(source->file().objects.size()) +
-                         (source->file().objects.size() == 1 ? " object)" : " objects)")
-                   : scene.mesh_path.empty() ? scene.shape : scene.mesh_path;
-        std::cout << "mode13 demo: showing " << what << " through " << presenter.renderer()
-                  << "; press H for the keys" << std::endl;
-        first = false;
-      }
-      window->poll_events();
-
-      ++fps_frames;
-      if (now - fps_since >= kFpsWindowSeconds) {
-        fps = fps_frames / (now - fps_since);
-        render_us = render_sum_us / fps_frames;
-        present_us = present_samples > 0 ? present_sum_us / present_samples : 0;
-        render_sum_us = present_sum_us = present_samples = 0;
-        fps_frames = 0;
-        fps_since = now;
+    // Render: the integer pipeline alone, after the doubles of the pose are turned into
+    // its parameters.
+    DrawStats stats;
+    std::chrono::steady_clock::time_point start;
+    if (source) {
+      const std::vector<SceneItem> items = source->items(view());
+      start = std::chrono::steady_clock::now();
+      stats = source->render_items(items, *frame, *depth, work);
+    } else {
+      SceneOptions pose = scene;
+      pose.yaw += kSpinYawPerFrame * spin + drag_yaw;
+      pose.pitch += kSpinPitchPerFrame * spin + drag_pitch;
+      const DrawParams params = draw_params(pose, 0);
+      start = std::chrono::steady_clock::now();
+      stats = render_frame(mesh, params, 0, *frame, *depth, work);
+    }
+    render_sum_us += microseconds_since(start);
+    if (fps == 0) render_us = render_sum_us / (fps_frames + 1);  // until the first window ends
+    if (screenshot) {
+      screenshot = false;
+      const std::string path = free_screenshot_path();
+      try {
+        write_png(path, *frame, live->palette());
+        say("screenshot: " + path, false);
+      } catch (const IoError& e) {
+        say(e.what(), true);
       }
     }
+    draw_overlay(fps, render_us, present_us, stats);
+
+    // Present: the presenter's draw and a glFinish, so that the GL's work is counted and
+    // the swap's wait for vsync is not.
+    const auto present_start = std::chrono::steady_clock::now();
+    presenter->draw(*frame, width, height, Aspect::Display4x3);
+    presenter->finish();
+    present_sum_us += microseconds_since(present_start);
+    ++present_samples;
+    if (fps == 0) present_us = present_sum_us / present_samples;
+    window->swap_buffers();
+    if (first) {
+      const std::string what =
+          source ? scene_path + " (" + std::to_string(source->file().objects.size()) +
+                       (source->file().objects.size() == 1 ? " object)" : " objects)")
+                 : scene.mesh_path.empty() ? scene.shape : scene.mesh_path;
+      std::cout << "mode13 demo: showing " << what << " through " << presenter->renderer()
+                << "; press H for the keys" << std::endl;
+      first = false;
+    }
+    window->poll_events();
+
+    ++fps_frames;
+    if (now - fps_since >= kFpsWindowSeconds) {
+      fps = fps_frames / (now - fps_since);
+      render_us = render_sum_us / fps_frames;
+      present_us = present_samples > 0 ? present_sum_us / present_samples : 0;
+      render_sum_us = present_sum_us = present_samples = 0;
+      fps_frames = 0;
+      fps_since = now;
+    }
+    return true;
+  }
+
+  int run() {
+    if (const int status = start(); status != kExitOk) return status;
+#ifdef __EMSCRIPTEN__
+    // The browser calls step once an animation frame; run returns at once and the Demo,
+    // which the caller keeps, lives on. A throw in a step ends the loop with its message.
+    emscripten_set_main_loop_arg(
+        [](void* self) {
+          auto& demo = *static_cast<Demo*>(self);
+          bool more = true;
+          if (run_reporting("demo", [&] { more = demo.step(); return kExitOk; }) != kExitOk || !more)
+            emscripten_cancel_main_loop();
+        },
+        this, 0, false);
+#else
+    while (step()) {
+    }
+    presenter.reset();  // the window closes here, as it did before step() was factored out
+    window.reset();
+#endif
     return kExitOk;
   }
 };
@@ -493,6 +534,9 @@ Command add_demo_command(CLI::App& app) {
   c->add_option("--quit-after", demo->quit_after, "quit after this many seconds (for scripted runs)")
       ->check(CLI::Range(0.0, 1e6));
   c->add_flag("--paused", demo->paused, "start with the spin paused (Space resumes it)");
+  c->add_option("--frame", demo->start_frame, "start at this spin frame (as mode13 capture numbers them)")
+      ->check(CLI::Range(0, 1000000));
+  c->add_flag("--no-overlay", demo->no_overlay, "start with the overlay off (H shows it)");
   return [demo] { return run_reporting("demo", [&] { return demo->run(); }); };
 }
 
