@@ -17,7 +17,8 @@
 //   GL        the presenter calls OpenGL only through function pointers from the target's
 //             get-proc-address (glfwGetProcAddress, OSMesaGetProcAddress): the same compiled
 //             code serves both, and the executable links neither libGL nor libOSMesa (see
-//             src/platform/offscreen_osmesa.cpp for why that matters). GL 2.1, GLSL 1.20.
+//             src/platform/offscreen_osmesa.cpp for why that matters). GL 2.1, GLSL 1.20;
+//             the browser build (MODE13_GLES): WebGL 2, GLES 3.0, GLSL ES 3.00.
 #include <cstdint>
 #include <functional>
 #include <memory>

@@ -2,9 +2,17 @@
 // goes through the Gl table, filled from the target's get-proc-address; this file never
 // calls a gl* symbol directly (GL/gl.h is included for its types, constants and the
 // prototypes that decltype names).
+//
+// Two GL dialects, chosen at build time: desktop GL 2.1 with GLSL 1.20 and a rectangle
+// texture, or, with MODE13_GLES (the browser's WebGL 2), GLES 3.0 with GLSL ES 3.00 and a 2D
+// texture read by texelFetch. Both fetch the same texel for every pixel.
+#if MODE13_GLES
+#include <GLES3/gl3.h>
+#else
 #define GL_GLEXT_PROTOTYPES
 #include <GL/gl.h>
 #include <GL/glext.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -136,12 +144,7 @@ Gl load_gl(const GlGetProc& get_proc) {
 }
 
 // A full-viewport quad; the viewport is the image rectangle.
-constexpr const char* kVertexShader = R"(#version 120
-attribute vec2 a_position;
-void main() { gl_Position = vec4(a_position, 0.0, 1.0); }
-)";
-
-// The frame arrives as a 320x200 RGBA rectangle texture (the palette already applied on the
+// The frame arrives as a 320x200 RGBA texture (rectangle on desktop GL, 2D on GLES) (the palette already applied on the
 // CPU: one fetch a fragment, not an index fetch and a dependent palette fetch, which costs
 // llvmpipe about a third more at 640x480). Rectangle textures take texel coordinates and
 // nearest sampling picks the texel a coordinate falls in; the shader maps gl_FragCoord to a
@@ -156,7 +159,31 @@ void main() { gl_Position = vec4(a_position, 0.0, 1.0); }
 // u_map.z is off by at most three roundings near 320 (u_map.x's relative 2^-24 times
 // t <= width, the product's and the sum's half ulp: < 6e-5 in all, fused or not), less than
 // 1/(2 width) = 1.2e-4 for any width up to 4096; the same for rows with 200 and the height.
-// The floor is taken in the shader, and the texel's centre (floor + 1/2) sampled.
+// The floor is taken in the shader, and the texel's centre (floor + 1/2) sampled; GLES has
+// no rectangle textures, and texelFetch takes that floor as the texel's integer index.
+#if MODE13_GLES
+constexpr GLenum kFrameTarget = GL_TEXTURE_2D;
+constexpr const char* kVertexShader = R"(#version 300 es
+layout(location = 0) in vec2 a_position;
+void main() { gl_Position = vec4(a_position, 0.0, 1.0); }
+)";
+constexpr const char* kFragmentShader = R"(#version 300 es
+precision highp float;
+uniform highp sampler2D u_frame;
+uniform vec2 u_origin;
+uniform vec4 u_map;
+out vec4 colour;
+void main() {
+  vec2 t = vec2(gl_FragCoord.x - u_origin.x, u_origin.y - gl_FragCoord.y);
+  colour = texelFetch(u_frame, ivec2(floor(t * u_map.xy + u_map.zw)), 0);
+}
+)";
+#else
+constexpr GLenum kFrameTarget = GL_TEXTURE_RECTANGLE;
+constexpr const char* kVertexShader = R"(#version 120
+attribute vec2 a_position;
+void main() { gl_Position = vec4(a_position, 0.0, 1.0); }
+)";
 constexpr const char* kFragmentShader = R"(#version 120
 #extension GL_ARB_texture_rectangle : require
 uniform sampler2DRect u_frame;
@@ -167,6 +194,7 @@ void main() {
   gl_FragColor = texture2DRect(u_frame, floor(t * u_map.xy + u_map.zw) + 0.5);
 }
 )";
+#endif
 
 }  // namespace
 
@@ -234,12 +262,12 @@ Presenter::Presenter(const GlGetProc& get_proc) : impl_(std::make_unique<Impl>()
   // Texture unit 0: the frame, 320 x 200 RGBA texels, sampled nearest.
   gl.GenTextures(1, &m.frame_texture);
   gl.ActiveTexture(GL_TEXTURE0);
-  gl.BindTexture(GL_TEXTURE_RECTANGLE, m.frame_texture);
-  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  gl.TexParameteri(GL_TEXTURE_RECTANGLE, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  gl.TexImage2D(GL_TEXTURE_RECTANGLE, 0, GL_RGBA8, kFrameWidth, kFrameHeight, 0, GL_RGBA,
+  gl.BindTexture(kFrameTarget, m.frame_texture);
+  gl.TexParameteri(kFrameTarget, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  gl.TexParameteri(kFrameTarget, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl.TexParameteri(kFrameTarget, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  gl.TexParameteri(kFrameTarget, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl.TexImage2D(kFrameTarget, 0, GL_RGBA8, kFrameWidth, kFrameHeight, 0, GL_RGBA,
                 GL_UNSIGNED_BYTE, nullptr);
   gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -284,8 +312,8 @@ Rect Presenter::draw(const Frame& frame, int width, int height, Aspect aspect) {
   if (!m.uploaded || std::memcmp(m.uploaded_indices.data(), frame.pixels.data(), kFramePixels) != 0) {
     for (int p = 0; p < kFramePixels; ++p) m.texels[p] = m.colors[frame.pixels[p]];
     gl.ActiveTexture(GL_TEXTURE0);
-    gl.BindTexture(GL_TEXTURE_RECTANGLE, m.frame_texture);
-    gl.TexSubImage2D(GL_TEXTURE_RECTANGLE, 0, 0, 0, kFrameWidth, kFrameHeight, GL_RGBA,
+    gl.BindTexture(kFrameTarget, m.frame_texture);
+    gl.TexSubImage2D(kFrameTarget, 0, 0, 0, kFrameWidth, kFrameHeight, GL_RGBA,
                      GL_UNSIGNED_BYTE, m.texels.data());
     std::memcpy(m.uploaded_indices.data(), frame.pixels.data(), kFramePixels);
     m.uploaded = true;

@@ -3,8 +3,12 @@
 // (dlopen) and the presenter takes GL through glfwGetProcAddress, so nothing here links
 // libGL (see offscreen_osmesa.cpp).
 #include <GLFW/glfw3.h>
+#ifdef __EMSCRIPTEN__
+#include <emscripten/html5.h>
+#endif
 
 #include <algorithm>
+#include <cctype>
 #include <string>
 
 #include "window.hpp"
@@ -34,6 +38,12 @@ std::unique_ptr<Window> Window::open(const std::string& title, int width, int he
     error = g_last_error.empty() ? "no display" : g_last_error;
     return nullptr;
   }
+#ifdef __EMSCRIPTEN__
+  // In the browser the window is the page's canvas, and the page sets its size.
+  emscripten_get_canvas_element_size("#canvas", &width, &height);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);  // WebGL 2
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
+#else
   // Fit the screen: the largest whole multiple of the request's 4:3 steps within 80% of it.
   if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) {
     if (const GLFWvidmode* mode = glfwGetVideoMode(monitor)) {
@@ -45,6 +55,7 @@ std::unique_ptr<Window> Window::open(const std::string& title, int width, int he
   }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 2);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 1);
+#endif
   glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
   glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_TRUE);
   GLFWwindow* w = glfwCreateWindow(width, height, title.c_str(), nullptr, nullptr);
@@ -94,7 +105,18 @@ std::unique_ptr<Window> Window::open(const std::string& title, int width, int he
   });
   glfwSetDropCallback(w, [](GLFWwindow* gw, int count, const char** paths) {
     auto* win = static_cast<Window*>(glfwGetWindowUserPointer(gw));
-    if (count > 0 && win->events.drop) win->events.drop(paths[0]);
+    if (count == 0 || !win->events.drop) return;
+    // An OBJ dropped with its .mtl (the browser's way of giving both): load the OBJ.
+    const char* chosen = paths[0];
+    for (int i = 0; i < count; ++i) {
+      std::string name = paths[i];
+      for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (name.size() >= 4 && name.compare(name.size() - 4, 4, ".obj") == 0) {
+        chosen = paths[i];
+        break;
+      }
+    }
+    win->events.drop(chosen);
   });
   glfwSetWindowRefreshCallback(w, [](GLFWwindow* gw) {
     auto* win = static_cast<Window*>(glfwGetWindowUserPointer(gw));
@@ -112,6 +134,9 @@ bool Window::should_close() const { return glfwWindowShouldClose(impl_->window);
 void Window::close() { glfwSetWindowShouldClose(impl_->window, GLFW_TRUE); }
 
 void Window::toggle_fullscreen() {
+#ifdef __EMSCRIPTEN__
+  // The browser's own (F11) instead: the canvas keeps the size the page gave it.
+#else
   Impl& m = *impl_;
   if (glfwGetWindowMonitor(m.window)) {
     glfwSetWindowMonitor(m.window, nullptr, m.windowed_x, m.windowed_y, m.windowed_w,
@@ -125,6 +150,7 @@ void Window::toggle_fullscreen() {
   glfwGetWindowSize(m.window, &m.windowed_w, &m.windowed_h);
   glfwSetWindowMonitor(m.window, monitor, 0, 0, mode->width, mode->height, mode->refreshRate);
   glfwSwapInterval(1);  // some drivers drop the interval with the mode change
+#endif
 }
 
 void Window::framebuffer_size(int& width, int& height) const {
