@@ -71,3 +71,14 @@ add_dependencies(test_ramp_spec mode13)
 # (LightMode::Auto's bound, SceneSkips::relight).
 mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp)
 add_dependencies(test_scene mode13)
+
+# Issue 17: the browser build (tools/web, into build-web/) against `mode13 capture`, pixel
+# for pixel, in headless Chromium; pages with bad parameters show an error. Skipped, with
+# the reason, when Chromium or the web build is missing.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME web_page_matches_capture
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_web.py
+                   $<TARGET_FILE:mode13> ${PROJECT_SOURCE_DIR}/build-web)
+  set_tests_properties(web_page_matches_capture PROPERTIES SKIP_RETURN_CODE 77)
+endif()
