@@ -87,7 +87,18 @@ def chromium(browser, profile, url, *what):
                "--virtual-time-budget=4000", *what, url]
     if os.geteuid() == 0:
         command.insert(1, "--no-sandbox")  # Chromium's sandbox refuses to run as root
-    done = subprocess.run(command, capture_output=True, text=True, timeout=180)
+    # On a loaded machine headless Chromium now and then never ends (its zygote lost): a hang
+    # guard, then one more try with a fresh profile. No time is asserted.
+    for attempt in range(2):
+        try:
+            done = subprocess.run(command, capture_output=True, text=True, timeout=180)
+            break
+        except subprocess.TimeoutExpired:
+            print(f"chromium hung on {url}; trying again")
+            command[command.index(f"--user-data-dir={profile}")] = f"--user-data-dir={profile}-again"
+            profile += "-again"
+    else:
+        sys.exit(f"chromium hung twice on {url}")
     if done.returncode != 0:
         sys.exit(f"chromium failed ({done.returncode}) on {url}:\n{done.stderr[-2000:]}")
     return done.stdout
