@@ -149,6 +149,10 @@ def main():
                   f"({lit} not black in the capture)")
             if lit == 0:
                 failures.append(f"{query} frame {frame}: the capture is all black (no object to compare)")
+            if frame > 0:  # the comparison can fail: the frame before differs from the page
+                before = read_png(os.path.join(folder, f"frame-{frame - 1:04d}.png"))[2]
+                if before == got[2]:
+                    failures.append(f"{query} frame {frame}: the page equals frame {frame - 1} too")
             if differ:
                 x, y = (differ[0] // 3) % want[0], (differ[0] // 3) // want[0]
                 failures.append(f"{query} frame {frame}: {len(differ)} pixels differ, first at ({x}, {y}); "
