@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fcntl.h>
@@ -179,10 +180,11 @@ struct ScreenCheck {
 // Runs `mode13 demo --paused --quit-after 4 ARGS...` on an Xvfb of its own, types `keys`
 // into it (xdotool key names), screenshots it, and compares the window with `mode13 capture
 // --size 640x480 CAPTURE...` (the same scene). Paused, the demo shows spin frame 0, which
-// capture draws too. With keys, the bottom text lines (the keys' messages) are not compared.
+// capture draws too, or `frame` (the demo given --frame, capture drawing frames 0..frame).
+// With keys, the bottom text lines (the keys' messages) are not compared.
 ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
                               const std::vector<std::string>& capture_args, const std::vector<int>& ramps,
-                              const std::vector<std::string>& keys = {}) {
+                              const std::vector<std::string>& keys = {}, int frame = 0) {
   ScreenCheck check;
   TempDir dir;
   Xvfb x(dir / "xvfb.log");
@@ -217,13 +219,16 @@ ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
 
   // The window: 1280x960 shrunk in 320x240 steps to fit 80% of the screen, so 640x480, at
   // the top left (Xvfb has no window manager to place it elsewhere).
-  std::vector<std::string> capture = {"capture", "--size", "640x480", "--out", dir / "want"};
+  std::vector<std::string> capture = {"capture", "--size", "640x480", "--out", dir / "want",
+                                      "--frames", std::to_string(frame + 1)};
   capture.insert(capture.end(), capture_args.begin(), capture_args.end());
   const RunResult captured = run_mode13(capture);
   EXPECT_EQ(captured.status, 0) << captured.err;
   png_image image{};
   image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, (dir / "want/frame-0000.png").c_str())) {
+  char frame_name[32];
+  std::snprintf(frame_name, sizeof frame_name, "want/frame-%04d.png", frame);
+  if (!png_image_begin_read_from_file(&image, (dir / frame_name).c_str())) {
     ADD_FAILURE() << "capture wrote no frame";
     return check;
   }
@@ -274,6 +279,18 @@ TEST(Demo, ShowsTheSpinningObjectUnderXvfb) {
   EXPECT_GT(c.object, 20000) << "too little of the object on the screen";
   EXPECT_EQ(c.outside, 0) << "something outside the window";
   EXPECT_GT(c.text, 100) << "the overlay's text is missing";
+}
+
+// --frame and --no-overlay (the browser page's frame=N and bare=1): capture's frame N, and
+// no text over it.
+TEST(Demo, StartsAtAFrameWithTheOverlayOff) {
+  if (!on_path("Xvfb") || !on_path("xwd")) GTEST_SKIP() << "needs Xvfb and xwd (tools/setup installs them)";
+  const ScreenCheck c = check_demo_screen({"--shape", "sphere", "--frame", "40", "--no-overlay"},
+                                          {"--shape", "sphere"}, {1}, {}, 40);
+  EXPECT_EQ(c.differ, 0) << "the window differs from mode13 capture's frame 40; " << c.first_difference;
+  EXPECT_GT(c.object, 20000) << "too little of the object on the screen";
+  EXPECT_EQ(c.outside, 0) << "something outside the window";
+  EXPECT_EQ(c.text, 0) << "the overlay is on";
 }
 
 TEST(Demo, ShowsASceneFileUnderXvfb) {
