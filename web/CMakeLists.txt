@@ -91,7 +91,8 @@ target_link_options(mode13 PRIVATE ${webgl} -sALLOW_MEMORY_GROWTH=1
   -sEXPORTED_RUNTIME_METHODS=FS,callMain -sINVOKE_RUN=0
   "SHELL:--embed-file ${root}/assets@/assets" "SHELL:--exclude-file *.gpl"
   "SHELL:--exclude-file *font8x8.txt")
-set_property(TARGET mode13 APPEND PROPERTY LINK_DEPENDS ${root}/assets/palettes/default.toml)
+file(GLOB_RECURSE embedded CONFIGURE_DEPENDS ${root}/assets/*)
+set_property(TARGET mode13 APPEND PROPERTY LINK_DEPENDS ${embedded})  # relink when they change
 
 # render_frame timed on the bench's scenes, run by Node: tools/web --bench.
 add_library(mode13_reference STATIC

@@ -131,7 +131,11 @@ Window::~Window() {
 }
 
 bool Window::should_close() const { return glfwWindowShouldClose(impl_->window); }
-void Window::close() { glfwSetWindowShouldClose(impl_->window, GLFW_TRUE); }
+void Window::close() {
+#ifndef __EMSCRIPTEN__  // a page is closed by the browser, not by a key (Esc)
+  glfwSetWindowShouldClose(impl_->window, GLFW_TRUE);
+#endif
+}
 
 void Window::toggle_fullscreen() {
 #ifdef __EMSCRIPTEN__
