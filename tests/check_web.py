@@ -4,7 +4,9 @@
 Serves build-web/ on 127.0.0.1 (http.server, a free port), takes headless Chromium
 screenshots of index.html?bare=1&paused=1&frame=N for a few shapes, shadings and frames,
 and checks each equal, pixel for pixel, to `mode13 capture` of the same frame at 640x480.
-Then checks that pages with bad parameters show an error, and reports the build's size.
+Then checks that pages with bad parameters show an error, drives a page through a drop of
+an OBJ with its .mtl and the keys E, r, W and S (web_interact.mjs: the ramp spec and the
+screenshot must arrive as downloads), and reports the build's size.
 
 Exit 77 (ctest: skipped) with a message when Chromium or the web build is missing.
 usage: check_web.py MODE13_EXE BUILD_WEB_DIR
@@ -164,6 +166,21 @@ def main():
             print(f"?{query}: the page shows {text!r}")
             if word not in text:
                 failures.append(f"?{query}: the page shows no error naming {word!r} ({text!r})")
+        # Drop, the ramp editor's W and the screenshot's S, through the DevTools protocol
+        # (Node's WebSocket); skipped, saying so, with a Node that has none.
+        interact = os.path.join(os.path.dirname(os.path.abspath(__file__)), "web_interact.mjs")
+        node = shutil.which("node")
+        has_socket = node and subprocess.run(
+            [node, "--experimental-websocket", "-e", "process.exit(typeof WebSocket === 'function' ? 0 : 1)"],
+            capture_output=True).returncode == 0
+        if not has_socket:
+            print("drop, W and S: skipped (needs Node 20.10 or later for its WebSocket)")
+        else:
+            done = subprocess.run([node, "--experimental-websocket", interact, browser, f"{base}?shape=cube",
+                                   os.path.join(work, "interact")], capture_output=True, text=True, timeout=300)
+            print(done.stdout.strip())
+            if done.returncode != 0:
+                failures.append(f"drop, W and S: {done.stdout.strip()} {done.stderr[-1000:]}")
         # A good page shows none.
         dom = chromium(browser, os.path.join(work, "profile-good"), f"{base}?bare=1&shape=cube", "--dump-dom")
         if not re.search(r'<div id="error"></div>', dom):
