@@ -67,6 +67,7 @@ add_library(mode13_load STATIC
   ${root}/src/load/live_palette.cpp
   ${root}/src/load/scene.cpp
   ${root}/src/load/scene_file.cpp
+  ${root}/src/load/materials.cpp
   ${root}/src/web/image_io_web.cpp)
 target_link_libraries(mode13_load PUBLIC mode13_core)
 target_include_directories(mode13_load PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
