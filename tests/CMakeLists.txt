@@ -119,3 +119,14 @@ endif()
 add_test(NAME subproject_leaks_nothing
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_subproject.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/subproject-work)
+
+# Issue 17: the browser build (tools/web, into build-web/) against `mode13 capture`, pixel
+# for pixel, in headless Chromium; pages with bad parameters show an error. Skipped, with
+# the reason, when Chromium or the web build is missing.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME web_page_matches_capture
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_web.py
+                   $<TARGET_FILE:mode13> ${PROJECT_SOURCE_DIR}/build-web)
+  set_tests_properties(web_page_matches_capture PROPERTIES SKIP_RETURN_CODE 77)
+endif()
