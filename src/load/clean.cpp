@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -72,8 +73,30 @@ struct Shape {
   bool convex = false;
 };
 
-// Measures the polygon; for any but a triangle with area, also leaves its corners projected
-// onto its plane in scratch.flat.
+// A planar quad whose edges are all clearly longer than the tolerances: its turns, taken in
+// 3D about the unit normal, are the projected ones (a x b . n drops the components along n),
+// so that a convex one needs no projection. False also when unsure (a short edge).
+bool convex_quad(const MeshData& mesh, const std::vector<uint32_t>& c, const Vec3d& normal,
+                 double size, double plane_eps) {
+  const double turn_eps = kTurnTolerance * size * size;
+  const double min_edge = 4 * plane_eps + 2 * kTurnTolerance * size;
+  Vec3d e[4];
+  for (int i = 0; i < 4; ++i) {
+    e[i] = sub(mesh.positions[c[(i + 1) & 3]], mesh.positions[c[i]]);
+    if (!(dot(e[i], e[i]) > min_edge * min_edge)) return false;
+  }
+  for (int i = 0; i < 4; ++i) {
+    const Vec3d& e1 = e[(i + 3) & 3];
+    const Vec3d& e2 = e[i];
+    const double turn = dot(cross(e1, e2), normal);
+    const double along = dot(e1, e2) - dot(e1, normal) * dot(e2, normal);
+    if (turn < -turn_eps || (std::abs(turn) <= turn_eps && along <= 0)) return false;
+  }
+  return true;
+}
+
+// Measures the polygon; for any but a triangle with area or a convex quad, also leaves its
+// corners projected onto its plane in scratch.flat (always when it is not convex).
 Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners,
               WrittenPrecision written, Scratch& scratch) {
   Shape s;
@@ -113,6 +136,10 @@ Shape measure(const MeshData& mesh, const std::vector<uint32_t>& corners,
   s.planar = true;
   for (uint32_t c : corners) {
     if (std::abs(dot(sub(mesh.positions[c], centroid), s.normal)) > plane_eps) s.planar = false;
+  }
+  if (n == 4 && s.planar && convex_quad(mesh, corners, s.normal, s.size, plane_eps)) {
+    s.convex = true;
+    return s;
   }
   // A right-handed basis (u, v, normal): counter-clockwise about the normal is
   // counter-clockwise in (u, v).
@@ -277,8 +304,9 @@ PolygonData piece_of(const PolygonData& whole, std::vector<uint32_t> corners) {
   return piece;
 }
 
-// Appends to `out` the polygon, made fit for the pipeline, or nothing.
-void clean_one(const MeshData& mesh, PolygonData poly, WrittenPrecision written,
+// Makes the polygon fit for the pipeline: true when it is (perhaps changed in place), false
+// when it is to be replaced by `out`'s pieces (none when it is dropped).
+bool clean_one(const MeshData& mesh, PolygonData& poly, WrittenPrecision written,
                Scratch& scratch, Warnings& warnings, std::vector<PolygonData>& out) {
   const auto at = [&] { return where(mesh, poly.line); };
   for (uint32_t c : poly.corners) {
@@ -303,18 +331,15 @@ void clean_one(const MeshData& mesh, PolygonData poly, WrittenPrecision written,
   }
   if (c.size() < 3) {
     warnings.push_back(at() + "zero-area polygon dropped (fewer than 3 distinct corners)");
-    return;
+    return false;
   }
   Shape s = measure(mesh, c, written, scratch);
   if (!s.area_ok) {
     warnings.push_back(at() + "zero-area polygon dropped");
-    return;
+    return false;
   }
   if (s.planar && s.convex) {
-    if (c.size() <= static_cast<size_t>(kMaxPolygonCorners)) {
-      out.push_back(std::move(poly));
-      return;
-    }
+    if (c.size() <= static_cast<size_t>(kMaxPolygonCorners)) return true;
     auto pieces = fan_pieces(c);
     size_t kept_pieces = 0;
     for (auto& piece : pieces) {
@@ -326,7 +351,7 @@ void clean_one(const MeshData& mesh, PolygonData poly, WrittenPrecision written,
     warnings.push_back(at() + "polygon with " + std::to_string(c.size()) +
                        " corners (limit " + std::to_string(kMaxPolygonCorners) +
                        ") split into " + std::to_string(kept_pieces) + " convex pieces");
-    return;
+    return false;
   }
   const char* what = s.planar ? "non-convex" : "non-planar";
   const double eps = kTurnTolerance * s.size * s.size;
@@ -334,16 +359,17 @@ void clean_one(const MeshData& mesh, PolygonData poly, WrittenPrecision written,
     warnings.push_back(at() + what + " polygon with " + std::to_string(c.size()) +
                        " corners dropped (expected at most " +
                        std::to_string(kMaxSplitCorners) + " corners to split it)");
-    return;
+    return false;
   }
   std::vector<std::vector<uint32_t>> triangles;
   if (self_intersects(scratch.flat, eps) || !ear_clip(scratch.flat, c, eps, triangles)) {
     warnings.push_back(at() + what + " polygon is self-intersecting and cannot be split, dropped");
-    return;
+    return false;
   }
   for (auto& t : triangles) out.push_back(piece_of(poly, std::move(t)));
   warnings.push_back(at() + what + " polygon split into " + std::to_string(triangles.size()) +
                      " triangles");
+  return false;
 }
 
 // Reverses each polygon whose shared edges run more often the same way as a neighbour's
@@ -379,13 +405,29 @@ void repair_winding(MeshData& mesh, Warnings& warnings) {
 }  // namespace
 
 void clean_polygons(MeshData& mesh, Warnings& warnings, WrittenPrecision written) {
-  std::vector<PolygonData> out;
-  out.reserve(mesh.polygons.size());
+  // Polygons stay where they are until the first one split or dropped; from there on they
+  // are moved to `out`, pieces in place of the polygon they were cut from.
+  std::vector<PolygonData> out, pieces;
+  bool moving = false;
   Scratch scratch;
-  for (PolygonData& poly : mesh.polygons) {
-    clean_one(mesh, std::move(poly), written, scratch, warnings, out);
+  auto& polygons = mesh.polygons;
+  for (size_t k = 0; k < polygons.size(); ++k) {
+    pieces.clear();
+    const bool whole = clean_one(mesh, polygons[k], written, scratch, warnings, pieces);
+    if (whole && !moving) continue;
+    if (!moving) {
+      out.reserve(polygons.size() + pieces.size());
+      out.insert(out.end(), std::make_move_iterator(polygons.begin()),
+                 std::make_move_iterator(polygons.begin() + static_cast<std::ptrdiff_t>(k)));
+      moving = true;
+    }
+    if (whole) {
+      out.push_back(std::move(polygons[k]));
+    } else {
+      for (PolygonData& p : pieces) out.push_back(std::move(p));
+    }
   }
-  mesh.polygons = std::move(out);
+  if (moving) polygons = std::move(out);
   repair_winding(mesh, warnings);
 }
 

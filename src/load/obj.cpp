@@ -96,35 +96,50 @@ bool parse_double_slow(std::string_view token, double& value) {
   return ec == std::errc() && ptr == end;
 }
 
-// parse_double_slow, with a fast path for the common form [-]digits[.digits] of at most 15
-// digits: the digits as an integer m < 10^15 and m / 10^k are exact doubles for k <= 22, so
-// that their one division is correctly rounded, as from_chars is (Clinger's fast path).
-bool parse_double(std::string_view t, double& value) {
-  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                      1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-  size_t i = 0;
-  const bool negative = !t.empty() && t[0] == '-';
-  if (negative) ++i;
+// How finely a decimal number is written: `decimals`, the digits after the point less the
+// exponent (so that 1.5e-3 has 4), and `significant`, the digits from the first non-zero one.
+struct Digits {
+  int decimals = 0;
+  int significant = 0;
+};
+
+bool at_boundary(const char* p, const char* end) { return p == end || *p == ' ' || *p == '\t'; }
+
+// [-]digits[.digits] of at most 15 digits, then a boundary (a blank or the end): the
+// digits as an integer m < 10^15 and 10^k are exact doubles for k <= 22, so that m / 10^k,
+// one division, is correctly rounded, as from_chars is (Clinger's fast path).
+bool fast_decimal(const char*& p, const char* end, double& value, Digits& d) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                      1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  const char* q = p;  // a local cursor, kept in a register
+  const bool negative = q < end && *q == '-';
+  q += negative;
   uint64_t m = 0;
-  int digits = 0, decimals = 0;
-  bool point = false;
-  for (; i < t.size(); ++i) {
-    const char c = t[i];
-    if (c >= '0' && c <= '9') {
-      m = m * 10 + static_cast<uint64_t>(c - '0');
-      ++digits;
-      if (point) ++decimals;
-    } else if (c == '.' && !point) {
-      point = true;
-    } else {
-      break;
-    }
+  const char* first = q;
+  while (q < end && static_cast<unsigned char>(*q - '0') < 10) m = m * 10 + static_cast<unsigned>(*q++ - '0');
+  int digits = static_cast<int>(q - first), decimals = 0;
+  if (q < end && *q == '.') {
+    const char* fraction = ++q;
+    while (q < end && static_cast<unsigned char>(*q - '0') < 10) m = m * 10 + static_cast<unsigned>(*q++ - '0');
+    decimals = static_cast<int>(q - fraction);
+    digits += decimals;
   }
-  if (i == t.size() && digits > 0 && digits <= 15) {
-    const double v = static_cast<double>(m) / kPow10[decimals];
-    value = negative ? -v : v;
-    return true;
-  }
+  if (digits == 0 || digits > 15 || !at_boundary(q, end)) return false;
+  // The significant digits: all but the zeros before the first other digit.
+  int significant = digits;
+  for (const char* z = first; z < q && (*z == '0' || *z == '.'); ++z) significant -= *z == '0';
+  const double v = static_cast<double>(m) / kPow10[decimals];
+  value = negative ? -v : v;
+  d = {decimals, significant};
+  p = q;
+  return true;
+}
+
+// parse_double_slow, with fast_decimal first.
+bool parse_double(std::string_view t, double& value) {
+  const char* p = t.data();
+  Digits ignored;
+  if (fast_decimal(p, t.data() + t.size(), value, ignored) && p == t.data() + t.size()) return true;
   return parse_double_slow(t, value);
 }
 
@@ -157,10 +172,9 @@ std::string valid_range(size_t n) {
   return std::to_string(1) + ".." + std::to_string(n) + " or -" + std::to_string(n) + "..-1";
 }
 
-// Calls `each(row, line)` for every line of `text` (1-based, \r\n taken as \n), after
-// refusing binary data: LoadError "NAME:LINE: binary data (...) (expected a text KIND file)".
+// Calls `each(row, line)` for every line of `text` (1-based, \r\n taken as \n).
 template <class Each>
-void for_each_line(std::string_view text, const std::string& name, const char* kind, Each each) {
+void for_each_line(std::string_view text, Each each) {
   int line = 0;
   size_t pos = 0;
   while (pos < text.size()) {
@@ -170,24 +184,21 @@ void for_each_line(std::string_view text, const std::string& name, const char* k
     pos = eol + 1;
     ++line;
     if (!row.empty() && row.back() == '\r') row.remove_suffix(1);
-    for (char c : row) {
-      if (is_binary_byte(c)) {
-        throw LoadError(where(name, line) + "binary data (" +
-                        (c == 0 ? std::string("a NUL byte")
-                                : "control character " + std::to_string(static_cast<unsigned char>(c))) +
-                        ") (expected a text " + kind + " file)");
-      }
-    }
     each(row, line);
   }
 }
 
-// How finely a decimal number is written: `decimals`, the digits after the point less the
-// exponent (so that 1.5e-3 has 4), and `significant`, the digits from the first non-zero one.
-struct Digits {
-  int decimals = 0;
-  int significant = 0;
-};
+// Refuses binary data: LoadError "NAME:LINE: binary data (...) (expected a text KIND file)".
+void check_text(std::string_view row, const std::string& name, int line, const char* kind) {
+  for (char c : row) {
+    if (is_binary_byte(c)) {
+      throw LoadError(where(name, line) + "binary data (" +
+                      (c == 0 ? std::string("a NUL byte")
+                              : "control character " + std::to_string(static_cast<unsigned char>(c))) +
+                      ") (expected a text " + kind + " file)");
+    }
+  }
+}
 
 Digits digits_of(std::string_view t) {
   Digits d;
@@ -329,6 +340,71 @@ void parse_face(Tokens& tok, const std::string& name, int line, int32_t material
   mesh.polygons.push_back(std::move(poly));
 }
 
+// FAST PATHS for the lines that make up nearly all of a large file: `v x y z` with plain
+// decimals and `f` with plain positive indices (v, v/vt, v//vn or v/vt/vn). Each reads the
+// line at once from a pointer and returns false, having changed nothing, at anything else —
+// another form, a comment, a bad index, any byte outside digits, '.', '-', '/', space and
+// tab (so no binary byte passes) — and the general path then reads the line and says what
+// is wrong with it. Both paths give the same values (parse_double's fast form is exact).
+
+// Skips spaces and tabs; true when something other than the end follows.
+bool skip_blanks(const char*& p, const char* end) {
+  while (p < end && (*p == ' ' || *p == '\t')) ++p;
+  return p < end;
+}
+
+bool fast_vertex(std::string_view row, MeshData& mesh, Digits& finest) {
+  const char* p = row.data() + 1;  // after the `v`
+  const char* end = row.data() + row.size();
+  Vec3d v;
+  Digits d[3];
+  for (int k = 0; k < 3; ++k) {
+    if (!at_boundary(p, end) || !skip_blanks(p, end) || !fast_decimal(p, end, v[k], d[k])) return false;
+  }
+  if (skip_blanks(p, end)) return false;  // w, colours, a comment: the general path
+  for (const Digits& x : d) {
+    finest.decimals = std::max(finest.decimals, x.decimals);
+    finest.significant = std::max(finest.significant, x.significant);
+  }
+  mesh.positions.push_back(v);
+  return true;
+}
+
+// Digits only, up to 9 of them (none when `optional`), as an index.
+bool fast_index(const char*& p, const char* end, uint32_t& value, bool optional) {
+  const char* q = p;  // a local cursor, kept in a register
+  const char* last = end - q > 10 ? q + 10 : end;  // a tenth digit is too many
+  uint32_t v = 0;
+  while (q < last && static_cast<unsigned char>(*q - '0') < 10) v = v * 10 + static_cast<unsigned>(*q++ - '0');
+  const long digits = q - p;
+  p = q;
+  value = v;
+  return digits <= 9 && (digits > 0 || optional);
+}
+
+bool fast_face(std::string_view row, int line, int32_t material, MeshData& mesh) {
+  const char* p = row.data() + 1;  // after the `f`
+  const char* end = row.data() + row.size();
+  const size_t n = mesh.positions.size();
+  PolygonData poly;
+  poly.line = line;
+  poly.material = material;
+  poly.corners.reserve(4);
+  while (at_boundary(p, end) && skip_blanks(p, end)) {
+    uint32_t index = 0, ignored = 0;
+    if (!fast_index(p, end, index, false) || index == 0 || index > n) return false;
+    for (int field = 0; field < 2 && p < end && *p == '/'; ++field) {
+      ++p;
+      if (!fast_index(p, end, ignored, true)) return false;
+    }
+    if (!at_boundary(p, end)) return false;
+    poly.corners.push_back(index - 1);
+  }
+  if (p != end || poly.corners.size() < 3) return false;
+  mesh.polygons.push_back(std::move(poly));
+  return true;
+}
+
 ObjRecords parse_records(std::string_view text, const std::string& name) {
   ObjRecords r;
   r.mesh.source = name;
@@ -340,7 +416,13 @@ ObjRecords parse_records(std::string_view text, const std::string& name) {
   int32_t material = kNoMaterial;
   Digits finest;
   bool any_vertex = false;
-  for_each_line(text, name, "OBJ", [&](std::string_view row, int line) {
+  for_each_line(text, [&](std::string_view row, int line) {
+    if (row.size() > 1 && row[0] == 'v' && fast_vertex(row, r.mesh, finest)) {
+      any_vertex = true;
+      return;
+    }
+    if (row.size() > 1 && row[0] == 'f' && fast_face(row, line, material, r.mesh)) return;
+    check_text(row, name, line, "OBJ");
     Tokens tok(row);
     const std::string_view key = tok.next();
     if (key == "v") {
@@ -423,7 +505,8 @@ std::vector<MaterialData> parse_mtl(std::string_view text, const std::string& na
   std::vector<MaterialData> materials;
   std::unordered_map<std::string, int> first_line;
   bool skipping = false;  // a repeated `newmtl`: its keys are read and dropped
-  for_each_line(text, name, "MTL", [&](std::string_view row, int line) {
+  for_each_line(text, [&](std::string_view row, int line) {
+    check_text(row, name, line, "MTL");
     Tokens tok(row);
     const std::string_view key = tok.next();
     if (key == "newmtl") {
