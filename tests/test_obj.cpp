@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -156,6 +157,40 @@ TEST(Obj, AcceptsCrLfLineEndings) {
 TEST(Obj, AcceptsALastLineWithoutNewline) {
   MeshData m = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
   EXPECT_EQ(m.polygons.size(), 1u);
+}
+
+// Plain `v` and `f` lines take a fast path; a trailing comment sends the same line through
+// the general one. Both must read the same values, bit for bit.
+TEST(Obj, FastAndGeneralPathsReadTheSameValues) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> coordinate(-2000, 2000);
+  const char* formats[] = {"%f", "%.9g", "%.3f", "%.15g", "%.17g", "%.0f", "%.12f"};
+  std::string fast, general;
+  for (int i = 0; i < 3000; ++i) {
+    std::string line = "v";
+    for (int k = 0; k < 3; ++k) {
+      char number[64];
+      const double x = coordinate(rng) * std::pow(10.0, static_cast<int>(rng() % 9) - 6);
+      std::snprintf(number, sizeof number, formats[rng() % 7], x);
+      line += (rng() % 4 ? " " : " \t ") + std::string(number);
+    }
+    fast += line + "\n";
+    general += line + " # comment\n";
+  }
+  for (const char* face : {"f 1 2 3", "f 4/1 5/2 6/3", "f 7//1 8//2 9//3 10//4", "f 11/1/1 12/2/2 13/3/3"}) {
+    fast += std::string(face) + "\n";
+    general += std::string(face) + " # comment\n";
+  }
+  const MeshData a = parse(fast), b = parse(general);
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  for (size_t i = 0; i < a.positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(std::memcmp(&a.positions[i][k], &b.positions[i][k], sizeof(double)), 0)
+          << "vertex " << i << ": " << a.positions[i][k] << " vs " << b.positions[i][k];
+    }
+  }
+  ASSERT_EQ(a.polygons.size(), b.polygons.size());
+  for (size_t i = 0; i < a.polygons.size(); ++i) EXPECT_EQ(a.polygons[i].corners, b.polygons[i].corners);
 }
 
 // ---- errors -------------------------------------------------------------------------
