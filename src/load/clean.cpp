@@ -376,13 +376,7 @@ bool clean_one(const MeshData& mesh, PolygonData& poly, WrittenPrecision written
 // (inconsistent) than the opposite way (consistent). One pass, every polygon judged against
 // its neighbours' original winding.
 void repair_winding(MeshData& mesh, Warnings& warnings) {
-  size_t edges = 0;
-  for (const PolygonData& p : mesh.polygons) edges += p.corners.size();
-  EdgeCounts directed(edges);
-  for (const PolygonData& p : mesh.polygons) {
-    const size_t n = p.corners.size();
-    for (size_t i = 0; i < n; ++i) directed.add(p.corners[i], p.corners[i + 1 < n ? i + 1 : 0]);
-  }
+  const EdgeCounts directed(mesh.polygons, mesh.positions.size());
   std::vector<size_t> flip;
   for (size_t k = 0; k < mesh.polygons.size(); ++k) {
     const auto& c = mesh.polygons[k].corners;

@@ -1,62 +1,64 @@
 #pragma once
-// edge_counts.hpp — how many times each directed edge (a, b) of a mesh occurs, for the
-// loader's winding repair and closed-mesh test: an open-addressing hash table sized once
-// for the number of edges to be added (std::unordered_map allocates a node per edge, which
-// was most of the cost of loading a large mesh).
-#include <cassert>
+// edge_counts.hpp — how many times each directed edge (a, b) of a mesh's polygons occurs,
+// for the loader's winding repair and closed-mesh test. The edges are bucketed by their
+// first corner (a counting sort: one array of offsets per position, one of second corners,
+// each bucket sorted), so that building and asking walk memory mostly in order: a hash
+// table of a large mesh's edges is tens of MB touched at random, and std::unordered_map
+// also allocates a node per edge — most of the cost of loading a large mesh.
+// Every corner index must be below `positions`.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "mode13/mesh_data.hpp"
 
 namespace mode13 {
 
 class EdgeCounts {
  public:
-  // Room for `edges` calls of add(): the table is never more than half full.
-  explicit EdgeCounts(size_t edges) : capacity_for_(edges) {
-    int bits = 4;
-    while ((size_t{1} << bits) < 2 * edges) ++bits;
-    shift_ = 64 - bits;
-    keys_.resize(size_t{1} << bits);
-    counts_.resize(size_t{1} << bits, 0);
+  EdgeCounts(const std::vector<PolygonData>& polygons, size_t positions) : first_(positions + 1, 0) {
+    size_t edges = 0;
+    for (const PolygonData& p : polygons) {
+      edges += p.corners.size();
+      for (uint32_t a : p.corners) ++first_[a + 1];
+    }
+    for (size_t i = 1; i < first_.size(); ++i) first_[i] += first_[i - 1];
+    second_.resize(edges);
+    std::vector<size_t> next(first_.begin(), first_.end() - 1);
+    for (const PolygonData& p : polygons) {
+      const size_t n = p.corners.size();
+      for (size_t i = 0; i < n; ++i) second_[next[p.corners[i]]++] = p.corners[i + 1 < n ? i + 1 : 0];
+    }
+    for (size_t a = 0; a + 1 < first_.size(); ++a) {
+      std::sort(second_.begin() + static_cast<std::ptrdiff_t>(first_[a]),
+                second_.begin() + static_cast<std::ptrdiff_t>(first_[a + 1]));
+    }
   }
 
-  void add(uint32_t a, uint32_t b) {
-    assert(added_++ < capacity_for_);
-    const size_t i = slot(key(a, b));
-    keys_[i] = key(a, b);
-    ++counts_[i];
+  int count(uint32_t a, uint32_t b) const {
+    const auto begin = second_.begin() + static_cast<std::ptrdiff_t>(first_[a]);
+    const auto end = second_.begin() + static_cast<std::ptrdiff_t>(first_[a + 1]);
+    const auto [lo, hi] = std::equal_range(begin, end, b);
+    return static_cast<int>(hi - lo);
   }
 
-  int count(uint32_t a, uint32_t b) const { return counts_[slot(key(a, b))]; }
-
-  // Calls f(a, b, count) for every edge added.
+  // Calls f(a, b, count) once for every distinct edge.
   template <class F>
   void for_each(F f) const {
-    for (size_t i = 0; i < keys_.size(); ++i) {
-      if (counts_[i] != 0) {
-        f(static_cast<uint32_t>(keys_[i] >> 32), static_cast<uint32_t>(keys_[i]), counts_[i]);
+    for (size_t a = 0; a + 1 < first_.size(); ++a) {
+      for (size_t i = first_[a]; i < first_[a + 1];) {
+        size_t j = i;
+        while (j < first_[a + 1] && second_[j] == second_[i]) ++j;
+        f(static_cast<uint32_t>(a), second_[i], static_cast<int>(j - i));
+        i = j;
       }
     }
   }
 
  private:
-  static uint64_t key(uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; }
-
-  // The slot holding `k`, or the empty one where it goes: Fibonacci hashing (the top bits of
-  // k times 2^64 / golden ratio), then linear probing. A count of 0 marks an empty slot.
-  size_t slot(uint64_t k) const {
-    const size_t mask = keys_.size() - 1;
-    size_t i = static_cast<size_t>((k * 0x9E3779B97F4A7C15ull) >> shift_);
-    while (counts_[i] != 0 && keys_[i] != k) i = (i + 1) & mask;
-    return i;
-  }
-
-  std::vector<uint64_t> keys_;
-  std::vector<int> counts_;
-  int shift_ = 0;
-  size_t capacity_for_ = 0;
-  size_t added_ = 0;
+  std::vector<size_t> first_;     // edges from position a: second_[first_[a] .. first_[a + 1])
+  std::vector<uint32_t> second_;  // their second corners, sorted within each bucket
 };
 
 }  // namespace mode13

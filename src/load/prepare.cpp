@@ -90,13 +90,7 @@ Vec3d face_normal(const MeshData& data, const PolygonData& poly) {
 // Every edge shared by exactly two polygons in opposite directions, and every position on
 // or behind every face plane (within kConvexTolerance x radius).
 bool is_closed_convex(const MeshData& data, const std::vector<Vec3d>& normals) {
-  size_t edges = 0;
-  for (const PolygonData& p : data.polygons) edges += p.corners.size();
-  EdgeCounts directed(edges);
-  for (const PolygonData& p : data.polygons) {
-    const size_t n = p.corners.size();
-    for (size_t i = 0; i < n; ++i) directed.add(p.corners[i], p.corners[i + 1 < n ? i + 1 : 0]);
-  }
+  const EdgeCounts directed(data.polygons, data.positions.size());
   bool closed = true;
   directed.for_each([&](uint32_t a, uint32_t b, int count) {
     if (count != 1 || directed.count(b, a) != 1) closed = false;
