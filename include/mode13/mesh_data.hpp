@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "mode13/mesh.hpp"  // kObjectRamp
+
 namespace mode13 {
 
 using Vec3d = std::array<double, 3>;
@@ -36,7 +38,6 @@ inline constexpr size_t kMaxPositions = 1'000'000;
 inline constexpr size_t kMaxPolygons = 1'000'000;
 
 inline constexpr int32_t kNoMaterial = -1;
-inline constexpr uint8_t kObjectRamp = 0xFF;
 
 struct PolygonData {
   std::vector<uint32_t> corners;
