@@ -9,11 +9,14 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 include(cmake/checks.cmake)  # MODE13_SANITIZE, MODE13_FUZZ
+# OFF leaves out the platform layer (window, OSMesa, GIF, GL timing) and what needs it (the
+# tests, capture, demo, bench, palette): core, loading, PNG/raw output and `mode13 render`
+# remain, which is what cross-compiles (tools/cross, cmake/toolchain-*.cmake).
+option(MODE13_BUILD_PLATFORM "Build the platform layer and the subcommands that need it" ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(PNG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # The per-frame pipeline: integer arithmetic only (tests/check_no_float.sh proves it).
 add_library(mode13_core STATIC
@@ -56,17 +59,20 @@ target_link_libraries(mode13_io PUBLIC mode13_load PNG::PNG)
 # GIF output, the overlay font. It links neither libGL nor libOSMesa: GLFW dlopens libGL,
 # offscreen_osmesa.cpp dlopens libOSMesa, and the presenter takes GL through their
 # get-proc-address, so the two sets of gl* symbols never meet (include/mode13/present.hpp).
-find_package(glfw3 3.3 CONFIG REQUIRED)
-find_package(GIF REQUIRED)
-add_library(mode13_platform STATIC
-  src/platform/presenter_gl.cpp
-  src/platform/offscreen_osmesa.cpp
-  src/platform/llvmpipe_timer.cpp
-  src/platform/window_glfw.cpp
-  src/platform/gif.cpp
-  src/platform/overlay.cpp
-  src/platform/swatch.cpp)
-target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
+if(MODE13_BUILD_PLATFORM)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  find_package(glfw3 3.3 CONFIG REQUIRED)
+  find_package(GIF REQUIRED)
+  add_library(mode13_platform STATIC
+    src/platform/presenter_gl.cpp
+    src/platform/offscreen_osmesa.cpp
+    src/platform/llvmpipe_timer.cpp
+    src/platform/window_glfw.cpp
+    src/platform/gif.cpp
+    src/platform/overlay.cpp
+    src/platform/swatch.cpp)
+  target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
+endif()
 
 # The double-precision reference renderer and the error metrics: the yardstick of
 # `mode13 bench` and of the tests. Floating point is allowed here.
@@ -76,10 +82,14 @@ add_library(mode13_reference STATIC
   src/reference/measure.cpp)
 target_link_libraries(mode13_reference PUBLIC mode13_load)
 
-add_executable(mode13 src/app/main.cpp src/app/render_command.cpp
-  src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp
-  src/app/palette_command.cpp src/app/report.cpp)
-target_link_libraries(mode13 PRIVATE mode13_io mode13_platform mode13_reference CLI11::CLI11)
+add_executable(mode13 src/app/main.cpp src/app/render_command.cpp src/app/report.cpp)
+if(MODE13_BUILD_PLATFORM)
+  target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp
+    src/app/bench_command.cpp src/app/palette_command.cpp)
+  target_link_libraries(mode13 PRIVATE mode13_platform mode13_reference)
+  target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
+endif()
+target_link_libraries(mode13 PRIVATE mode13_io CLI11::CLI11)
 # `mode13 bench` finds assets/l_prism.obj here unless given --assets.
 target_compile_definitions(mode13 PRIVATE MODE13_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 
@@ -94,7 +104,9 @@ if(benchmark_FOUND)
 endif()
 
 include(CTest)
-if(BUILD_TESTING)
+# The tests use the platform layer (OSMesa for accuracy, the presenter, capture, the demo);
+# a build without it is checked by tools/cross instead.
+if(BUILD_TESTING AND MODE13_BUILD_PLATFORM)
   add_subdirectory(tests)
 endif()
 if(MODE13_FUZZ)
