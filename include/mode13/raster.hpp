@@ -107,5 +107,10 @@ inline constexpr int kMaxFillCorners = 80;
 int span_lanes();
 int widest_span_lanes();
 void set_span_lanes(int lanes);
+// The third copy: four lanes in vector extensions alone, no intrinsics, which is what runs
+// where there is no SSE2 (i686, AArch64). set_span_plain(true) takes it in place of either
+// copy above on x86-64 too, so that tools/cross holds all three equal on one machine.
+bool span_plain();
+void set_span_plain(bool plain);
 
 }  // namespace mode13

@@ -1,5 +1,7 @@
 // `mode13 render`: draws frames of the spin animation offscreen and writes the last one.
+#include <cinttypes>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -8,6 +10,7 @@
 #include "commands.hpp"
 #include "mode13/image_io.hpp"
 #include "mode13/pipeline.hpp"
+#include "mode13/raster.hpp"
 
 namespace mode13::app {
 namespace {
@@ -43,6 +46,17 @@ std::string light_choice(const Mesh& mesh, const DrawParams& params) {
                                                                                : "per polygon centroid");
   if (mode == LightMode::Auto) out << " (distance " << distance << " < " << least << " units)";
   return out.str();
+}
+
+// 64-bit FNV-1a of the frame's 64000 index bytes, row 0 first: `render --hash`. Byte-wise
+// and unsigned (wrapping by definition), so every machine computes the same value.
+uint64_t frame_hash(const Frame& frame) {
+  uint64_t h = 0xcbf29ce484222325u;
+  for (int y = 0; y < kFrameHeight; ++y) {
+    const uint8_t* row = frame.row(y);
+    for (int x = 0; x < kFrameWidth; ++x) h = (h ^ row[x]) * 0x100000001b3u;
+  }
+  return h;
 }
 
 }  // namespace
@@ -217,6 +231,8 @@ Command add_render_command(CLI::App& app) {
     std::string out, indices;
     std::string scene_file;
     SkipOptions skips;
+    bool hash = false;
+    std::string lanes = "widest";
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand("render", "draw frames offscreen; write the last as PNG and/or raw indices");
@@ -227,10 +243,24 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(1, 10000000));
   c->add_option("--out", state->out, "PNG file for the frame (default: mode13.png when no --indices)");
   c->add_option("--indices", state->indices, "raw 64000-byte index frame");
+  c->add_flag("--hash", state->hash,
+              "print each frame's hash, \"FRAME HASH\" (64-bit FNV-1a of its 64000 indices, hex); "
+              "writes no PNG unless --out");
+  // Hidden: which copy of the span loop draws (raster.hpp), for tools/cross, which holds the
+  // three copies' frames equal. 8 needs AVX2; plain is the copy without intrinsics.
+  c->add_option("--lanes", state->lanes, "the span loop's copy: widest, 8 (AVX2), 4 (SSE2) or plain")
+      ->check(CLI::IsMember({"widest", "8", "4", "plain"}))
+      ->group("");
 
   return [state] {
     State& s = *state;
     return run_reporting("render", [&] {
+      if (s.lanes == "8" && widest_span_lanes() < 8) {
+        std::cerr << "mode13 render: --lanes 8 needs AVX2, which this processor does not have\n";
+        return kExitUsage;
+      }
+      set_span_plain(s.lanes == "plain");
+      set_span_lanes(s.lanes == "8" || s.lanes == "widest" ? widest_span_lanes() : 4);
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
@@ -239,8 +269,11 @@ Command add_render_command(CLI::App& app) {
       auto frame = std::make_unique<Frame>();
       auto depth = std::make_unique<DepthBuffer>();
       Workspace work;
-      for (int i = 0; i < s.frames; ++i) source.render(i, *frame, *depth, work);
-      if (s.out.empty() && s.indices.empty()) s.out = "mode13.png";
+      for (int i = 0; i < s.frames; ++i) {
+        source.render(i, *frame, *depth, work);
+        if (s.hash) std::printf("%d %016" PRIx64 "\n", i, frame_hash(*frame));
+      }
+      if (s.out.empty() && s.indices.empty() && !s.hash) s.out = "mode13.png";
       if (!s.out.empty()) {
         write_png(s.out, *frame, palette);
         std::cout << "wrote " << s.out << '\n';

@@ -22,7 +22,9 @@ namespace mode13 {
 namespace {
 
 // The span loop's lanes (GCC and Clang vector extensions): four, on SSE2 or in plain code,
-// or eight in the copy compiled for AVX2, which fill_convex picks at run time.
+// or eight in the copy compiled for AVX2, which fill_convex picks at run time. The plain
+// copy (no intrinsics) is what runs without SSE2 (i686, AArch64); set_span_plain forces it
+// on x86-64 too, so that one machine can hold all three copies equal (tools/cross).
 template <int kLanes>
 struct LaneTypes {
   typedef int32_t I32 __attribute__((vector_size(4 * kLanes)));
@@ -39,17 +41,25 @@ using U32v = typename LaneTypes<kLanes>::U32;
 // whatever they hold). The vectors go by reference: a 32-byte vector passed by value to or
 // from code compiled without AVX would change the calling convention (Clang refuses it).
 template <int kLanes>
-void load_pixels(const uint8_t* p, I32v<kLanes>& out) {  // plain code
+void load_pixels_plain(const uint8_t* p, I32v<kLanes>& out) {
   typename LaneTypes<kLanes>::U8 bytes;
   std::memcpy(&bytes, p, sizeof bytes);
   out = __builtin_convertvector(bytes, I32v<kLanes>);
 }
 template <int kLanes>
-void store_pixels(uint8_t* p, const I32v<kLanes>& v) {
+void store_pixels_plain(uint8_t* p, const I32v<kLanes>& v) {
   I32v<kLanes> kept = v < 0 ? 0 : v;
   kept = kept > 255 ? 255 : kept;
   const auto bytes = __builtin_convertvector(kept, typename LaneTypes<kLanes>::U8);
   std::memcpy(p, &bytes, sizeof bytes);
+}
+template <int kLanes>
+void load_pixels(const uint8_t* p, I32v<kLanes>& out) {
+  load_pixels_plain<kLanes>(p, out);
+}
+template <int kLanes>
+void store_pixels(uint8_t* p, const I32v<kLanes>& v) {
+  store_pixels_plain<kLanes>(p, v);
 }
 #if defined(__SSE2__)
 // SSE2 unpacks and packs (signed to 16 bits, then unsigned to 8: 0..255), where a vector
@@ -292,8 +302,9 @@ struct DepthPlane {
 // path with a constant shade, and both add the pixel's threshold before the shift. kLanes
 // pixels go at a time; the loop is inlined into each copy below, compiled for its lanes.
 // False when a chain ran out of edges before row_end (a polygon made slightly non-convex
-// by rounding), and the rows below were left undrawn.
-template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
+// by rounding), and the rows below were left undrawn. kPlain: the pixels loaded and stored
+// without intrinsics (the plain copy).
+template <Shading kShading, bool kDepthTest, bool kDither, int kLanes, bool kPlain = false>
 [[gnu::always_inline]] inline bool fill_rows(Chain& left, Chain& right, int row, int row_end,
                                              FillStyle style, Frame& frame, DepthBuffer* depth,
                                              const DepthPlane& plane) {
@@ -390,8 +401,13 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes>
             s_group += s_group_step;
           }
           I32 old_pixels;
-          load_pixels<kLanes>(pixels + x, old_pixels);
-          store_pixels<kLanes>(pixels + x, draw ? color : old_pixels);
+          if constexpr (kPlain) {
+            load_pixels_plain<kLanes>(pixels + x, old_pixels);
+            store_pixels_plain<kLanes>(pixels + x, draw ? color : old_pixels);
+          } else {
+            load_pixels<kLanes>(pixels + x, old_pixels);
+            store_pixels<kLanes>(pixels + x, draw ? color : old_pixels);
+          }
         }
       }
     }
@@ -410,6 +426,13 @@ bool fill_rows_4(Chain& left, Chain& right, int row, int row_end, FillStyle styl
                  DepthBuffer* depth, const DepthPlane& plane) {
   return fill_rows<kShading, kDepthTest, kDither, 4>(left, right, row, row_end, style, frame, depth, plane);
 }
+#if defined(__SSE2__)
+template <Shading kShading, bool kDepthTest, bool kDither>
+bool fill_rows_plain(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
+                     DepthBuffer* depth, const DepthPlane& plane) {
+  return fill_rows<kShading, kDepthTest, kDither, 4, true>(left, right, row, row_end, style, frame, depth, plane);
+}
+#endif
 #if defined(__x86_64__)
 template <Shading kShading, bool kDepthTest, bool kDither>
 __attribute__((target("avx2"))) bool fill_rows_8(Chain& left, Chain& right, int row, int row_end,
@@ -437,6 +460,7 @@ bool processor_has_avx2() {
 // so no static initialiser elsewhere can see it unset; atomic, so that a fill on another
 // thread is no data race (each polygon reads it once).
 std::atomic<int> chosen_lanes{0};
+std::atomic<bool> chosen_plain{false};  // set_span_plain
 
 // fill_convex's whole-frame test (raster.hpp), for a polygon whose extent already reaches
 // every edge of the frame: the centres of the frame's four corner pixels strictly inside
@@ -474,6 +498,8 @@ void set_span_lanes(int lanes) {
   assert(lanes == 4 || lanes == widest_span_lanes());
   chosen_lanes.store(lanes == 8 && !processor_has_avx2() ? 4 : lanes, std::memory_order_relaxed);
 }
+bool span_plain() { return chosen_plain.load(std::memory_order_relaxed); }
+void set_span_plain(bool plain) { chosen_plain.store(plain, std::memory_order_relaxed); }
 
 bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth) {
@@ -513,8 +539,15 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
 
   const bool gouraud = style.shading == Shading::Gouraud;
   const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
-  const bool eight_lanes = span_lanes() == 8;
+  const bool plain = span_plain();
+  const bool eight_lanes = !plain && span_lanes() == 8;
   auto rows = [&]<Shading kShading, bool kDepthTest>() {
+#if defined(__SSE2__)
+    if (plain)
+      return style.dither
+                 ? fill_rows_plain<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
+                 : fill_rows_plain<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+#endif
 #if defined(__x86_64__)
     if (eight_lanes)
       return style.dither
