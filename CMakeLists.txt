@@ -86,10 +86,11 @@ add_executable(mode13 src/app/main.cpp src/app/render_command.cpp src/app/report
 if(MODE13_BUILD_PLATFORM)
   target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp
     src/app/bench_command.cpp src/app/palette_command.cpp)
-  target_link_libraries(mode13 PRIVATE mode13_platform mode13_reference)
+  target_link_libraries(mode13 PRIVATE mode13_platform)
   target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
 endif()
-target_link_libraries(mode13 PRIVATE mode13_io CLI11::CLI11)
+# mode13_reference: the bench's yardstick, and its quality settings for render --quality.
+target_link_libraries(mode13 PRIVATE mode13_io mode13_reference CLI11::CLI11)
 # `mode13 bench` finds assets/l_prism.obj here unless given --assets.
 target_compile_definitions(mode13 PRIVATE MODE13_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 

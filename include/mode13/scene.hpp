@@ -33,6 +33,8 @@ struct SceneOptions {
   int ramp = 1;
   std::string palette_path;       // empty: the built-in palette
   bool fit = true;
+  Quality quality;                // the pipeline's run-time knobs (quality.hpp); default: none moved
+  int pos_bits = kPosBits;        // the mesh's position fraction bits (PrepareOptions)
 };
 
 // The spin animation of DESIGN.md: frame i is at yaw + 0.7 i and pitch + 0.45 i degrees.

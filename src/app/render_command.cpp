@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "mode13/image_io.hpp"
+#include "mode13/measure.hpp"
 #include "mode13/pipeline.hpp"
 #include "mode13/raster.hpp"
 
@@ -233,6 +234,7 @@ Command add_render_command(CLI::App& app) {
     SkipOptions skips;
     bool hash = false;
     std::string lanes = "widest";
+    std::string quality;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand("render", "draw frames offscreen; write the last as PNG and/or raw indices");
@@ -246,6 +248,11 @@ Command add_render_command(CLI::App& app) {
   c->add_flag("--hash", state->hash,
               "print each frame's hash, \"FRAME HASH\" (64-bit FNV-1a of its 64000 indices, hex); "
               "writes no PNG unless --out");
+  std::vector<std::string> settings;
+  for (const Setting& setting : standard_settings()) settings.push_back(setting.name);
+  c->add_option("--quality", state->quality, "one of mode13 bench's quality settings, by its name (default: default)")
+      ->check(CLI::IsMember(settings))
+      ->excludes(c->get_option("--scene"));
   // Hidden: which copy of the span loop draws (raster.hpp), for tools/cross, which holds the
   // three copies' frames equal. 8 needs AVX2; plain is the copy without intrinsics.
   c->add_option("--lanes", state->lanes, "the span loop's copy: widest, 8 (AVX2), 4 (SSE2) or plain")
@@ -261,6 +268,11 @@ Command add_render_command(CLI::App& app) {
       }
       set_span_plain(s.lanes == "plain");
       set_span_lanes(s.lanes == "8" || s.lanes == "widest" ? widest_span_lanes() : 4);
+      for (const Setting& setting : standard_settings())
+        if (setting.name == s.quality) {
+          s.scene.quality = setting.quality;
+          s.scene.pos_bits = setting.pos_bits;
+        }
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);

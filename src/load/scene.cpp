@@ -40,7 +40,8 @@ Mesh load_scene_mesh(const SceneOptions& options, Warnings& warnings) {
     data = load_obj(options.mesh_path, warnings);
     if (options.fit) fit_unit(data);
   }
-  Mesh mesh = prepare_mesh(data, {.vertex_normals = options.shading == Shading::Gouraud});
+  Mesh mesh = prepare_mesh(data, {.vertex_normals = options.shading == Shading::Gouraud,
+                                  .pos_bits = options.pos_bits});
   // The pipeline's one range limit (scene_in_range): the farthest point of the object from
   // the camera, radius + distance, within kMaxCoord units in every direction.
   DrawParams params;
@@ -71,6 +72,7 @@ DrawParams draw_params(const SceneOptions& options, int frame_index) {
   p.shading = options.shading;
   p.ambient = options.ambient;
   p.ramp = options.ramp;
+  p.quality = options.quality;
   p.light.kind = options.light_kind;
   const auto [x, y, z] = options.light;
   if (options.light_kind == LightKind::Sun) {
