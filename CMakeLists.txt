@@ -40,6 +40,14 @@ add_library(mode13_load STATIC
   src/load/scene.cpp
   src/load/scene_file.cpp)
 target_link_libraries(mode13_load PUBLIC mode13_core)
+# What is computed here in double (fitting, normals, shapes, degrees to angles) is rounded
+# into the pipeline's fixed point, so it must round alike on every machine (README, "The
+# same frame everywhere"): no fused multiply-add (GCC contracts a*b+c by default in GNU
+# mode, and AArch64 has FMA), and on 32-bit x86 SSE2 doubles, not the x87's 80-bit registers.
+target_compile_options(mode13_load PRIVATE -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(i.86|x86)$")
+  target_compile_options(mode13_load PRIVATE -msse2 -mfpmath=sse)
+endif()
 # Ramp specs are TOML (toml++). The built-in palette is assets/palettes/default.toml,
 # embedded at configure time as a string literal in a generated header (CMake re-runs when
 # the file changes).
