@@ -5,6 +5,7 @@
 #include <random>
 
 #include "mode13/fixed.hpp"
+#include "mode13/int128.hpp"
 
 using namespace mode13;
 
@@ -79,4 +80,47 @@ TEST(Fixed, IsqrtBracketsLargeNumbers) {
   EXPECT_EQ(isqrt(~uint64_t{0}), 0xFFFFFFFFu);
   EXPECT_EQ(isqrt(uint64_t{0xFFFFFFFF} * 0xFFFFFFFF), 0xFFFFFFFFu);
   EXPECT_EQ(isqrt(uint64_t{0xFFFFFFFF} * 0xFFFFFFFF - 1), 0xFFFFFFFEu);
+}
+
+// PortableInt128, what 32-bit targets use for Int128, against the compiler's __int128 word
+// for word: sums, differences, products, truncating quotients and remainders, comparisons,
+// on operands of every magnitude and both signs (products of two int64 and more).
+TEST(Fixed, PortableInt128IsInt128WordForWord) {
+  __extension__ typedef __int128 Native;
+  __extension__ typedef unsigned __int128 NativeU;
+  auto words = [](Native n) {
+    const auto u = static_cast<NativeU>(n);
+    return std::pair{static_cast<uint64_t>(u >> 64), static_cast<uint64_t>(u)};
+  };
+  auto words_of = [](PortableInt128 p) { return std::pair{p.high_word(), p.low_word()}; };
+  auto portable = [&](Native n) { return PortableInt128::from_words(words(n).first, words(n).second); };
+  std::mt19937_64 rng(15);
+  auto operand = [&] {  // a product of up to two int64 of random magnitude, either sign
+    const auto a = static_cast<int64_t>(rng()) >> (rng() % 64);
+    const auto b = static_cast<int64_t>(rng()) >> (rng() % 64);
+    return rng() % 3 == 0 ? Native{a} : Native{a} * b;
+  };
+  for (int i = 0; i < 200000; ++i) {
+    const Native a = operand(), b = operand();
+    const PortableInt128 pa = portable(a), pb = portable(b);
+    ASSERT_EQ(words_of(pa + pb), words(a + b));
+    ASSERT_EQ(words_of(pa - pb), words(a - b));
+    ASSERT_EQ(words_of(-pa), words(-a));
+    const auto ua = static_cast<NativeU>(a), ub = static_cast<NativeU>(b);
+    ASSERT_EQ(words_of(pa * pb), words(static_cast<Native>(ua * ub)));  // modulo 2^128
+    ASSERT_EQ(pa < pb, a < b);
+    ASSERT_EQ(pa == pb, a == b);
+    ASSERT_EQ(pa <= 0, a <= 0);
+    if (b != 0) {
+      ASSERT_EQ(words_of(pa / pb), words(a / b)) << static_cast<int64_t>(a) << " / " << static_cast<int64_t>(b);
+      ASSERT_EQ(words_of(pa % pb), words(a % b));
+    }
+  }
+  // From int64 and back, the extremes included.
+  for (const int64_t v : {int64_t{0}, int64_t{-1}, INT64_MIN, INT64_MAX}) {
+    ASSERT_EQ(words_of(PortableInt128(v)), words(Native{v}));
+    ASSERT_EQ(static_cast<int64_t>(PortableInt128(v)), v);
+  }
+  EXPECT_EQ(static_cast<int32_t>(PortableInt128(-7) / 2), -3);  // truncates toward zero
+  EXPECT_EQ(static_cast<int32_t>(PortableInt128(-7) % 2), -1);
 }

@@ -18,10 +18,10 @@
 #include <array>
 #include <cassert>
 
+#include "mode13/int128.hpp"  // Int128: __int128, or two words where there is none (i686)
+
 namespace mode13 {
 namespace {
-
-__extension__ typedef __int128 Int128;
 
 // The view-space clip planes, one bit each; a distance >= 0 is inside.
 enum ClipPlane : uint8_t {

@@ -540,7 +540,7 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   const bool gouraud = style.shading == Shading::Gouraud;
   const DepthPlane plane = depth != nullptr ? DepthPlane(v, count, sub) : DepthPlane();
   const bool plain = span_plain();
-  const bool eight_lanes = !plain && span_lanes() == 8;
+  [[maybe_unused]] const bool eight_lanes = !plain && span_lanes() == 8;  // x86-64 only
   auto rows = [&]<Shading kShading, bool kDepthTest>() {
 #if defined(__SSE2__)
     if (plain)
