@@ -378,8 +378,8 @@ TEST(Raster, DepthKeysStayWithinTheCornersRange) {
   EXPECT_GT(checked, 100000);
 }
 
-// The span loop's four- and eight-lane copies (raster.hpp) draw the same pixels and leave the
-// same depth keys, for every fill style: overlapping random polygons, some beyond the
+// The span loop's four- and eight-lane copies and the plain one (raster.hpp) draw the same
+// pixels and leave the same depth keys, for every fill style: overlapping random polygons, some beyond the
 // screen's edges, flat and Gouraud, dithered or not, with and without the depth test, at
 // every sub-pixel and shade precision.
 TEST(Raster, FourAndEightLaneSpansDrawTheSame) {
@@ -424,13 +424,20 @@ TEST(Raster, FourAndEightLaneSpansDrawTheSame) {
     };
     auto frame4 = std::make_unique<Frame>(), frame8 = std::make_unique<Frame>();
     auto depth4 = std::make_unique<DepthBuffer>(), depth8 = std::make_unique<DepthBuffer>();
+    auto frame_plain = std::make_unique<Frame>();
+    auto depth_plain = std::make_unique<DepthBuffer>();
     draw(4, *frame4, *depth4);
     draw(widest_span_lanes(), *frame8, *depth8);
     ASSERT_EQ(span_lanes(), 8);
+    set_span_plain(true);
+    draw(4, *frame_plain, *depth_plain);
+    set_span_plain(false);
     for (int p = 0; p < kFramePixels; ++p) {
       drawn += frame4->pixels[p] != 7;
       ASSERT_EQ(frame4->pixels[p], frame8->pixels[p]) << "trial " << trial << " pixel " << p;
       ASSERT_EQ(depth4->depth[p], depth8->depth[p]) << "trial " << trial << " pixel " << p;
+      ASSERT_EQ(frame4->pixels[p], frame_plain->pixels[p]) << "plain, trial " << trial << " pixel " << p;
+      ASSERT_EQ(depth4->depth[p], depth_plain->depth[p]) << "plain, trial " << trial << " pixel " << p;
     }
   }
   EXPECT_GT(drawn, 400 * 2000);
