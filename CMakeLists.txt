@@ -38,7 +38,8 @@ add_library(mode13_load STATIC
   src/load/ramp_spec.cpp
   src/load/live_palette.cpp
   src/load/scene.cpp
-  src/load/scene_file.cpp)
+  src/load/scene_file.cpp
+  src/load/materials.cpp)
 target_link_libraries(mode13_load PUBLIC mode13_core)
 # What is computed here in double (fitting, normals, shapes, degrees to angles) is rounded
 # into the pipeline's fixed point, so it must round alike on every machine (README, "The
