@@ -80,6 +80,14 @@ file(READ assets/palettes/default.toml MODE13_DEFAULT_PALETTE_SPEC)
 configure_file(cmake/default_palette_spec.hpp.in
                generated/mode13_generated/default_palette_spec.hpp @ONLY)
 target_include_directories(mode13_load PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# What is computed here in double (fitting, normals, shapes, degrees to angles) is rounded
+# into the pipeline's fixed point, so it must round alike on every machine (README, "The
+# same frame everywhere"): no fused multiply-add (GCC contracts a*b+c by default in GNU
+# mode, and AArch64 has FMA), and on 32-bit x86 SSE2 doubles, not the x87's 80-bit registers.
+target_compile_options(mode13_load PRIVATE -ffp-contract=off)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(i.86|x86)$")
+  target_compile_options(mode13_load PRIVATE -msse2 -mfpmath=sse)
+endif()
 
 # Files out: PNG (libpng) and raw frames.
 mode13_library(io src/io/image_io.cpp)
@@ -96,14 +104,13 @@ target_link_libraries(mode13_reference PUBLIC mode13_load)
 set(mode13_exported core load io reference)
 
 # Platform: the presenter (OpenGL, shared), its two targets (GLFW window, OSMesa offscreen),
-# GIF output, the overlay font, and the executable built on them. It links neither libGL nor
+# GIF output, the overlay font, and the subcommands built on them. It links neither libGL nor
 # libOSMesa: GLFW dlopens libGL, offscreen_osmesa.cpp dlopens libOSMesa, and the presenter
 # takes GL through their get-proc-address, so the two sets of gl* symbols never meet
-# (include/mode13/present.hpp). Everything that needs a platform library is in this block.
+# (include/mode13/present.hpp).
 if(MODE13_BUILD_PLATFORM)
   find_package(glfw3 3.3 CONFIG REQUIRED)
   find_package(GIF REQUIRED)
-  find_package(CLI11 CONFIG REQUIRED)
   mode13_library(platform
     src/platform/presenter_gl.cpp
     src/platform/offscreen_osmesa.cpp
@@ -114,20 +121,29 @@ if(MODE13_BUILD_PLATFORM)
     src/platform/swatch.cpp)
   target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
   list(APPEND mode13_exported platform)
-
-  add_executable(mode13 src/app/main.cpp src/app/render_command.cpp
-    src/app/capture_command.cpp src/app/demo_command.cpp src/app/bench_command.cpp
-    src/app/palette_command.cpp src/app/report.cpp src/app/data_dir.cpp)
-  mode13_target_defaults(mode13)
-  target_link_libraries(mode13 PRIVATE mode13_io mode13_platform mode13_reference CLI11::CLI11)
-  # Run-time files (`mode13 bench`'s l_prism.obj) are found relative to the executable:
-  # installed, DATADIR/mode13 as seen from BINDIR; in the build tree, share/mode13 next to it
-  # (copied there from assets/ below). Never a path of the machine that built it.
-  file(RELATIVE_PATH mode13_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
-       ${CMAKE_INSTALL_FULL_DATADIR}/mode13)
-  target_compile_definitions(mode13 PRIVATE
-    MODE13_DATA_FROM_BIN="${mode13_data_from_bin}")
 endif()
+
+# The executable. Without the platform layer it is `mode13 render` alone (the other
+# subcommands say they are not in this build, exit 2): what cross-compiles (tools/cross,
+# cmake/toolchain-*.cmake).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(mode13 src/app/main.cpp src/app/render_command.cpp src/app/report.cpp
+  src/app/data_dir.cpp)
+mode13_target_defaults(mode13)
+if(MODE13_BUILD_PLATFORM)
+  target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp
+    src/app/bench_command.cpp src/app/palette_command.cpp)
+  target_link_libraries(mode13 PRIVATE mode13_platform)
+  target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
+endif()
+# mode13_reference: the bench's yardstick, and its quality settings for render --quality.
+target_link_libraries(mode13 PRIVATE mode13_io mode13_reference CLI11::CLI11)
+# Run-time files (`mode13 bench`'s l_prism.obj) are found relative to the executable:
+# installed, DATADIR/mode13 as seen from BINDIR; in the build tree, share/mode13 next to it
+# (copied there from assets/ below). Never a path of the machine that built it.
+file(RELATIVE_PATH mode13_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/mode13)
+target_compile_definitions(mode13 PRIVATE MODE13_DATA_FROM_BIN="${mode13_data_from_bin}")
 
 # The run-time files: the OBJ meshes and their materials, palettes and scene files of
 # assets/ (not the font's source art, which is compiled in). Copied into the build tree's
