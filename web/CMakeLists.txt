@@ -63,6 +63,7 @@ add_library(mode13_load STATIC
   ${root}/src/load/shapes.cpp
   ${root}/src/load/prepare.cpp
   ${root}/src/load/palette.cpp
+  ${root}/src/load/palette_effects.cpp
   ${root}/src/load/ramp_spec.cpp
   ${root}/src/load/live_palette.cpp
   ${root}/src/load/scene.cpp
@@ -101,6 +102,8 @@ add_library(mode13_reference STATIC
   ${root}/src/reference/error_metrics.cpp
   ${root}/src/reference/measure.cpp)
 target_link_libraries(mode13_reference PUBLIC mode13_load)
+# render --quality names the bench's settings (measure.hpp).
+target_link_libraries(mode13 PRIVATE mode13_reference)
 add_executable(mode13_bench ${root}/src/web/bench.cpp)
 target_link_libraries(mode13_bench PRIVATE mode13_reference)
 target_link_options(mode13_bench PRIVATE -sALLOW_MEMORY_GROWTH=1 -sENVIRONMENT=node
