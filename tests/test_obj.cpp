@@ -826,7 +826,8 @@ TEST(Materials, MalformedLibrariesNameFileLineAndWhatWasExpected) {
   EXPECT_EQ(mtl_error_of("newmtl A\nKd\n"), "m.mtl:2: `Kd` with 0 numbers " + expected);
   EXPECT_EQ(mtl_error_of("Kd 1 1 1\n"), "m.mtl:1: `Kd` before any `newmtl` (expected `newmtl NAME` first)");
   EXPECT_EQ(mtl_error_of("newmtl   \n"), "m.mtl:1: `newmtl` without a name (expected `newmtl NAME`)");
-  EXPECT_EQ(mtl_error_of(std::string("newmtl A\nKd 1 1 1\nNs 1\0\n", 26)),
+  const char binary[] = "newmtl A\nKd 1 1 1\nNs 1\0\n";  // a NUL on line 3
+  EXPECT_EQ(mtl_error_of(std::string(binary, sizeof binary - 1)),
             "m.mtl:3: binary data (a NUL byte) (expected a text MTL file)");
   EXPECT_TRUE(contains(mtl_error_of("\x89PNG\r\n\x1a\n"), "m.mtl:2: binary data (control character 26)"));
   // Not errors: comments, other keys, numbers at the ends of the range.
