@@ -598,3 +598,39 @@ TEST(Raster, TheFanRuleCoversWhatEdgeAndSpanCovers) {
     }
   }
 }
+
+// Tiny polygons (a few pixel centres) take each drawn pixel's shade from its exact
+// barycentric weights in its fan triangle: the level is the exact plane's at the centre,
+// rounded, but where the plane lies within the one truncation of a level's boundary.
+TEST(Raster, TinyPolygonsShadeEachPixelByTheExactPlane) {
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> u(0, 1);
+  int checked = 0;
+  for (int t = 0; t < 5000; ++t) {
+    std::vector<ScreenVertex> v = random_convex(rng, 4 + 312 * u(rng), 4 + 192 * u(rng), 0.4 + 1.6 * u(rng), 3 + t % 2);
+    if (!convex_clockwise(v)) continue;
+    for (ScreenVertex& c : v) c.shade = static_cast<int32_t>(u(rng) * (kMaxShade + 0.4) * kShadeOne);
+    FillStyle style{Shading::Gouraud, 16, 0};
+    auto frame = std::make_unique<Frame>();
+    frame->clear(0);
+    fill_convex(v.data(), static_cast<int>(v.size()), style, *frame, nullptr);
+    // The fan triangle (0, i, i + 1) holding a centre, and the plane's value there.
+    auto area = [](const ScreenVertex& a, const ScreenVertex& b, double px, double py) {
+      return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
+    };
+    for (int p = 0; p < kFramePixels; ++p) {
+      if (frame->pixels[p] == 0) continue;
+      const double px = (p % kFrameWidth + 0.5) * kSubpixelOne, py = (p / kFrameWidth + 0.5) * kSubpixelOne;
+      const int i = v.size() == 4 && area(v[2], v[0], px, py) > 0 ? 2 : 1;  // E_20 < 0: (0, 2, 3)
+      const ScreenVertex &a = v[0], &b = v[i], &c = v[i + 1];
+      const double whole = area(a, b, c.x, c.y);
+      const double wb = area(c, a, px, py) / whole, wc = area(a, b, px, py) / whole;
+      const double shade = (a.shade + (b.shade - a.shade) * wb + (c.shade - a.shade) * wc) / kShadeOne;
+      if (std::abs(shade - std::floor(shade) - 0.5) < 1e-3) continue;  // on a boundary
+      const int want = 16 + std::clamp(static_cast<int>(std::floor(shade + 0.5)), 0, kMaxShade);
+      ASSERT_EQ(frame->pixels[p], want) << "polygon " << t << " pixel " << p % kFrameWidth << "," << p / kFrameWidth;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 3000);
+}

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <climits>
 #include <cassert>
 #include <cstdlib>
 #include <cstring>
@@ -450,6 +451,19 @@ struct SmallPolygon {
   int32_t z, z_x, z_y, z_low, z_high;  // depth plane and its range (depth test)
 };
 
+// Whether no lane of a mask is set.
+template <typename Mask>
+[[gnu::always_inline]] inline bool is_empty(const Mask& m) {
+  constexpr int kLanes = sizeof m / sizeof m[0];
+  if constexpr (kLanes == 8) {
+    const auto halves = __builtin_shufflevector(m, m, 0, 1, 2, 3) | __builtin_shufflevector(m, m, 4, 5, 6, 7);
+    return is_empty(halves);
+  } else {
+    const auto pairs = m | __builtin_shufflevector(m, m, 2, 3, 0, 1);
+    return (pairs[0] | pairs[1]) == 0;
+  }
+}
+
 // The fill of a SmallPolygon (its setup: small_polygon below), kLanes pixels at a time in
 // groups from the bounding box's first column (moved left where the groups would leave the
 // row); lanes outside the polygon write back what they read. Each pixel's values are
@@ -484,8 +498,13 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
 #undef MODE13_AT
 #undef MODE13_GROUP
   const int shade_bits = style.shade_bits;
-  const U32 half = U32{} + (uint32_t{1} << (shade_bits - 1));
+  if constexpr (kShading == Shading::Gouraud) {  // rounding's half added once, not per pixel
+    const uint32_t half = uint32_t{1} << (shade_bits - 1);
+    s0 += half;
+    s1 += half;
+  }
   const I32 flat = I32{} + (style.base + style.flat_shade);
+  const I32 base = I32{} + style.base;
   for (int row = p.row_begin; row < p.row_end; ++row) {
     uint8_t* pixels = frame.row(row) + x_start;
     int32_t* zrow = nullptr;
@@ -508,10 +527,10 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
       I32 color = flat;
       if constexpr (kShading == Shading::Gouraud) {
         const U32 shade = reinterpret_cast<I32>(a_diag) >= 0 ? a_s0 : a_s1;
-        I32 level = reinterpret_cast<I32>(shade + half) >> shade_bits;
+        I32 level = reinterpret_cast<I32>(shade) >> shade_bits;
         level = level < 0 ? 0 : level;
         level = level > kMaxShade ? kMaxShade : level;
-        color = level + style.base;
+        color = level + base;
         a_diag += g_diag;
         a_s0 += g_s0;
         a_s1 += g_s1;
@@ -543,38 +562,47 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   }
 }
 
+// A triangle's or quad's corners 1..3 from corner 0, and its fan triangles' areas, x y' - x' y
+// (< 0 for a front face): area1 of (0, 1, 2), area2 of (0, 2, 3) (0 for a triangle). False
+// unless it is convex and clockwise: a quad is convex exactly when each diagonal has the
+// other two corners on its two sides (or on it), the areas (0, 1, 2), (0, 2, 3) and
+// (1, 2, 3), (1, 3, 0) all <= 0 and not all zero.
+struct FanCorners {
+  int64_t x1, y1, x2, y2, x3, y3, area1, area2;
+};
+bool fan_corners(const ScreenVertex* v, int count, FanCorners& c) {
+  const ScreenVertex &v0 = v[0], &v1 = v[1], &v2 = v[2], &v3 = v[count == 4 ? 3 : 0];
+  c.x1 = int64_t{v1.x} - v0.x, c.y1 = int64_t{v1.y} - v0.y;
+  c.x2 = int64_t{v2.x} - v0.x, c.y2 = int64_t{v2.y} - v0.y;
+  c.x3 = int64_t{v3.x} - v0.x, c.y3 = int64_t{v3.y} - v0.y;
+  c.area1 = c.x1 * c.y2 - c.x2 * c.y1;
+  c.area2 = 0;
+  if (count == 3) return c.area1 < 0;
+  c.area2 = c.x2 * c.y3 - c.x3 * c.y2;
+  const int64_t area3 = (c.x2 - c.x1) * (c.y3 - c.y1) - (c.x3 - c.x1) * (c.y2 - c.y1);
+  const int64_t area4 = c.x1 * c.y3 - c.x3 * c.y1;
+  return c.area1 <= 0 && c.area2 <= 0 && area3 <= 0 && area4 <= 0 && c.area1 + c.area2 != 0;
+}
+
 // The set-up of a SmallPolygon from corners whose extent is below kSmallPixels each way and
 // whose bounding box of pixel centres (clipped to the frame) is [column_begin, column_end)
 // x [row_begin, row_end). False, and the fill is left to the edge walker, for a polygon
 // that is not convex and clockwise (rounding can bend a nearly straight run of corners the
 // wrong way; the walker's rule for those is its own), and for slivers whose shade or depth
 // planes are too steep for the ranges below.
-//   Convex: a quad is convex exactly when each diagonal has the other two corners on its
-//   two sides (or on it): the fan areas (0, 1, 2), (0, 2, 3) and (1, 2, 3), (1, 3, 0) all
-//   of a front face's sign (<= 0 here) and not all zero.
+//   Convex: fan_corners.
 //   Planes: shade (Gouraud) per fan triangle (DESIGN.md: GL's fan from corner 0), depth
 //   through the larger triangle (as the walker's DepthPlane); per pixel and per row steps
 //   truncated toward zero, the value at the box's first centre exact to the step's
 //   truncation. Keys are kept to the corners' range at each pixel.
-bool small_polygon(const ScreenVertex* v, int count, FillStyle style, bool depth_test,
-                   SmallPolygon& p) {
+bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, FillStyle style,
+                   bool depth_test, SmallPolygon& p) {
   const int sub = style.subpixel_bits;
   const int64_t one = int64_t{1} << sub, half = one / 2;
   const int64_t px = int64_t{p.column_begin} * one + half, py = int64_t{p.row_begin} * one + half;
   const ScreenVertex &v0 = v[0], &v1 = v[1], &v2 = v[2], &v3 = v[count == 4 ? 3 : 0];
-  const int64_t x1 = int64_t{v1.x} - v0.x, y1 = int64_t{v1.y} - v0.y;
-  const int64_t x2 = int64_t{v2.x} - v0.x, y2 = int64_t{v2.y} - v0.y;
-  const int64_t x3 = int64_t{v3.x} - v0.x, y3 = int64_t{v3.y} - v0.y;
-  const int64_t area1 = x1 * y2 - x2 * y1;  // (0, 1, 2), < 0 for a front face
-  int64_t area2 = 0;                        // (0, 2, 3)
-  if (count == 4) {
-    area2 = x2 * y3 - x3 * y2;
-    const int64_t area3 = (x2 - x1) * (y3 - y1) - (x3 - x1) * (y2 - y1);  // (1, 2, 3)
-    const int64_t area4 = x1 * y3 - x3 * y1;                              // (1, 3, 0) = (0, 1, 3)
-    if (area1 > 0 || area2 > 0 || area3 > 0 || area4 > 0 || area1 + area2 == 0) return false;
-  } else if (area1 >= 0) {
-    return false;
-  }
+  const int64_t x1 = c.x1, y1 = c.y1, x2 = c.x2, y2 = c.y2, x3 = c.x3, y3 = c.y3;
+  const int64_t area1 = c.area1, area2 = c.area2;
   const int64_t ox = px - v0.x, oy = py - v0.y;  // the box's first centre from corner 0
   // Edge a -> b, its corners at (ax, ay), (bx, by) from corner 0. In int32: corners within
   // kSmallPixels of each other and the centre within a pixel of the box (the bound above).
@@ -643,6 +671,87 @@ bool small_polygon(const ScreenVertex* v, int count, FillStyle style, bool depth
     if (z < -(int64_t{1} << 30) || z > (int64_t{1} << 30)) return false;
   }
   return true;
+}
+
+// Tiny polygons, whose bounding box holds at most kTinyCentres pixel centres (the heavy
+// meshes' usual one to four pixels): there the planes' set-up would cost more than the
+// pixels. The small path's edge functions, stepped centre by centre in scalar code, and each
+// drawn pixel's shade and depth from its barycentric weights, which are those edge
+// functions: value = v0 + ((v1 - v0) E_20 + (v2 - v0) E_01) / -area1 in the fan triangle
+// (0, 1, 2), and (v2 - v0) E_30 - (v3 - v0) E_20 over -area2 in (0, 2, 3); the diagonal's
+// centres (E_20 = 0) go to (0, 1, 2), as on the small path. The weights are exact, so the
+// value is the plane's at the centre truncated once. Ranges as the small path's: |E| < 2^30,
+// shades and keys within 2^30, numerators below 2^62.
+constexpr int kTinyCentres = 16;
+
+template <Shading kShading, bool kDepthTest>
+void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle style,
+               Frame& frame, DepthBuffer* depth, int column_begin, int column_end, int row_begin,
+               int row_end) {
+  const int sub = style.subpixel_bits;
+  const int32_t one = int32_t{1} << sub;
+  // The box's first centre from corner 0; corners 1..3 from corner 0 (a triangle's corner 3
+  // is corner 0: its edge 2 -> 3 is 2 -> 0, and 3 -> 0 no edge, inside everywhere).
+  const int32_t ox = static_cast<int32_t>((int64_t{column_begin} << sub) + one / 2 - v[0].x);
+  const int32_t oy = static_cast<int32_t>((int64_t{row_begin} << sub) + one / 2 - v[0].y);
+  const int32_t x1 = static_cast<int32_t>(c.x1), y1 = static_cast<int32_t>(c.y1);
+  const int32_t x2 = static_cast<int32_t>(c.x2), y2 = static_cast<int32_t>(c.y2);
+  const int32_t x3 = static_cast<int32_t>(c.x3), y3 = static_cast<int32_t>(c.y3);
+  // Edge a -> b at the first centre, biased by the top-left rule so that inside is >= 0:
+  // the bias is 0 on a left or top edge (or no edge), -1 on the others.
+  auto bias = [](int32_t dx, int32_t dy) { return (dy > 0 || (dy == 0 && dx <= 0)) - 1; };
+  const int32_t b0 = bias(x1, y1), b1 = bias(x2 - x1, y2 - y1), b2 = bias(x3 - x2, y3 - y2), b3 = bias(-x3, -y3);
+  int32_t row_e0 = y1 * ox - x1 * oy + b0;
+  int32_t row_e1 = (y2 - y1) * (ox - x1) - (x2 - x1) * (oy - y1) + b1;
+  int32_t row_e2 = (y3 - y2) * (ox - x2) - (x3 - x2) * (oy - y2) + b2;
+  int32_t row_e3 = -y3 * (ox - x3) + x3 * (oy - y3) + b3;
+  int32_t row_d = x2 * oy - y2 * ox;  // E_20, unbiased
+  const int32_t e0_x = y1 * one, e1_x = (y2 - y1) * one, e2_x = (y3 - y2) * one, e3_x = -y3 * one;
+  const int32_t e0_y = -x1 * one, e1_y = (x1 - x2) * one, e2_y = (x2 - x3) * one, e3_y = x3 * one;
+  const int32_t d_x = -y2 * one, d_y = x2 * one;
+  const int64_t area_a = -c.area1, area_b = -c.area2;
+  // Which fan triangle a centre's values come from: (0, 1, 2) where E_20 >= 0, unless one
+  // of them has no area.
+  const int32_t a_from = area_a == 0 ? INT32_MAX : area_b == 0 ? INT32_MIN : 0;  // (|E| < 2^30)
+  const ScreenVertex& v3 = v[count == 4 ? 3 : 0];
+  const int32_t z_low = std::min(std::min(v[0].depth, v[1].depth), std::min(v[2].depth, v3.depth));
+  const int32_t z_high = std::max(std::max(v[0].depth, v[1].depth), std::max(v[2].depth, v3.depth));
+  const int32_t half = int32_t{1} << (style.shade_bits - 1);
+  const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
+  for (int row = row_begin; row < row_end; ++row) {
+    int32_t e0 = row_e0, e1 = row_e1, e2 = row_e2, e3 = row_e3, d = row_d;
+    uint8_t* pixels = frame.row(row);
+    for (int column = column_begin; column < column_end; ++column) {
+      if ((e0 | e1 | e2 | e3) >= 0) {
+        // The centre's fan triangle (0, b, c), its weights for b and c, and its area.
+        const bool in_a = d >= a_from;
+        const ScreenVertex& vb = in_a ? v[1] : v[2];
+        const ScreenVertex& vc = in_a ? v[2] : v3;
+        const int64_t wb = in_a ? d : e3 - b3, wc = in_a ? e0 - b0 : -d;
+        const int64_t area = in_a ? area_a : area_b;
+        auto value = [&](int32_t f0, int32_t fb, int32_t fc) {
+          return f0 + static_cast<int32_t>((int64_t{fb - f0} * wb + int64_t{fc - f0} * wc) / area);
+        };
+        bool draw = true;
+        if constexpr (kDepthTest) {
+          const int32_t key = std::clamp(value(v[0].depth, vb.depth, vc.depth), z_low, z_high);
+          int32_t& old = depth->row(row)[column];
+          draw = key > old;
+          if (draw) old = key;
+        }
+        if (draw) {
+          uint8_t color = flat;
+          if constexpr (kShading == Shading::Gouraud) {
+            const int32_t shade = value(v[0].shade, vb.shade, vc.shade);
+            color = static_cast<uint8_t>(style.base + std::clamp((shade + half) >> style.shade_bits, 0, kMaxShade));
+          }
+          pixels[column] = color;
+        }
+      }
+      e0 += e0_x, e1 += e1_x, e2 += e2_x, e3 += e3_x, d += d_x;
+    }
+    row_e0 += e0_y, row_e1 += e1_y, row_e2 += e2_y, row_e3 += e3_y, row_d += d_y;
+  }
 }
 
 template <Shading kShading, bool kDepthTest>
@@ -871,10 +980,24 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   if (style.small && !style.dither && count <= 4 && (fan || !gouraud) &&
       int64_t{v[rightmost].x} - v[leftmost].x < (int64_t{kSmallPixels} << sub) &&
       int64_t{v[bottom].y} - v[top].y < (int64_t{kSmallPixels} << sub)) {
+    FanCorners c;
+    const bool convex = fan_corners(v, count, c);
+    const int columns = static_cast<int>(column_end - column_begin);
+    if (convex && columns * (row_end - row_begin) <= kTinyCentres) {
+      const int b = static_cast<int>(column_begin), e = static_cast<int>(column_end);
+      if (depth != nullptr) {
+        if (gouraud) fill_tiny<Shading::Gouraud, true>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
+        else fill_tiny<Shading::Flat, true>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
+      } else {
+        if (gouraud) fill_tiny<Shading::Gouraud, false>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
+        else fill_tiny<Shading::Flat, false>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
+      }
+      return false;  // smaller than the frame
+    }
     SmallPolygon p;
     p.column_begin = static_cast<int>(column_begin), p.column_end = static_cast<int>(column_end);
     p.row_begin = row_begin, p.row_end = row_end;
-    if (small_polygon(v, count, style, depth != nullptr, p)) {
+    if (convex && small_polygon(v, count, c, style, depth != nullptr, p)) {
       const bool plain = span_plain();
       auto draw = [&]<Shading kShading, bool kDepthTest>() {
 #if defined(__SSE2__)
