@@ -130,3 +130,13 @@ if(Python3_FOUND)
                    $<TARGET_FILE:mode13> ${PROJECT_SOURCE_DIR}/build-web)
   set_tests_properties(web_page_matches_capture PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# Issue 16: docs that stay true. Every `mode13 ...` line shown in README.md and docs/*.md
+# runs (in a scratch folder) and exits as shown; synopses name only options --help lists;
+# every relative link and #anchor resolves.
+if(Python3_FOUND)
+  add_test(NAME docs_commands_and_links
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
+                   $<TARGET_FILE:mode13> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_commands_and_links PROPERTIES LABELS docs TIMEOUT 300)
+endif()
