@@ -114,6 +114,8 @@ def check_synopsis(exe, command, help_cache):
     """An empty string when the synopsis's subcommand and options exist, else why not."""
     words = command.split()[1:]
     path = []
+    if "" not in help_cache:
+        help_cache[""] = options_of(exe, [])
     while words and re.fullmatch(r"[a-z][a-z-]*", words[0]):
         trial = path + [words[0]]
         key = " ".join(trial)
@@ -123,7 +125,7 @@ def check_synopsis(exe, command, help_cache):
             break
         path = trial
         words = words[1:]
-    if not path:
+    if not path and words and not words[0].startswith("-"):
         return "no such subcommand"
     known = help_cache[" ".join(path)]
     unknown = [o for o in re.findall(r"(?<![\w-])(--[a-z][a-z0-9-]*)", command) if o not in known]
@@ -160,7 +162,7 @@ def run_command(folder, command, comment):
                            text=True, timeout=TIMEOUT_S)
     except subprocess.TimeoutExpired:
         return f"still running after {TIMEOUT_S} s"
-    tail = (r.stderr.strip().splitlines() or [""])[-1]
+    tail = (r.stderr.strip().splitlines() or [""])[0]  # CLI11 and mode13 say what first
     if demo and expected == 0:
         if r.returncode == 1 and "no display" in r.stderr:
             return ""
