@@ -81,8 +81,8 @@ configure_file(cmake/default_palette_spec.hpp.in
                generated/mode13_generated/default_palette_spec.hpp @ONLY)
 target_include_directories(mode13_load PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # What is computed here in double (fitting, normals, shapes, degrees to angles) is rounded
-# into the pipeline's fixed point, so it must round alike on every machine (README, "The
-# same frame everywhere"): no fused multiply-add (GCC contracts a*b+c by default in GNU
+# into the pipeline's fixed point, so it must round alike on every machine (docs/accuracy.md,
+# "The same frame everywhere"): no fused multiply-add (GCC contracts a*b+c by default in GNU
 # mode, and AArch64 has FMA), and on 32-bit x86 SSE2 doubles, not the x87's 80-bit registers.
 target_compile_options(mode13_load PRIVATE -ffp-contract=off)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(i.86|x86)$")

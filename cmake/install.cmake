@@ -29,7 +29,8 @@ foreach(f IN LISTS mode13_data)
   get_filename_component(dir ${f} DIRECTORY)
   install(FILES assets/${f} DESTINATION ${CMAKE_INSTALL_DATADIR}/mode13/${dir})
 endforeach()
-install(FILES README.md docs/guide.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs FILES_MATCHING PATTERN "*.md" PATTERN "*.png" PATTERN "*.gif")
 
 # The CMake package: mode13Config.cmake (finds the dependencies), its version file, and the
 # exported targets mode13::core, ::load, ::io, ::reference, ::platform.

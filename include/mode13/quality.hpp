@@ -2,8 +2,8 @@
 // mode13/quality.hpp — the engine's quality knobs: run-time settings of the one pipeline
 // (never a copy of it per setting). The defaults are the engine's own rules, and frames
 // drawn with Quality{} are the frames the engine always drew, except that a point light
-// near an object is now taken per position (LightMode::Auto); README.md ("Fast and
-// accurate") gives the measurements they were chosen from (`mode13 bench`).
+// near an object is now taken per position (LightMode::Auto); docs/accuracy.md ("Run time
+// against error") gives the measurements they were chosen from (`mode13 bench`).
 //
 // CONVENTIONS
 //   subpixel_bits   fraction bits of the projected screen coordinates, kMinSubpixelBits..

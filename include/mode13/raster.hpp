@@ -31,7 +31,7 @@
 
 namespace mode13 {
 
-inline constexpr int kSubpixelBits = 6;  // chosen from mode13 bench: README "Fast and accurate"
+inline constexpr int kSubpixelBits = 6;  // chosen from mode13 bench: docs/accuracy.md
 inline constexpr int32_t kSubpixelOne = int32_t{1} << kSubpixelBits;
 inline constexpr int kShadeBits = 16;
 inline constexpr int32_t kShadeOne = int32_t{1} << kShadeBits;

@@ -1,6 +1,6 @@
 #pragma once
 // mode13/scene_file.hpp — scene files: several objects, one light, the ambient shade and the
-// background, in TOML (README.md, "Scene files"). Load time only: floating point is allowed.
+// background, in TOML (docs/scenes.md). Load time only: floating point is allowed.
 //
 // CONVENTIONS
 //   The camera is DESIGN.md's: at the origin looking down -z, x right, y up. Positions are

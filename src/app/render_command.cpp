@@ -126,7 +126,7 @@ void add_scene_options(CLI::App& c, SceneOptions& o) {
 
 void add_scene_file_option(CLI::App& c, std::string& path, bool positional) {
   CLI::Option* scene = c.add_option(positional ? "scene,--scene" : "--scene", path,
-                                    "TOML scene file: several objects, a light (README.md)");
+                                    "TOML scene file: several objects, a light (docs/scenes.md)");
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance",
                            "--light", "--sun", "--ambient", "--ramp", "--material", "--palette", "--no-fit"})
     scene->excludes(c.get_option(name));

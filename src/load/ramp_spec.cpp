@@ -357,7 +357,7 @@ Palette build_palette(const RampSpec& spec) {
 }
 
 std::string format_ramp_spec(const RampSpec& spec) {
-  std::string out = "# mode13 ramp spec: 16 ramps, shade 0 darkest (README: Palettes)\n";
+  std::string out = "# mode13 ramp spec: 16 ramps, shade 0 darkest (docs/palettes.md)\n";
   format_options(spec.global, out);
   for (const RampDef& r : spec.ramps) {
     out += "\n[[ramp]]\nname = " + quoted(r.name) + "\n";
