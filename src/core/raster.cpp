@@ -716,7 +716,11 @@ void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle 
   const ScreenVertex& v3 = v[count == 4 ? 3 : 0];
   const int32_t z_low = std::min(std::min(v[0].depth, v[1].depth), std::min(v[2].depth, v3.depth));
   const int32_t z_high = std::max(std::max(v[0].depth, v[1].depth), std::max(v[2].depth, v3.depth));
-  const int32_t half = int32_t{1} << (style.shade_bits - 1);
+  // Corner values from corner 0's, in locals: a pixel store may alias the corners.
+  const int64_t z0 = v[0].depth, dz1 = v[1].depth - z0, dz2 = v[2].depth - z0, dz3 = v3.depth - z0;
+  const int64_t s0 = v[0].shade, ds1 = v[1].shade - s0, ds2 = v[2].shade - s0, ds3 = v3.shade - s0;
+  const int shade_bits = style.shade_bits, base = style.base;
+  const int64_t half = int64_t{1} << (shade_bits - 1);
   const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
   for (int row = row_begin; row < row_end; ++row) {
     int32_t e0 = row_e0, e1 = row_e1, e2 = row_e2, e3 = row_e3, d = row_d;
@@ -725,16 +729,12 @@ void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle 
       if ((e0 | e1 | e2 | e3) >= 0) {
         // The centre's fan triangle (0, b, c), its weights for b and c, and its area.
         const bool in_a = d >= a_from;
-        const ScreenVertex& vb = in_a ? v[1] : v[2];
-        const ScreenVertex& vc = in_a ? v[2] : v3;
         const int64_t wb = in_a ? d : e3 - b3, wc = in_a ? e0 - b0 : -d;
         const int64_t area = in_a ? area_a : area_b;
-        auto value = [&](int32_t f0, int32_t fb, int32_t fc) {
-          return f0 + static_cast<int32_t>((int64_t{fb - f0} * wb + int64_t{fc - f0} * wc) / area);
-        };
         bool draw = true;
         if constexpr (kDepthTest) {
-          const int32_t key = std::clamp(value(v[0].depth, vb.depth, vc.depth), z_low, z_high);
+          const int64_t z = z0 + ((in_a ? dz1 : dz2) * wb + (in_a ? dz2 : dz3) * wc) / area;
+          const int32_t key = static_cast<int32_t>(std::clamp<int64_t>(z, z_low, z_high));
           int32_t& old = depth->row(row)[column];
           draw = key > old;
           if (draw) old = key;
@@ -742,8 +742,8 @@ void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle 
         if (draw) {
           uint8_t color = flat;
           if constexpr (kShading == Shading::Gouraud) {
-            const int32_t shade = value(v[0].shade, vb.shade, vc.shade);
-            color = static_cast<uint8_t>(style.base + std::clamp((shade + half) >> style.shade_bits, 0, kMaxShade));
+            const int64_t shade = s0 + ((in_a ? ds1 : ds2) * wb + (in_a ? ds2 : ds3) * wc) / area;
+            color = static_cast<uint8_t>(base + std::clamp<int64_t>((shade + half) >> shade_bits, 0, kMaxShade));
           }
           pixels[column] = color;
         }
