@@ -66,6 +66,7 @@ class Yardstick {
   std::vector<ReferenceFrame> reference_;      // the seed's edge-and-span Gouraud
   std::vector<ReferenceFrame> reference_fan_;  // GL's fan (GouraudRule::Fan), drawn when first asked
   const ReferenceFrame& reference(size_t pose, GouraudRule rule);
+  ReferenceScene reference_scene(const Vec3d& pose, bool fan) const;
   std::vector<std::pair<int, Mesh>> meshes_;
 };
 

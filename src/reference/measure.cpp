@@ -28,19 +28,23 @@ Vec3d turn(const Mat3& r, const Vec3d& n) {
 }  // namespace
 
 Yardstick::Yardstick(MeasureScene scene) : scene_(std::move(scene)) {
-  for (const Vec3d& pose : scene_.poses) {
-    ReferenceScene r;
-    r.mesh = &scene_.mesh;
-    r.shading = scene_.shading;
-    r.yaw = pose[0];
-    r.pitch = pose[1];
-    r.roll = pose[2];
-    r.distance = scene_.distance;
-    r.light_kind = scene_.light_kind == LightKind::Sun ? ReferenceLight::Sun : ReferenceLight::Point;
-    r.light = scene_.light;
-    r.ambient = scene_.ambient;
-    reference_.push_back(render_reference(r));
-  }
+  for (const Vec3d& pose : scene_.poses) reference_.push_back(render_reference(reference_scene(pose, false)));
+}
+
+// The reference renderer's scene of one pose, under GL's fan rule or the edge-and-span rule.
+ReferenceScene Yardstick::reference_scene(const Vec3d& pose, bool fan) const {
+  ReferenceScene r;
+  r.mesh = &scene_.mesh;
+  r.shading = scene_.shading;
+  r.yaw = pose[0];
+  r.pitch = pose[1];
+  r.roll = pose[2];
+  r.distance = scene_.distance;
+  r.light_kind = scene_.light_kind == LightKind::Sun ? ReferenceLight::Sun : ReferenceLight::Point;
+  r.light = scene_.light;
+  r.ambient = scene_.ambient;
+  r.fan = fan;
+  return r;
 }
 
 // The reference of pose i under the setting's Gouraud rule: each rule is measured against
@@ -48,20 +52,7 @@ Yardstick::Yardstick(MeasureScene scene) : scene_(std::move(scene)) {
 const ReferenceFrame& Yardstick::reference(size_t pose, GouraudRule rule) {
   if (rule == GouraudRule::EdgeAndSpan || scene_.shading != Shading::Gouraud) return reference_[pose];
   if (reference_fan_.empty()) {
-    for (const Vec3d& p : scene_.poses) {
-      ReferenceScene r;
-      r.mesh = &scene_.mesh;
-      r.shading = scene_.shading;
-      r.yaw = p[0];
-      r.pitch = p[1];
-      r.roll = p[2];
-      r.distance = scene_.distance;
-      r.light_kind = scene_.light_kind == LightKind::Sun ? ReferenceLight::Sun : ReferenceLight::Point;
-      r.light = scene_.light;
-      r.ambient = scene_.ambient;
-      r.fan = true;
-      reference_fan_.push_back(render_reference(r));
-    }
+    for (const Vec3d& p : scene_.poses) reference_fan_.push_back(render_reference(reference_scene(p, true)));
   }
   return reference_fan_[pose];
 }
