@@ -48,8 +48,13 @@ configure_file(cmake/version.hpp.in ${MODE13_GENERATED_INCLUDE}/mode13/version.h
 mode13_library(core
   src/core/angle.cpp
   src/core/vec.cpp
+  src/core/transform.cpp
+  src/core/light.cpp
+  src/core/clip.cpp
+  src/core/cull.cpp
   src/core/raster.cpp
-  src/core/pipeline.cpp)
+  src/core/pipeline.cpp
+  src/core/scene.cpp)
 target_include_directories(mode13_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${MODE13_GENERATED_INCLUDE}>

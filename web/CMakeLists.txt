@@ -52,8 +52,13 @@ configure_file(${root}/cmake/default_palette_spec.hpp.in
 add_library(mode13_core STATIC
   ${root}/src/core/angle.cpp
   ${root}/src/core/vec.cpp
+  ${root}/src/core/transform.cpp
+  ${root}/src/core/light.cpp
+  ${root}/src/core/clip.cpp
+  ${root}/src/core/cull.cpp
   ${root}/src/core/raster.cpp
-  ${root}/src/core/pipeline.cpp)
+  ${root}/src/core/pipeline.cpp
+  ${root}/src/core/scene.cpp)
 target_include_directories(mode13_core PUBLIC ${root}/include)
 
 add_library(mode13_load STATIC

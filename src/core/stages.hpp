@@ -1,0 +1,157 @@
+#pragma once
+// src/core/stages.hpp — internal (not installed): what the core's stages hand one another.
+//
+//   transform.cpp  positions -> view space, clip-plane flags, screen (project)
+//   light.cpp      the light in the normals' space -> shades (flat, Gouraud)
+//   clip.cpp       a polygon against the planes its corners are outside of
+//   cull.cpp       an object's bounding sphere against the view (back faces: pipeline.cpp)
+//   pipeline.cpp   one object's polygons through the stages, into the fill (raster.cpp)
+//   scene.cpp      several objects into one frame
+//
+// The helpers that the polygon loop inlined when the stages shared one file (project, the
+// shades, light_from) are inline here, so that it still does.
+#include <algorithm>
+#include <cassert>
+#include <cstdint>
+
+#include "mode13/pipeline.hpp"
+
+namespace mode13::detail {
+
+// The view-space clip planes, one bit each; a distance >= 0 is inside.
+enum ClipPlane : uint8_t {
+  kClipNear = 1 << 0,
+  kClipLeft = 1 << 1,
+  kClipRight = 1 << 2,
+  kClipTop = 1 << 3,
+  kClipBottom = 1 << 4,
+};
+inline constexpr int kClipPlanes = 5;
+// Each clip adds at most one corner to a convex polygon.
+static_assert(kMaxPolygonCorners + kClipPlanes <= kMaxFillCorners);
+static_assert((kGuardPixels + kFrameWidth / 2) * kSubpixelOne + 1 < kMaxScreenCoord);
+
+// The guard band's half-width, in the units of focal * coordinate (kFocalBits pixels x
+// position units: the guard planes do not depend on the position format).
+inline constexpr int64_t kGuardScale = kGuardPixels << kFocalBits;
+
+// The quality settings as the front end uses them (quality.hpp), fixed for one frame.
+struct Camera {
+  int32_t near_z = kNearZ;  // the near plane, the mesh's pos_bits
+  int subpixel_bits = kSubpixelBits;
+};
+
+// A length of kPosBits in the mesh's pos_bits, rounded to nearest.
+inline int64_t to_pos_bits(int64_t v, int pos_bits) {
+  return pos_bits == kPosBits ? v : shift_round(v, kPosBits - pos_bits);
+}
+
+// --- transform.cpp
+
+// The object's centre in the mesh's format, rounded symmetrically about the camera.
+Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params);
+
+// The vertex stage: every position into work.view (R p + origin), the planes it is outside
+// of into work.outside (all 0 when all_inside), and, when inside all of them, its screen
+// position into work.screen.
+void transform_positions(const Mesh& mesh, const Mat3& r, Vec3Pos origin, const Camera& camera,
+                         bool all_inside, Workspace& work);
+
+// The signed distance of p from a clip plane (one ClipPlane bit), in focal * position units
+// (the near plane: position units); >= 0 inside.
+int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera);
+
+// Screen position (sub-pixel) and depth key of a point in front of the near plane. x/z is
+// the same number in any position format, so only the sub-pixel bits enter.
+inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
+  const int64_t depth = -int64_t{p.z};
+  assert(depth >= camera.near_z);
+  const int sub = camera.subpixel_bits;
+  const int64_t per_subpixel = depth << (kFocalBits - sub);
+  ScreenVertex s;
+  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round(kFocalX * p.x, per_subpixel));
+  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round(kFocalY * p.y, per_subpixel));
+  s.depth = static_cast<int32_t>(int64_t{kDepthNear} * camera.near_z / depth);
+  return s;
+}
+
+// --- light.cpp
+
+// shade = ambient + 15 max(0, n.l), from n.l in Q24: rounded to a whole shade (flat) or to
+// shade_bits of fraction (Gouraud, and flat when dithered), clamped to 15 either way.
+inline int flat_shade(int64_t n_dot_l, int ambient) {
+  const int64_t lit = shift_round(kMaxShade * std::max<int64_t>(n_dot_l, 0), 2 * kQ12Bits);
+  return static_cast<int>(std::min<int64_t>(ambient + lit, kMaxShade));
+}
+
+inline int32_t gouraud_shade(int64_t n_dot_l, int ambient, int shade_bits) {
+  const int64_t lit =
+      shift_round(kMaxShade * std::max<int64_t>(n_dot_l, 0), 2 * kQ12Bits - shade_bits);
+  return static_cast<int32_t>(
+      std::min<int64_t>((int64_t{ambient} << shade_bits) + lit, int64_t{kMaxShade} << shade_bits));
+}
+
+// The light as the shading sees it (Quality::light_mode and normal_mode): in object space,
+// where the normals are as loaded, or in view space, where they are turned by R.
+struct Lighting {
+  Vec3Q12 uniform;           // the one light vector: a sun, or a point light per object
+  bool per_polygon = false;  // a point light taken at each polygon's centroid
+  bool per_vertex = false;   // a point light taken at each position (Gouraud)
+  int64_t point[3] = {};     // the point light in the normals' space, the mesh's pos_bits
+};
+
+// The Lighting of one object for one frame (LightMode::Auto decided: light.cpp).
+Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_position,
+                       const Quality& quality, const Mesh& mesh, bool gouraud);
+
+// The unit vector from p (the normals' space, the mesh's pos_bits) towards the point light;
+// the per-object vector should p be the light itself.
+inline Vec3Q12 light_from(const Lighting& lighting, int64_t x, int64_t y, int64_t z) {
+  const int64_t dx = lighting.point[0] - x, dy = lighting.point[1] - y, dz = lighting.point[2] - z;
+  if (dx == 0 && dy == 0 && dz == 0) return lighting.uniform;
+  return normalize_q12(dx, dy, dz);
+}
+
+// The Gouraud shade of position i (shade_bits of fraction): the light per object or per
+// position, at positions[i] (the normals' space, the mesh's pos_bits).
+int32_t shade_position(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                       const Lighting& lighting, const Vec3Pos* positions, size_t i);
+
+// The Gouraud shades of the positions: in work.vertex_shade, or, with a cache and the
+// light in object space, kept in the cache and recomputed only when its key changes
+// (reused tells which). With a light per position (a square root each) they are computed
+// lazily, position by position as drawn polygons ask for them (known[i] != 0 once shade i
+// is there), so that the positions only culled faces use are never lit; else all at once
+// (known is null).
+struct VertexShades {
+  int32_t* shade = nullptr;
+  uint8_t* known = nullptr;
+};
+VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                           const Lighting& lighting, const Vec3Pos* positions, Workspace& work,
+                           ShadeCache* cache, bool& reused);
+
+// --- clip.cpp
+
+struct ClipVertex {
+  Vec3Pos p;
+  int32_t shade = 0;
+};
+
+// Sutherland-Hodgman against one plane (a ClipPlane bit): in[0..count) clipped into out[];
+// returns the corners written (at most count + 1).
+int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out, const Camera& camera);
+
+// --- pipeline.cpp
+
+// check_mesh as a bool, for assert.
+bool mesh_is_valid(const Mesh& mesh);
+
+// draw_mesh; with all_inside (object_bounds is Inside) the per-position clip tests are
+// skipped, since every one would find the position inside; with a cache, the Gouraud shades
+// are kept there and reused while their key holds (SceneSkips::relight).
+DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& frame,
+                            DepthBuffer& depth, Workspace& work, bool all_inside,
+                            ShadeCache* cache);
+
+}  // namespace mode13::detail
