@@ -54,7 +54,7 @@ Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params);
 // The vertex stage: every position into work.view (R p + origin), the planes it is outside
 // of into work.outside (all 0 when all_inside), and, when inside all of them, its screen
 // position into work.screen.
-void transform_positions(const Mesh& mesh, const Mat3& r, Vec3Pos origin, const Camera& camera,
+void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
                          bool all_inside, Workspace& work);
 
 // The signed distance of p from a clip plane (one ClipPlane bit), in focal * position units

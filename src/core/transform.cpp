@@ -58,8 +58,11 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera) {
   }
 }
 
-void transform_positions(const Mesh& mesh, const Mat3& r, Vec3Pos origin, const Camera& camera,
+void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
                          bool all_inside, Workspace& work) {
+  // Copies of our own: the stores to work (int32, as the entries are) could otherwise alias
+  // the matrix, and its entries would be read again for every position.
+  const Mat3 r = rotation;
   const size_t count = mesh.positions.size();
   work.view.resize(count);
   work.screen.resize(count);
