@@ -119,7 +119,7 @@ struct Workspace {
   std::vector<Vec3Pos> view;            // view-space positions
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
   std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits
-  std::vector<uint8_t> vertex_shade_known;  // which of them are computed (lazy: pipeline.cpp)
+  std::vector<uint8_t> vertex_shade_known;  // which of them are computed (lazy: light.cpp)
   std::vector<uint8_t> outside;         // clip planes each position is outside of
   std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
   bool last_frame_covered = false;      // render_scene's last frame (SceneSkips::background)
@@ -159,7 +159,7 @@ Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode);
 // LightMode::Auto with the point light at least auto_light_distance(mesh) from the object's
 // centre (as carried into the normals' space). Then, and only then, is the one vector within
 // half a shade of the per-position one at every position and polygon centroid of the
-// object (pipeline.cpp has the proof); otherwise Auto takes it per position (Gouraud) or
+// object (light.cpp has the proof); otherwise Auto takes it per position (Gouraud) or
 // per polygon centroid (flat), as LightMode::PerVertex does.
 bool light_per_object(const Mesh& mesh, const DrawParams& params);
 

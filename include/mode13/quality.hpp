@@ -22,7 +22,7 @@
 //                   polygon), Auto (default) as PerVertex unless the light is so far from
 //                   the object (distance >= kAutoLightRatio x its radius, with margins) that
 //                   the per-object vector is provably within half a shade of the per-position
-//                   one everywhere on it: then as PerObject (pipeline.cpp, auto_per_object).
+//                   one everywhere on it: then as PerObject (light.cpp, auto_per_object).
 //                   A sun is the same vector everywhere, so it ignores this.
 //   normal_mode     LightInObjectSpace: the light is turned into object space by R^T and no
 //                   normal is rotated (default). RotateNormals: each normal is turned into
@@ -53,7 +53,7 @@ enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex, Auto };
 
 // LightMode::Auto takes one vector per object when the light is at least this many object
 // radii (widened for rounding) from the object's centre: 15 x 1.0002 / 32 < 0.47 shade of
-// geometry, and the rest of half a shade for rounding (pipeline.cpp).
+// geometry, and the rest of half a shade for rounding (light.cpp).
 inline constexpr int kAutoLightRatio = 32;
 enum class NormalMode : uint8_t { LightInObjectSpace, RotateNormals, RotateAndRenormalize };
 enum class GouraudRule : uint8_t { Fan, EdgeAndSpan };
