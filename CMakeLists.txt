@@ -19,6 +19,7 @@ if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYP
 endif()
 include(GNUInstallDirs)
 include(cmake/checks.cmake)  # MODE13_SANITIZE, MODE13_FUZZ
+include(cmake/sources.cmake)  # the libraries' source lists
 
 # Every mode13 target: C++20 (public: the headers need it) and, inside mode13 only, warnings.
 function(mode13_target_defaults target)
@@ -45,16 +46,7 @@ configure_file(cmake/version.hpp.in ${MODE13_GENERATED_INCLUDE}/mode13/version.h
 
 # The per-frame pipeline: integer arithmetic only (tests/check_no_float.sh proves it), and no
 # platform header (tests/check_core_headers.sh).
-mode13_library(core
-  src/core/angle.cpp
-  src/core/vec.cpp
-  src/core/transform.cpp
-  src/core/light.cpp
-  src/core/clip.cpp
-  src/core/cull.cpp
-  src/core/raster.cpp
-  src/core/pipeline.cpp
-  src/core/scene.cpp)
+mode13_library(core ${mode13_core_sources})
 target_include_directories(mode13_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${MODE13_GENERATED_INCLUDE}>
@@ -62,19 +54,7 @@ target_include_directories(mode13_core PUBLIC
 
 # Loading: OBJ files, built-in shapes, fitting, normals, palettes, scene options.
 # Floating point is allowed here.
-mode13_library(load
-  src/load/files.cpp
-  src/load/obj.cpp
-  src/load/clean.cpp
-  src/load/shapes.cpp
-  src/load/prepare.cpp
-  src/load/palette.cpp
-  src/load/palette_effects.cpp
-  src/load/ramp_spec.cpp
-  src/load/live_palette.cpp
-  src/load/scene.cpp
-  src/load/scene_file.cpp
-  src/load/materials.cpp)
+mode13_library(load ${mode13_load_sources})
 target_link_libraries(mode13_load PUBLIC mode13_core)
 # Ramp specs are TOML (toml++). The built-in palette is assets/palettes/default.toml,
 # embedded at configure time as a string literal in a generated header (CMake re-runs when
@@ -100,10 +80,7 @@ target_link_libraries(mode13_io PUBLIC mode13_load PNG::PNG)
 
 # The double-precision reference renderer and the error metrics: the yardstick of
 # `mode13 bench` and of the tests. Floating point is allowed here.
-mode13_library(reference
-  src/reference/reference.cpp
-  src/reference/error_metrics.cpp
-  src/reference/measure.cpp)
+mode13_library(reference ${mode13_reference_sources})
 target_link_libraries(mode13_reference PUBLIC mode13_load)
 
 set(mode13_exported core load io reference)
@@ -116,14 +93,10 @@ set(mode13_exported core load io reference)
 if(MODE13_BUILD_PLATFORM)
   find_package(glfw3 3.3 CONFIG REQUIRED)
   find_package(GIF REQUIRED)
-  mode13_library(platform
-    src/platform/presenter_gl.cpp
+  mode13_library(platform ${mode13_presenter_sources}
     src/platform/offscreen_osmesa.cpp
     src/platform/llvmpipe_timer.cpp
-    src/platform/window_glfw.cpp
-    src/platform/gif.cpp
-    src/platform/overlay.cpp
-    src/platform/swatch.cpp)
+    src/platform/gif.cpp)
   target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
   list(APPEND mode13_exported platform)
 endif()

@@ -1,8 +1,8 @@
 # The browser build (issue 17): the demo, its loop, the core and loading compiled by
 # Emscripten into mode13.js + mode13.wasm beside web/index.html. Its own project, configured
 # by tools/web through emcmake, so the native build's options and packages are untouched.
-# The source lists follow the top-level CMakeLists.txt's libraries; the web build leaves out
-# what the browser has no use for (OSMesa, GIF, the reference renderer, bench and capture).
+# The libraries' source lists are the native build's (cmake/sources.cmake); the web build
+# leaves out what the browser has no use for (OSMesa, GIF, capture and the native bench).
 cmake_minimum_required(VERSION 3.25)
 project(mode13_web LANGUAGES CXX)
 if(NOT EMSCRIPTEN)
@@ -16,6 +16,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
+include(${root}/cmake/sources.cmake)
+foreach(list mode13_core_sources mode13_load_sources mode13_reference_sources mode13_presenter_sources)
+  list(TRANSFORM ${list} PREPEND ${root}/)
+endforeach()
 
 # The span loop's lanes: plain code (scalar wasm), or WebAssembly SIMD (-msimd128), with
 # -msse2 too so that raster.cpp's SSE2 copy compiles to the same wasm SIMD instructions.
@@ -49,42 +53,16 @@ file(READ ${root}/assets/palettes/default.toml MODE13_DEFAULT_PALETTE_SPEC)
 configure_file(${root}/cmake/default_palette_spec.hpp.in
                generated/mode13_generated/default_palette_spec.hpp @ONLY)
 
-add_library(mode13_core STATIC
-  ${root}/src/core/angle.cpp
-  ${root}/src/core/vec.cpp
-  ${root}/src/core/transform.cpp
-  ${root}/src/core/light.cpp
-  ${root}/src/core/clip.cpp
-  ${root}/src/core/cull.cpp
-  ${root}/src/core/raster.cpp
-  ${root}/src/core/pipeline.cpp
-  ${root}/src/core/scene.cpp)
+add_library(mode13_core STATIC ${mode13_core_sources})
 target_include_directories(mode13_core PUBLIC ${root}/include)
 
-add_library(mode13_load STATIC
-  ${root}/src/load/files.cpp
-  ${root}/src/load/obj.cpp
-  ${root}/src/load/clean.cpp
-  ${root}/src/load/shapes.cpp
-  ${root}/src/load/prepare.cpp
-  ${root}/src/load/palette.cpp
-  ${root}/src/load/palette_effects.cpp
-  ${root}/src/load/ramp_spec.cpp
-  ${root}/src/load/live_palette.cpp
-  ${root}/src/load/scene.cpp
-  ${root}/src/load/scene_file.cpp
-  ${root}/src/load/materials.cpp
-  ${root}/src/web/image_io_web.cpp)
+add_library(mode13_load STATIC ${mode13_load_sources} ${root}/src/web/image_io_web.cpp)
 target_link_libraries(mode13_load PUBLIC mode13_core)
 target_include_directories(mode13_load PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(mode13_load SYSTEM PUBLIC ${headers})
 
 # The presenter in its GLES 3.0 dialect (WebGL 2), the window through Emscripten's GLFW.
-add_library(mode13_platform STATIC
-  ${root}/src/platform/presenter_gl.cpp
-  ${root}/src/platform/window_glfw.cpp
-  ${root}/src/platform/overlay.cpp
-  ${root}/src/platform/swatch.cpp)
+add_library(mode13_platform STATIC ${mode13_presenter_sources})
 target_compile_definitions(mode13_platform PRIVATE MODE13_GLES=1)
 target_link_libraries(mode13_platform PUBLIC mode13_load)
 
@@ -102,10 +80,7 @@ file(GLOB_RECURSE embedded CONFIGURE_DEPENDS ${root}/assets/*)
 set_property(TARGET mode13 APPEND PROPERTY LINK_DEPENDS ${embedded})  # relink when they change
 
 # render_frame timed on the bench's scenes, run by Node: tools/web --bench.
-add_library(mode13_reference STATIC
-  ${root}/src/reference/reference.cpp
-  ${root}/src/reference/error_metrics.cpp
-  ${root}/src/reference/measure.cpp)
+add_library(mode13_reference STATIC ${mode13_reference_sources})
 target_link_libraries(mode13_reference PUBLIC mode13_load)
 # render --quality names the bench's settings (measure.hpp).
 target_link_libraries(mode13 PRIVATE mode13_reference)
