@@ -439,8 +439,8 @@ static_assert(2 * int64_t{(kSmallPixels + 9) << kMaxSubpixelBits} * (kSmallPixel
 constexpr int64_t kMaxShadeStep = int64_t{1} << 45;
 constexpr int64_t kMaxKeyStep = (int64_t{1} << 29) / (kSmallPixels + 16);
 
-// (No member initialisers: small_polygon sets every member the fill reads, and a polygon's
-// worth of zeroing was a tenth of the set-up.)
+// (No member initialisers: small_polygon sets every member the fill reads, so none is
+// written twice.)
 struct SmallPolygon {
   int column_begin, column_end, row_begin, row_end;
   // At the bounding box's first pixel centre, and the steps per column and per row (all
