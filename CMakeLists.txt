@@ -75,7 +75,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(i.86|x86)$")
 endif()
 
 # Files out: PNG (libpng) and raw frames.
-mode13_library(io src/io/image_io.cpp)
+mode13_library(io src/io/image_io.cpp ${mode13_frame_file_sources})
 target_link_libraries(mode13_io PUBLIC mode13_load PNG::PNG)
 
 # The double-precision reference renderer and the error metrics: the yardstick of

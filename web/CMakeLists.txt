@@ -17,7 +17,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 include(${root}/cmake/sources.cmake)
-foreach(list mode13_core_sources mode13_load_sources mode13_reference_sources mode13_presenter_sources)
+foreach(list mode13_core_sources mode13_load_sources mode13_frame_file_sources mode13_reference_sources
+             mode13_presenter_sources)
   list(TRANSFORM ${list} PREPEND ${root}/)
 endforeach()
 
@@ -56,7 +57,8 @@ configure_file(${root}/cmake/default_palette_spec.hpp.in
 add_library(mode13_core STATIC ${mode13_core_sources})
 target_include_directories(mode13_core PUBLIC ${root}/include)
 
-add_library(mode13_load STATIC ${mode13_load_sources} ${root}/src/web/image_io_web.cpp)
+add_library(mode13_load STATIC ${mode13_load_sources} ${mode13_frame_file_sources}
+  ${root}/src/web/image_io_web.cpp)
 target_link_libraries(mode13_load PUBLIC mode13_core)
 target_include_directories(mode13_load PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(mode13_load SYSTEM PUBLIC ${headers})

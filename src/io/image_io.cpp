@@ -1,5 +1,5 @@
-// image_io.cpp — frames to PNG (libpng) and raw index files, always through a temporary
-// file and a rename.
+// image_io.cpp — RGB images to PNG by libpng, always through a temporary file and a rename.
+// Frames (through their palette) and raw index files: frame_files.cpp.
 #include "mode13/image_io.hpp"
 
 #include <fcntl.h>
@@ -89,17 +89,6 @@ bool encode_png(PngState& state, const uint8_t* rgb, int width, int height) {
 
 }  // namespace
 
-void write_png(const std::string& path, const Frame& frame, const Palette& palette) {
-  std::vector<uint8_t> rgb(static_cast<size_t>(kFramePixels) * 3);
-  for (int i = 0; i < kFramePixels; ++i) {
-    const Rgb c = palette.colors[frame.pixels[i]];
-    rgb[3 * i + 0] = c.r;
-    rgb[3 * i + 1] = c.g;
-    rgb[3 * i + 2] = c.b;
-  }
-  write_png_rgb(path, rgb.data(), kFrameWidth, kFrameHeight);
-}
-
 void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int height) {
   if (rgb == nullptr || width <= 0 || height <= 0) {
     fail_write(path, "bad image " + std::to_string(width) + "x" + std::to_string(height) +
@@ -109,10 +98,6 @@ void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int h
   PngState state{&bytes, {}};
   if (!encode_png(state, rgb, width, height)) fail_write(path, state.message);
   write_file_atomically(path, bytes);
-}
-
-void write_indices(const std::string& path, const Frame& frame) {
-  write_file_atomically(path, std::string(frame.pixels.begin(), frame.pixels.end()));
 }
 
 }  // namespace mode13

@@ -1,4 +1,4 @@
-// image_io.hpp for the browser build, which has no libpng: the same files, the PNG's pixel
+// write_png_rgb for the browser build, which has no libpng: the same files, the PNG's pixel
 // data in stored (uncompressed) deflate blocks. A screenshot is 192 KB instead of a few;
 // it goes to the page's memory file system and from there to a download.
 #include <algorithm>
@@ -74,21 +74,6 @@ void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int h
   chunk(png, "IDAT", z);
   chunk(png, "IEND", "");
   write_file_atomically(path, png);
-}
-
-void write_png(const std::string& path, const Frame& frame, const Palette& palette) {
-  std::vector<uint8_t> rgb(static_cast<size_t>(kFramePixels) * 3);
-  for (int i = 0; i < kFramePixels; ++i) {
-    const Rgb c = palette.colors[frame.pixels[i]];
-    rgb[3 * i + 0] = c.r;
-    rgb[3 * i + 1] = c.g;
-    rgb[3 * i + 2] = c.b;
-  }
-  write_png_rgb(path, rgb.data(), kFrameWidth, kFrameHeight);
-}
-
-void write_indices(const std::string& path, const Frame& frame) {
-  write_file_atomically(path, std::string(frame.pixels.begin(), frame.pixels.end()));
 }
 
 }  // namespace mode13
