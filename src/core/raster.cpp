@@ -96,6 +96,20 @@ __attribute__((target("avx2"))) inline void store_pixels<8>(uint8_t* p, const I3
 }
 #endif
 
+// kLanes pixels from p on: color where draw is set, what they held elsewhere. kPlain: by the
+// plain copy's loads and stores, without intrinsics.
+template <int kLanes, bool kPlain>
+[[gnu::always_inline]] inline void blend_pixels(uint8_t* p, const I32v<kLanes>& draw, const I32v<kLanes>& color) {
+  I32v<kLanes> old;
+  if constexpr (kPlain) {
+    load_pixels_plain<kLanes>(p, old);
+    store_pixels_plain<kLanes>(p, draw ? color : old);
+  } else {
+    load_pixels<kLanes>(p, old);
+    store_pixels<kLanes>(p, draw ? color : old);
+  }
+}
+
 constexpr int kXFracBits = 16;                    // x of an edge for interpolation: Q16 pixels
 constexpr int64_t kXOne = int64_t{1} << kXFracBits;
 static_assert(kMaxSubpixelBits <= kXFracBits);
@@ -241,8 +255,7 @@ struct DepthPlane {
   int64_t x0 = 0, y0 = 0, key0 = 0;
   int64_t gx = 0, gy = 0;
   int64_t low = 0, high = 0;
-  int32_t step = 0;    // per pixel, truncated, within +-(high - low)
-  int32_t step_y = 0;  // per row, the same
+  int32_t step = 0;  // per pixel, truncated, within +-(high - low)
 
   DepthPlane() = default;
   DepthPlane(const ScreenVertex* v, int count, int sub) : bits(17 - sub) {
@@ -278,7 +291,6 @@ struct DepthPlane {
     }
     // Per pixel, truncated toward zero (|gx 2^sub| < 2^47), within +-(high - low).
     step = static_cast<int32_t>(std::clamp((gx * (int64_t{1} << sub)) / (int64_t{1} << bits), low - high, high - low));
-    step_y = static_cast<int32_t>(std::clamp((gy * (int64_t{1} << sub)) / (int64_t{1} << bits), low - high, high - low));
   }
 
   // The key at sub-pixel point (X, Y), rounded to nearest, kept to [low, high], stepped
@@ -403,14 +415,7 @@ template <Shading kShading, bool kDepthTest, bool kDither, int kLanes, bool kPla
             color = level + style.base;
             s_group += s_group_step;
           }
-          I32 old_pixels;
-          if constexpr (kPlain) {
-            load_pixels_plain<kLanes>(pixels + x, old_pixels);
-            store_pixels_plain<kLanes>(pixels + x, draw ? color : old_pixels);
-          } else {
-            load_pixels<kLanes>(pixels + x, old_pixels);
-            store_pixels<kLanes>(pixels + x, draw ? color : old_pixels);
-          }
+          blend_pixels<kLanes, kPlain>(pixels + x, draw, color);
         }
       }
     }
@@ -450,19 +455,6 @@ struct SmallPolygon {
   int32_t s[2], s_x[2], s_y[2];  // shade planes of the fan's triangles (Gouraud)
   int32_t z, z_x, z_y, z_low, z_high;  // depth plane and its range (depth test)
 };
-
-// Whether no lane of a mask is set.
-template <typename Mask>
-[[gnu::always_inline]] inline bool is_empty(const Mask& m) {
-  constexpr int kLanes = sizeof m / sizeof m[0];
-  if constexpr (kLanes == 8) {
-    const auto halves = __builtin_shufflevector(m, m, 0, 1, 2, 3) | __builtin_shufflevector(m, m, 4, 5, 6, 7);
-    return is_empty(halves);
-  } else {
-    const auto pairs = m | __builtin_shufflevector(m, m, 2, 3, 0, 1);
-    return (pairs[0] | pairs[1]) == 0;
-  }
-}
 
 // The fill of a SmallPolygon (its setup: small_polygon below), kLanes pixels at a time in
 // groups from the bounding box's first column (moved left where the groups would leave the
@@ -535,14 +527,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
         a_s0 += g_s0;
         a_s1 += g_s1;
       }
-      I32 old_pixels;
-      if constexpr (kPlain) {
-        load_pixels_plain<kLanes>(pixels, old_pixels);
-        store_pixels_plain<kLanes>(pixels, draw ? color : old_pixels);
-      } else {
-        load_pixels<kLanes>(pixels, old_pixels);
-        store_pixels<kLanes>(pixels, draw ? color : old_pixels);
-      }
+      blend_pixels<kLanes, kPlain>(pixels, draw, color);
       pixels += kLanes;
       a0 += g0;
       a1 += g1;
@@ -560,6 +545,13 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
     }
     if constexpr (kDepthTest) z += static_cast<uint32_t>(p.z_y);
   }
+}
+
+// The least and greatest depth key of a triangle's or quad's corners.
+[[gnu::always_inline]] inline void depth_range(const ScreenVertex* v, int count, int32_t& low, int32_t& high) {
+  const int32_t last = v[count == 4 ? 3 : 0].depth;
+  low = std::min(std::min(v[0].depth, v[1].depth), std::min(v[2].depth, last));
+  high = std::max(std::max(v[0].depth, v[1].depth), std::max(v[2].depth, last));
 }
 
 // A triangle's or quad's corners 1..3 from corner 0, and its fan triangles' areas, x y' - x' y
@@ -665,8 +657,7 @@ bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, FillSt
     bool ok = second ? plane(x2, y2, x3, y3, area2, k0, v2.depth - k0, v3.depth - k0, kMaxKeyStep, p.z, p.z_x, p.z_y)
                      : plane(x1, y1, x2, y2, area1, k0, v1.depth - k0, v2.depth - k0, kMaxKeyStep, p.z, p.z_x, p.z_y);
     if (!ok) return false;
-    p.z_low = std::min(std::min(v0.depth, v1.depth), std::min(v2.depth, v3.depth));
-    p.z_high = std::max(std::max(v0.depth, v1.depth), std::max(v2.depth, v3.depth));
+    depth_range(v, count, p.z_low, p.z_high);
     const int64_t z = p.z;
     if (z < -(int64_t{1} << 30) || z > (int64_t{1} << 30)) return false;
   }
@@ -714,8 +705,8 @@ void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle 
   // of them has no area.
   const int32_t a_from = area_a == 0 ? INT32_MAX : area_b == 0 ? INT32_MIN : 0;  // (|E| < 2^30)
   const ScreenVertex& v3 = v[count == 4 ? 3 : 0];
-  const int32_t z_low = std::min(std::min(v[0].depth, v[1].depth), std::min(v[2].depth, v3.depth));
-  const int32_t z_high = std::max(std::max(v[0].depth, v[1].depth), std::max(v[2].depth, v3.depth));
+  int32_t z_low = 0, z_high = 0;
+  if constexpr (kDepthTest) depth_range(v, count, z_low, z_high);
   // Corner values from corner 0's, in locals: a pixel store may alias the corners.
   const int64_t z0 = v[0].depth, dz1 = v[1].depth - z0, dz2 = v[2].depth - z0, dz3 = v3.depth - z0;
   const int64_t s0 = v[0].shade, ds1 = v[1].shade - s0, ds2 = v[2].shade - s0, ds3 = v3.shade - s0;
@@ -857,6 +848,15 @@ void set_span_plain(bool plain) { chosen_plain.store(plain, std::memory_order_re
 
 namespace {
 
+// f.template operator()<kShading, kDepthTest>() for the style's shading and whether there is
+// a depth buffer: every copy of the fill is a template over both.
+template <typename F>
+[[gnu::always_inline]] inline auto for_style(bool gouraud, bool depth_test, F&& f) {
+  if (depth_test)
+    return gouraud ? f.template operator()<Shading::Gouraud, true>() : f.template operator()<Shading::Flat, true>();
+  return gouraud ? f.template operator()<Shading::Gouraud, false>() : f.template operator()<Shading::Flat, false>();
+}
+
 // The edge walker over rows [row_begin, row_end) from the top corner to the bottom one:
 // false when a chain ran out of edges first (fill_rows).
 bool walk(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth,
@@ -872,30 +872,18 @@ bool walk(const ScreenVertex* v, int count, FillStyle style, Frame& frame, Depth
   const bool plain = span_plain();
   [[maybe_unused]] const bool eight_lanes = !plain && span_lanes() == 8;  // x86-64 only
   auto rows = [&]<Shading kShading, bool kDepthTest>() {
+    auto copy = [&]<bool kDither>() {
 #if defined(__SSE2__)
-    if (plain)
-      return style.dither
-                 ? fill_rows_plain<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
-                 : fill_rows_plain<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+      if (plain) return fill_rows_plain<kShading, kDepthTest, kDither>(left, right, row_begin, row_end, style, frame, depth, plane);
 #endif
 #if defined(__x86_64__)
-    if (eight_lanes)
-      return style.dither
-                 ? fill_rows_8<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
-                 : fill_rows_8<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+      if (eight_lanes) return fill_rows_8<kShading, kDepthTest, kDither>(left, right, row_begin, row_end, style, frame, depth, plane);
 #endif
-    return style.dither
-               ? fill_rows_4<kShading, kDepthTest, true>(left, right, row_begin, row_end, style, frame, depth, plane)
-               : fill_rows_4<kShading, kDepthTest, false>(left, right, row_begin, row_end, style, frame, depth, plane);
+      return fill_rows_4<kShading, kDepthTest, kDither>(left, right, row_begin, row_end, style, frame, depth, plane);
+    };
+    return style.dither ? copy.template operator()<true>() : copy.template operator()<false>();
   };
-  bool finished;
-  if (depth != nullptr)
-    finished = gouraud ? rows.template operator()<Shading::Gouraud, true>()
-                       : rows.template operator()<Shading::Flat, true>();
-  else
-    finished = gouraud ? rows.template operator()<Shading::Gouraud, false>()
-                       : rows.template operator()<Shading::Flat, false>();
-  return finished;
+  return for_style(gouraud, depth != nullptr, rows);
 }
 
 // One fan triangle by the walker: true when its rows were filled to the last (or it has
@@ -985,13 +973,9 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
     const int columns = static_cast<int>(column_end - column_begin);
     if (convex && columns * (row_end - row_begin) <= kTinyCentres) {
       const int b = static_cast<int>(column_begin), e = static_cast<int>(column_end);
-      if (depth != nullptr) {
-        if (gouraud) fill_tiny<Shading::Gouraud, true>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
-        else fill_tiny<Shading::Flat, true>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
-      } else {
-        if (gouraud) fill_tiny<Shading::Gouraud, false>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
-        else fill_tiny<Shading::Flat, false>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
-      }
+      for_style(gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
+        fill_tiny<kShading, kDepthTest>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
+      });
       return false;  // smaller than the frame
     }
     SmallPolygon p;
@@ -1008,13 +992,7 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
 #endif
         fill_small_4<kShading, kDepthTest>(p, style, frame, depth);
       };
-      if (depth != nullptr) {
-        if (gouraud) draw.template operator()<Shading::Gouraud, true>();
-        else draw.template operator()<Shading::Flat, true>();
-      } else {
-        if (gouraud) draw.template operator()<Shading::Gouraud, false>();
-        else draw.template operator()<Shading::Flat, false>();
-      }
+      for_style(gouraud, depth != nullptr, draw);
       return false;  // smaller than the frame
     }
   }
