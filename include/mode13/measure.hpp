@@ -13,6 +13,7 @@
 //   Normal error: the normal the engine lights with, carried into view space — R n with the
 //   engine's own matrix (sine table and Q12 rounding included) when the light is turned into
 //   object space, the engine's turned normal otherwise — against the exact view normal.
+#include <span>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,11 @@ class Yardstick {
   ReferenceScene reference_scene(const Vec3d& pose, bool fan) const;
   std::vector<std::pair<int, Mesh>> meshes_;
 };
+
+// The clock of `mode13 bench` (and the web build's): ns a frame of render_frame (clear and
+// draw) over every pose's params, each drawn `repeat` times, into the given buffers.
+double time_frames(const Mesh& mesh, std::span<const DrawParams> params, int repeat, Frame& frame,
+                   DepthBuffer& depth, Workspace& work);
 
 // The settings `mode13 bench` measures: the defaults, each knob moved alone, and a few
 // combinations.

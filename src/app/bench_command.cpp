@@ -54,18 +54,12 @@ std::vector<Timing> time_settings(Yardstick& yard, const std::vector<Setting>& s
   auto frame = std::make_unique<Frame>();
   auto depth = std::make_unique<DepthBuffer>();
   Workspace work;
-  using Clock = std::chrono::steady_clock;
   std::vector<std::vector<DrawParams>> params(settings.size());
   for (size_t k = 0; k < settings.size(); ++k)
     for (size_t i = 0; i < yard.scene().poses.size(); ++i)
       params[k].push_back(yard.params(i, settings[k].quality));
   auto run = [&](size_t k, int repeat) {
-    const Mesh& mesh = yard.mesh(settings[k].pos_bits);
-    const auto start = Clock::now();
-    for (int r = 0; r < repeat; ++r)
-      for (const DrawParams& p : params[k]) render_frame(mesh, p, 0, *frame, *depth, work);
-    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
-           (repeat * double(params[k].size()));
+    return time_frames(yard.mesh(settings[k].pos_bits), params[k], repeat, *frame, *depth, work);
   };
   // Warm up, and choose the repeat count that makes a run of the defaults last min_run_ns.
   for (size_t k = 0; k < settings.size(); ++k) run(k, 1);
@@ -103,14 +97,7 @@ SideBySide time_against_llvmpipe(Yardstick& yard, int runs, double min_run_ns) {
   std::vector<DrawParams> params;
   for (size_t i = 0; i < scene.poses.size(); ++i) params.push_back(yard.params(i, Quality{}));
   const Mesh& mesh = yard.mesh(kPosBits);
-  using Clock = std::chrono::steady_clock;
-  auto run_mode13 = [&](int repeat) {
-    const auto start = Clock::now();
-    for (int r = 0; r < repeat; ++r)
-      for (const DrawParams& p : params) render_frame(mesh, p, 0, *frame, *depth, work);
-    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
-           (repeat * double(params.size()));
-  };
+  auto run_mode13 = [&](int repeat) { return time_frames(mesh, params, repeat, *frame, *depth, work); };
   const double once13 = std::max(1.0, run_mode13(1) * params.size());
   const double once_gl = std::max(1.0, gl.run(1) * params.size());
   const int repeat13 = std::max(1, static_cast<int>(min_run_ns / once13));

@@ -2,6 +2,7 @@
 #include "mode13/measure.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 
@@ -26,6 +27,16 @@ Vec3d turn(const Mat3& r, const Vec3d& n) {
 }
 
 }  // namespace
+
+double time_frames(const Mesh& mesh, std::span<const DrawParams> params, int repeat, Frame& frame,
+                   DepthBuffer& depth, Workspace& work) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  for (int r = 0; r < repeat; ++r)
+    for (const DrawParams& p : params) render_frame(mesh, p, 0, frame, depth, work);
+  return std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
+         (repeat * double(params.size()));
+}
 
 Yardstick::Yardstick(MeasureScene scene) : scene_(std::move(scene)) {
   for (const Vec3d& pose : scene_.poses) reference_.push_back(render_reference(reference_scene(pose, false)));

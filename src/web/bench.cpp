@@ -4,7 +4,6 @@
 //   node build-web/mode13_bench.js ASSETS_DIR [--quick]
 // and set beside `mode13 bench`'s default rows, the same scenes natively.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -26,20 +25,13 @@ int main(int argc, char** argv) {
   auto frame = std::make_unique<Frame>();
   auto depth = std::make_unique<DepthBuffer>();
   Workspace work;
-  using Clock = std::chrono::steady_clock;
   std::printf("scene,lanes,ns_median,ns_min,ns_max\n");
   for (MeasureScene& scene : standard_scenes(argv[1], poses)) {
     Yardstick yard(std::move(scene));
     std::vector<DrawParams> params;
     for (size_t i = 0; i < yard.scene().poses.size(); ++i) params.push_back(yard.params(i, Quality{}));
     const Mesh& mesh = yard.mesh(kPosBits);
-    auto run = [&](int repeat) {
-      const auto start = Clock::now();
-      for (int r = 0; r < repeat; ++r)
-        for (const DrawParams& p : params) render_frame(mesh, p, 0, *frame, *depth, work);
-      return std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
-             (repeat * double(params.size()));
-    };
+    auto run = [&](int repeat) { return time_frames(mesh, params, repeat, *frame, *depth, work); };
     const double once = std::max(1.0, run(1) * params.size());
     const int repeat = std::max(1, static_cast<int>(min_run_ns / once));
     std::vector<double> t;
