@@ -38,6 +38,13 @@ double distance2(const std::array<double, 3>& a, const std::array<double, 3>& b)
   return d0 * d0 + d1 * d1 + d2 * d2;
 }
 
+// The palette's ramp named `name`, case-insensitive; -1 for none.
+int ramp_named(const Palette& palette, std::string_view name) {
+  for (int r = 0; r < kRamps; ++r)
+    if (!palette.ramp_names[r].empty() && same_name(palette.ramp_names[r], name)) return r;
+  return -1;
+}
+
 // A ramp name for a material: its first 32 characters on one line, made unique (a spec's
 // names are) by a number where one before took it.
 std::string unique_name(const std::string& material, const std::vector<std::string>& taken) {
@@ -68,9 +75,7 @@ int find_ramp(const Palette& palette, std::string_view text) {
     const int index = std::stoi(std::string(text));
     return index < kRamps ? index : -1;
   }
-  for (int r = 0; r < kRamps; ++r)
-    if (!palette.ramp_names[r].empty() && same_name(palette.ramp_names[r], text)) return r;
-  return -1;
+  return ramp_named(palette, text);
 }
 
 // Björn Ottosson's OKLab, from linear sRGB.
@@ -110,9 +115,9 @@ std::vector<MaterialRamp> assign_ramps(MeshData& mesh, const Palette& palette,
     MaterialRamp& m = out[k];
     m.material = mesh.materials[k].name;
     if (ramp_given) continue;
-    const int named = find_ramp(palette, m.material);
-    // A material called "3" is not ramp 3: only a ramp's name counts here.
-    if (named >= 0 && !palette.ramp_names[named].empty() && same_name(palette.ramp_names[named], m.material)) {
+    // By name only: a material called "3" is not ramp 3.
+    const int named = ramp_named(palette, m.material);
+    if (named >= 0) {
       m.ramp = static_cast<uint8_t>(named);
       m.reason = RampReason::Name;
     } else {
