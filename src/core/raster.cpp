@@ -42,38 +42,38 @@ using U32v = typename LaneTypes<kLanes>::U32;
 // whatever they hold). The vectors go by reference: a 32-byte vector passed by value to or
 // from code compiled without AVX would change the calling convention (Clang refuses it).
 template <int kLanes>
-void load_pixels_plain(const uint8_t* p, I32v<kLanes>& out) {
+[[gnu::always_inline]] inline void load_pixels_plain(const uint8_t* p, I32v<kLanes>& out) {
   typename LaneTypes<kLanes>::U8 bytes;
   std::memcpy(&bytes, p, sizeof bytes);
   out = __builtin_convertvector(bytes, I32v<kLanes>);
 }
 template <int kLanes>
-void store_pixels_plain(uint8_t* p, const I32v<kLanes>& v) {
+[[gnu::always_inline]] inline void store_pixels_plain(uint8_t* p, const I32v<kLanes>& v) {
   I32v<kLanes> kept = v < 0 ? 0 : v;
   kept = kept > 255 ? 255 : kept;
   const auto bytes = __builtin_convertvector(kept, typename LaneTypes<kLanes>::U8);
   std::memcpy(p, &bytes, sizeof bytes);
 }
 template <int kLanes>
-void load_pixels(const uint8_t* p, I32v<kLanes>& out) {
+[[gnu::always_inline]] inline void load_pixels(const uint8_t* p, I32v<kLanes>& out) {
   load_pixels_plain<kLanes>(p, out);
 }
 template <int kLanes>
-void store_pixels(uint8_t* p, const I32v<kLanes>& v) {
+[[gnu::always_inline]] inline void store_pixels(uint8_t* p, const I32v<kLanes>& v) {
   store_pixels_plain<kLanes>(p, v);
 }
 #if defined(__SSE2__)
 // SSE2 unpacks and packs (signed to 16 bits, then unsigned to 8: 0..255), where a vector
 // conversion would go lane by lane.
 template <>
-inline void load_pixels<4>(const uint8_t* p, I32v<4>& out) {
+[[gnu::always_inline]] inline void load_pixels<4>(const uint8_t* p, I32v<4>& out) {
   int32_t word;
   std::memcpy(&word, p, sizeof word);
   const __m128i zero = _mm_setzero_si128();
   out = reinterpret_cast<I32v<4>>(_mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(word), zero), zero));
 }
 template <>
-inline void store_pixels<4>(uint8_t* p, const I32v<4>& v) {
+[[gnu::always_inline]] inline void store_pixels<4>(uint8_t* p, const I32v<4>& v) {
   const __m128i halves = _mm_packs_epi32(reinterpret_cast<__m128i>(v), reinterpret_cast<__m128i>(v));
   const int32_t word = _mm_cvtsi128_si32(_mm_packus_epi16(halves, halves));
   std::memcpy(p, &word, sizeof word);
@@ -108,6 +108,15 @@ template <int kLanes, bool kPlain>
     load_pixels<kLanes>(p, old);
     store_pixels<kLanes>(p, draw ? color : old);
   }
+}
+
+// f.template operator()<kShading, kDepthTest>() for the style's shading and whether there is
+// a depth buffer: every copy of the fill is a template over both.
+template <typename F>
+[[gnu::always_inline]] inline auto for_style(bool gouraud, bool depth_test, F&& f) {
+  if (depth_test)
+    return gouraud ? f.template operator()<Shading::Gouraud, true>() : f.template operator()<Shading::Flat, true>();
+  return gouraud ? f.template operator()<Shading::Gouraud, false>() : f.template operator()<Shading::Flat, false>();
 }
 
 constexpr int kXFracBits = 16;                    // x of an edge for interpolation: Q16 pixels
@@ -562,7 +571,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
 struct FanCorners {
   int64_t x1, y1, x2, y2, x3, y3, area1, area2;
 };
-bool fan_corners(const ScreenVertex* v, int count, FanCorners& c) {
+[[gnu::always_inline]] inline bool fan_corners(const ScreenVertex* v, int count, FanCorners& c) {
   const ScreenVertex &v0 = v[0], &v1 = v[1], &v2 = v[2], &v3 = v[count == 4 ? 3 : 0];
   c.x1 = int64_t{v1.x} - v0.x, c.y1 = int64_t{v1.y} - v0.y;
   c.x2 = int64_t{v2.x} - v0.x, c.y2 = int64_t{v2.y} - v0.y;
@@ -666,19 +675,57 @@ bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, FillSt
 
 // Tiny polygons, whose bounding box holds at most kTinyCentres pixel centres (the heavy
 // meshes' usual one to four pixels): there the planes' set-up would cost more than the
-// pixels. The small path's edge functions, stepped centre by centre in scalar code, and each
-// drawn pixel's shade and depth from its barycentric weights, which are those edge
-// functions: value = v0 + ((v1 - v0) E_20 + (v2 - v0) E_01) / -area1 in the fan triangle
-// (0, 1, 2), and (v2 - v0) E_30 - (v3 - v0) E_20 over -area2 in (0, 2, 3); the diagonal's
-// centres (E_20 = 0) go to (0, 1, 2), as on the small path. The weights are exact, so the
-// value is the plane's at the centre truncated once. Ranges as the small path's: |E| < 2^30,
-// shades and keys within 2^30, numerators below 2^62.
+// pixels. The small path's edge functions at every centre of the box at once, the box's
+// centres laid out row after row in kTinyCentres lanes (kLanes at a time), which gives the
+// centres inside as a bit mask; then each drawn pixel's shade and depth from its barycentric
+// weights, which are those edge functions: value = v0 + ((v1 - v0) E_20 + (v2 - v0) E_01) /
+// -area1 in the fan triangle (0, 1, 2), and (v2 - v0) E_30 - (v3 - v0) E_20 over -area2 in
+// (0, 2, 3); the diagonal's centres (E_20 = 0) go to (0, 1, 2), as on the small path. The
+// weights are exact, so the value is the plane's at the centre truncated once. Ranges as the
+// small path's (every lane's centre lies within kTinyCentres pixels of the box): |E| < 2^30,
+// shades and keys within 2^30, numerators below 2^62. Coverage is exact integer arithmetic,
+// so every copy draws the same.
 constexpr int kTinyCentres = 16;
 
-template <Shading kShading, bool kDepthTest>
-void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle style,
-               Frame& frame, DepthBuffer* depth, int column_begin, int column_end, int row_begin,
-               int row_end) {
+// Lane k of a box `columns` wide holds the centre at column k % columns, row k / columns.
+struct TinyLanes {
+  int32_t column[kTinyCentres + 1][kTinyCentres];
+  int32_t row[kTinyCentres + 1][kTinyCentres];
+};
+constexpr TinyLanes make_tiny_lanes() {
+  TinyLanes t{};
+  for (int w = 1; w <= kTinyCentres; ++w)
+    for (int k = 0; k < kTinyCentres; ++k) t.column[w][k] = k % w, t.row[w][k] = k / w;
+  return t;
+}
+constexpr TinyLanes kTinyLanes = make_tiny_lanes();
+
+// Bit k set where lane k is negative.
+template <int kLanes, bool kPlain>
+[[gnu::always_inline]] inline uint32_t negative_lanes(const I32v<kLanes>& v) {
+  uint32_t bits = 0;
+  for (int k = 0; k < kLanes; ++k) bits |= static_cast<uint32_t>(v[k] < 0) << k;
+  return bits;
+}
+#if defined(__SSE2__)
+template <>
+[[gnu::always_inline]] inline uint32_t negative_lanes<4, false>(const I32v<4>& v) {
+  return static_cast<uint32_t>(_mm_movemask_ps(reinterpret_cast<__m128>(v)));
+}
+#endif
+#if defined(__x86_64__)
+template <>
+__attribute__((target("avx2"))) inline uint32_t negative_lanes<8, false>(const I32v<8>& v) {
+  return static_cast<uint32_t>(_mm256_movemask_ps(reinterpret_cast<__m256>(v)));
+}
+#endif
+
+template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
+[[gnu::always_inline]] inline void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c,
+                                             FillStyle style, Frame& frame, DepthBuffer* depth,
+                                             int column_begin, int columns, int row_begin, int rows) {
+  using I32 = I32v<kLanes>;
+  using U32 = U32v<kLanes>;
   const int sub = style.subpixel_bits;
   const int32_t one = int32_t{1} << sub;
   // The box's first centre from corner 0; corners 1..3 from corner 0 (a triangle's corner 3
@@ -688,18 +735,39 @@ void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle 
   const int32_t x1 = static_cast<int32_t>(c.x1), y1 = static_cast<int32_t>(c.y1);
   const int32_t x2 = static_cast<int32_t>(c.x2), y2 = static_cast<int32_t>(c.y2);
   const int32_t x3 = static_cast<int32_t>(c.x3), y3 = static_cast<int32_t>(c.y3);
-  // Edge a -> b at the first centre, biased by the top-left rule so that inside is >= 0:
-  // the bias is 0 on a left or top edge (or no edge), -1 on the others.
-  auto bias = [](int32_t dx, int32_t dy) { return (dy > 0 || (dy == 0 && dx <= 0)) - 1; };
-  const int32_t b0 = bias(x1, y1), b1 = bias(x2 - x1, y2 - y1), b2 = bias(x3 - x2, y3 - y2), b3 = bias(-x3, -y3);
-  int32_t row_e0 = y1 * ox - x1 * oy + b0;
-  int32_t row_e1 = (y2 - y1) * (ox - x1) - (x2 - x1) * (oy - y1) + b1;
-  int32_t row_e2 = (y3 - y2) * (ox - x2) - (x3 - x2) * (oy - y2) + b2;
-  int32_t row_e3 = -y3 * (ox - x3) + x3 * (oy - y3) + b3;
-  int32_t row_d = x2 * oy - y2 * ox;  // E_20, unbiased
-  const int32_t e0_x = y1 * one, e1_x = (y2 - y1) * one, e2_x = (y3 - y2) * one, e3_x = -y3 * one;
-  const int32_t e0_y = -x1 * one, e1_y = (x1 - x2) * one, e2_y = (x2 - x3) * one, e3_y = x3 * one;
-  const int32_t d_x = -y2 * one, d_y = x2 * one;
+  // Edge a -> b at centre P (from corner 0) is dY Px - dX Py + (bx ay - ax by), biased by
+  // the top-left rule so that inside is >= 0: the bias is 0 on a left or top edge (or no
+  // edge: dY = dX = 0), -1 on the others, the sign of dY 2^32 - dX. The constants are 0 on
+  // the edges from and to corner 0, minus the fan triangles' areas on the others.
+  auto bias = [](int32_t dx, int32_t dy) {
+    return static_cast<int32_t>(((int64_t{dy} << 32) - dx) >> 63);
+  };
+  const int32_t dx1 = x2 - x1, dy1 = y2 - y1, dx2 = x3 - x2, dy2 = y3 - y2;
+  const int32_t b0 = bias(x1, y1), b3 = bias(-x3, -y3);
+  const int32_t k1 = bias(dx1, dy1) - static_cast<int32_t>(c.area1);
+  const int32_t k2 = bias(dx2, dy2) - static_cast<int32_t>(c.area2);
+  // The centres inside every edge, lane by lane (uint32 lanes: the sums wrap, and each edge's
+  // value, exact by the bound above, is read as int32).
+  const int32_t* lane_column = kTinyLanes.column[columns];
+  const int32_t* lane_row = kTinyLanes.row[columns];
+  const int centres = columns * rows;
+  uint32_t outside = 0;
+  for (int j = 0; j * kLanes < centres; ++j) {
+    U32 col, row;
+    std::memcpy(&col, lane_column + j * kLanes, sizeof col);
+    std::memcpy(&row, lane_row + j * kLanes, sizeof row);
+    const U32 px = (col << sub) + static_cast<uint32_t>(ox), py = (row << sub) + static_cast<uint32_t>(oy);
+    // (Written out, not through a lambda: fill_small's reason.)
+#define MODE13_EDGE(dx, dy, k) \
+  (px * static_cast<uint32_t>(dy) - py * static_cast<uint32_t>(dx) + static_cast<uint32_t>(k))
+    const U32 any = MODE13_EDGE(x1, y1, b0) | MODE13_EDGE(dx1, dy1, k1) | MODE13_EDGE(dx2, dy2, k2) |
+                    MODE13_EDGE(-x3, -y3, b3);
+#undef MODE13_EDGE
+    outside |= negative_lanes<kLanes, kPlain>(reinterpret_cast<I32>(any)) << (j * kLanes);
+  }
+  uint32_t inside = ~outside & ((uint32_t{1} << centres) - 1);
+  if (inside == 0) return;
+
   const int64_t area_a = -c.area1, area_b = -c.area2;
   // Which fan triangle a centre's values come from: (0, 1, 2) where E_20 >= 0, unless one
   // of them has no area.
@@ -713,53 +781,94 @@ void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c, FillStyle 
   const int shade_bits = style.shade_bits, base = style.base;
   const int64_t half = int64_t{1} << (shade_bits - 1);
   const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
-  for (int row = row_begin; row < row_end; ++row) {
-    int32_t e0 = row_e0, e1 = row_e1, e2 = row_e2, e3 = row_e3, d = row_d;
-    uint8_t* pixels = frame.row(row);
-    for (int column = column_begin; column < column_end; ++column) {
-      if ((e0 | e1 | e2 | e3) >= 0) {
-        // The centre's fan triangle (0, b, c), its weights for b and c, and its area.
-        const bool in_a = d >= a_from;
-        const int64_t wb = in_a ? d : e3 - b3, wc = in_a ? e0 - b0 : -d;
-        const int64_t area = in_a ? area_a : area_b;
-        bool draw = true;
-        if constexpr (kDepthTest) {
-          const int64_t z = z0 + ((in_a ? dz1 : dz2) * wb + (in_a ? dz2 : dz3) * wc) / area;
-          const int32_t key = static_cast<int32_t>(std::clamp<int64_t>(z, z_low, z_high));
-          int32_t& old = depth->row(row)[column];
-          draw = key > old;
-          if (draw) old = key;
-        }
-        if (draw) {
-          uint8_t color = flat;
-          if constexpr (kShading == Shading::Gouraud) {
-            const int64_t shade = s0 + ((in_a ? ds1 : ds2) * wb + (in_a ? ds2 : ds3) * wc) / area;
-            color = static_cast<uint8_t>(base + std::clamp<int64_t>((shade + half) >> shade_bits, 0, kMaxShade));
-          }
-          pixels[column] = color;
-        }
-      }
-      e0 += e0_x, e1 += e1_x, e2 += e2_x, e3 += e3_x, d += d_x;
+  uint8_t* const pixels = frame.row(row_begin) + column_begin;
+  int32_t* const keys = kDepthTest ? depth->row(row_begin) + column_begin : nullptr;
+  do {
+    const int k = __builtin_ctz(inside);
+    inside &= inside - 1;
+    const int32_t column = lane_column[k], row = lane_row[k];
+    const int offset = row * kFrameWidth + column;
+    // The centre's fan triangle (0, b, c), its weights for b and c, and its area.
+    const int32_t px = ox + (column << sub), py = oy + (row << sub);
+    const int32_t d = x2 * py - y2 * px;  // E_20, E_30 and E_01, unbiased
+    const bool in_a = d >= a_from;
+    const int64_t wb = in_a ? d : x3 * py - y3 * px;
+    const int64_t wc = in_a ? y1 * px - x1 * py : -d;
+    const int64_t area = in_a ? area_a : area_b;
+    if constexpr (kDepthTest) {
+      const int64_t z = z0 + ((in_a ? dz1 : dz2) * wb + (in_a ? dz2 : dz3) * wc) / area;
+      const int32_t key = static_cast<int32_t>(std::clamp<int64_t>(z, z_low, z_high));
+      if (key <= keys[offset]) continue;
+      keys[offset] = key;
     }
-    row_e0 += e0_y, row_e1 += e1_y, row_e2 += e2_y, row_e3 += e3_y, row_d += d_y;
-  }
+    uint8_t color = flat;
+    if constexpr (kShading == Shading::Gouraud) {
+      const int64_t shade = s0 + ((in_a ? ds1 : ds2) * wb + (in_a ? ds2 : ds3) * wc) / area;
+      color = static_cast<uint8_t>(base + std::clamp<int64_t>((shade + half) >> shade_bits, 0, kMaxShade));
+    }
+    pixels[offset] = color;
+  } while (inside != 0);
 }
 
-template <Shading kShading, bool kDepthTest>
-void fill_small_4(const SmallPolygon& p, FillStyle style, Frame& frame, DepthBuffer* depth) {
-  fill_small<kShading, kDepthTest, 4>(p, style, frame, depth);
+// fill_convex's path for a convex triangle or quad whose corners lie within kSmallPixels
+// of each other (FillStyle::small, no dithering): the bounding box of pixel centres, then
+// the tiny path or the small one. False, and the polygon is left to the edge walker, when
+// it is larger, not convex and clockwise, or its planes too steep (small_polygon).
+// Everything is inlined into each lane copy below, so a polygon costs one call.
+template <int kLanes, bool kPlain>
+[[gnu::always_inline]] inline bool fill_small_polygon(const ScreenVertex* v, int count, FillStyle style,
+                                                      Frame& frame, DepthBuffer* depth) {
+  const int sub = style.subpixel_bits;
+  const ScreenVertex &v0 = v[0], &v1 = v[1], &v2 = v[2], &v3 = v[count == 4 ? 3 : 0];
+  const int32_t x_low = std::min(std::min(v0.x, v1.x), std::min(v2.x, v3.x));
+  const int32_t x_high = std::max(std::max(v0.x, v1.x), std::max(v2.x, v3.x));
+  const int32_t y_low = std::min(std::min(v0.y, v1.y), std::min(v2.y, v3.y));
+  const int32_t y_high = std::max(std::max(v0.y, v1.y), std::max(v2.y, v3.y));
+  // The box of pixel centres, as fill_convex finds it (a centre on the bottom or rightmost
+  // corner is outside).
+  const int row_begin = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(y_low, sub), 0));
+  const int row_end = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(y_high, sub), kFrameHeight));
+  const int column_begin = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(x_low, sub), 0));
+  const int column_end = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(x_high, sub), kFrameWidth));
+  if (row_begin >= row_end || column_begin >= column_end) return true;  // no centre inside
+  if (int64_t{x_high} - x_low >= (int64_t{kSmallPixels} << sub) ||
+      int64_t{y_high} - y_low >= (int64_t{kSmallPixels} << sub))
+    return false;
+  FanCorners c;
+  if (!fan_corners(v, count, c)) return false;
+  const bool gouraud = style.shading == Shading::Gouraud;
+  const int columns = column_end - column_begin, rows = row_end - row_begin;
+  if (columns * rows <= kTinyCentres) {
+    if (depth != nullptr) depth->mark(column_begin, column_end, row_begin, row_end);
+    for_style(gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
+      fill_tiny<kShading, kDepthTest, kLanes, kPlain>(v, count, c, style, frame, depth, column_begin, columns,
+                                                     row_begin, rows);
+    });
+    return true;
+  }
+  SmallPolygon p;
+  p.column_begin = column_begin, p.column_end = column_end;
+  p.row_begin = row_begin, p.row_end = row_end;
+  if (!small_polygon(v, count, c, style, depth != nullptr, p)) return false;
+  if (depth != nullptr) depth->mark(column_begin, column_end, row_begin, row_end);
+  for_style(gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
+    fill_small<kShading, kDepthTest, kLanes, kPlain>(p, style, frame, depth);
+  });
+  return true;
+}
+
+[[gnu::flatten]] bool fill_small_polygon_4(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth) {
+  return fill_small_polygon<4, false>(v, count, style, frame, depth);
 }
 #if defined(__SSE2__)
-template <Shading kShading, bool kDepthTest>
-void fill_small_plain(const SmallPolygon& p, FillStyle style, Frame& frame, DepthBuffer* depth) {
-  fill_small<kShading, kDepthTest, 4, true>(p, style, frame, depth);
+[[gnu::flatten]] bool fill_small_polygon_plain(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth) {
+  return fill_small_polygon<4, true>(v, count, style, frame, depth);
 }
 #endif
 #if defined(__x86_64__)
-template <Shading kShading, bool kDepthTest>
-__attribute__((target("avx2"))) void fill_small_8(const SmallPolygon& p, FillStyle style, Frame& frame,
-                                                 DepthBuffer* depth) {
-  fill_small<kShading, kDepthTest, 8>(p, style, frame, depth);
+[[gnu::flatten]] __attribute__((target("avx2"))) bool fill_small_polygon_8(const ScreenVertex* v, int count, FillStyle style,
+                                                          Frame& frame, DepthBuffer* depth) {
+  return fill_small_polygon<8, false>(v, count, style, frame, depth);
 }
 #endif
 
@@ -848,15 +957,6 @@ void set_span_plain(bool plain) { chosen_plain.store(plain, std::memory_order_re
 
 namespace {
 
-// f.template operator()<kShading, kDepthTest>() for the style's shading and whether there is
-// a depth buffer: every copy of the fill is a template over both.
-template <typename F>
-[[gnu::always_inline]] inline auto for_style(bool gouraud, bool depth_test, F&& f) {
-  if (depth_test)
-    return gouraud ? f.template operator()<Shading::Gouraud, true>() : f.template operator()<Shading::Flat, true>();
-  return gouraud ? f.template operator()<Shading::Gouraud, false>() : f.template operator()<Shading::Flat, false>();
-}
-
 // The edge walker over rows [row_begin, row_end) from the top corner to the bottom one:
 // false when a chain ran out of edges first (fill_rows).
 bool walk(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth,
@@ -935,6 +1035,22 @@ bool convex_front(const ScreenVertex* v, int count) {
 bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
                  DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);
+  if (count <= 4 && style.small && !style.dither &&
+      (style.shading == Shading::Flat || style.gouraud_rule == GouraudRule::Fan)) {
+#if defined(__SSE2__)
+    if (span_plain()) {
+      if (fill_small_polygon_plain(v, count, style, frame, depth)) return false;  // smaller than the frame
+    } else
+#endif
+#if defined(__x86_64__)
+    if (span_lanes() == 8) {
+      if (fill_small_polygon_8(v, count, style, frame, depth)) return false;
+    } else
+#endif
+    if (fill_small_polygon_4(v, count, style, frame, depth)) {
+      return false;
+    }
+  }
   int top = 0, bottom = 0, leftmost = 0, rightmost = 0;
   const int sub = style.subpixel_bits;
   assert(sub >= kMinSubpixelBits && sub <= kMaxSubpixelBits);
@@ -965,38 +1081,6 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
 
   const bool gouraud = style.shading == Shading::Gouraud;
   const bool fan = gouraud && style.gouraud_rule == GouraudRule::Fan;
-  if (style.small && !style.dither && count <= 4 && (fan || !gouraud) &&
-      int64_t{v[rightmost].x} - v[leftmost].x < (int64_t{kSmallPixels} << sub) &&
-      int64_t{v[bottom].y} - v[top].y < (int64_t{kSmallPixels} << sub)) {
-    FanCorners c;
-    const bool convex = fan_corners(v, count, c);
-    const int columns = static_cast<int>(column_end - column_begin);
-    if (convex && columns * (row_end - row_begin) <= kTinyCentres) {
-      const int b = static_cast<int>(column_begin), e = static_cast<int>(column_end);
-      for_style(gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
-        fill_tiny<kShading, kDepthTest>(v, count, c, style, frame, depth, b, e, row_begin, row_end);
-      });
-      return false;  // smaller than the frame
-    }
-    SmallPolygon p;
-    p.column_begin = static_cast<int>(column_begin), p.column_end = static_cast<int>(column_end);
-    p.row_begin = row_begin, p.row_end = row_end;
-    if (convex && small_polygon(v, count, c, style, depth != nullptr, p)) {
-      const bool plain = span_plain();
-      auto draw = [&]<Shading kShading, bool kDepthTest>() {
-#if defined(__SSE2__)
-        if (plain) return fill_small_plain<kShading, kDepthTest>(p, style, frame, depth);
-#endif
-#if defined(__x86_64__)
-        if (span_lanes() == 8) return fill_small_8<kShading, kDepthTest>(p, style, frame, depth);
-#endif
-        fill_small_4<kShading, kDepthTest>(p, style, frame, depth);
-      };
-      for_style(gouraud, depth != nullptr, draw);
-      return false;  // smaller than the frame
-    }
-  }
-
   if (fan && count > 3 && convex_front(v, count)) {
     // GL's fan (DESIGN.md): triangle (0, i, i + 1) by the walker, each shaded by its own
     // corners. They share their diagonals, whose top-left rule gives each centre on one to
