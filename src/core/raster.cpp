@@ -752,11 +752,14 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   const int32_t* lane_row = kTinyLanes.row[columns];
   const int centres = columns * rows;
   uint32_t outside = 0;
+  int32_t centre_x[kTinyCentres], centre_y[kTinyCentres];  // P, for the pixels drawn
   for (int j = 0; j * kLanes < centres; ++j) {
     U32 col, row;
     std::memcpy(&col, lane_column + j * kLanes, sizeof col);
     std::memcpy(&row, lane_row + j * kLanes, sizeof row);
     const U32 px = (col << sub) + static_cast<uint32_t>(ox), py = (row << sub) + static_cast<uint32_t>(oy);
+    std::memcpy(centre_x + j * kLanes, &px, sizeof px);
+    std::memcpy(centre_y + j * kLanes, &py, sizeof py);
     // (Written out, not through a lambda: fill_small's reason.)
 #define MODE13_EDGE(dx, dy, k) \
   (px * static_cast<uint32_t>(dy) - py * static_cast<uint32_t>(dx) + static_cast<uint32_t>(k))
@@ -786,11 +789,11 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   do {
     const int k = __builtin_ctz(inside);
     inside &= inside - 1;
-    const int32_t column = lane_column[k], row = lane_row[k];
-    const int offset = row * kFrameWidth + column;
-    // The centre's fan triangle (0, b, c), its weights for b and c, and its area.
-    const int32_t px = ox + (column << sub), py = oy + (row << sub);
-    const int32_t d = x2 * py - y2 * px;  // E_20, E_30 and E_01, unbiased
+    const int offset = lane_row[k] * kFrameWidth + lane_column[k];
+    // The centre's fan triangle (0, b, c), its weights for b and c (E_20, E_30, E_01,
+    // unbiased), and its area.
+    const int32_t px = centre_x[k], py = centre_y[k];
+    const int32_t d = x2 * py - y2 * px;
     const bool in_a = d >= a_from;
     const int64_t wb = in_a ? d : x3 * py - y3 * px;
     const int64_t wc = in_a ? y1 * px - x1 * py : -d;
