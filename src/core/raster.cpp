@@ -813,11 +813,15 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   } while (inside != 0);
 }
 
-// fill_convex's path for a convex triangle or quad whose corners lie within kSmallPixels
-// of each other (FillStyle::small, no dithering): the bounding box of pixel centres, then
-// the tiny path or the small one. False, and the polygon is left to the edge walker, when
-// it is larger, not convex and clockwise, or its planes too steep (small_polygon).
-// Everything is inlined into each lane copy below, so a polygon costs one call.
+// fill_convex by the edge walker: every polygon the small path below does not take.
+[[gnu::noinline]] bool fill_walked(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+                                  DepthBuffer* depth);
+
+// fill_convex for a triangle or quad (FillStyle::small, no dithering): the bounding box of
+// pixel centres, then, when its corners lie within kSmallPixels of each other, the tiny path
+// or the small one; fill_walked when it is larger, not convex and clockwise, or its planes
+// are too steep (small_polygon). Everything is inlined into each lane copy below, so that a
+// polygon costs one call.
 template <int kLanes, bool kPlain>
 [[gnu::always_inline]] inline bool fill_small_polygon(const ScreenVertex* v, int count, FillStyle style,
                                                       Frame& frame, DepthBuffer* depth) {
@@ -833,12 +837,12 @@ template <int kLanes, bool kPlain>
   const int row_end = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(y_high, sub), kFrameHeight));
   const int column_begin = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(x_low, sub), 0));
   const int column_end = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(x_high, sub), kFrameWidth));
-  if (row_begin >= row_end || column_begin >= column_end) return true;  // no centre inside
+  if (row_begin >= row_end || column_begin >= column_end) return false;  // no centre inside
   if (int64_t{x_high} - x_low >= (int64_t{kSmallPixels} << sub) ||
       int64_t{y_high} - y_low >= (int64_t{kSmallPixels} << sub))
-    return false;
+    return fill_walked(v, count, style, frame, depth);
   FanCorners c;
-  if (!fan_corners(v, count, c)) return false;
+  if (!fan_corners(v, count, c)) return fill_walked(v, count, style, frame, depth);
   const bool gouraud = style.shading == Shading::Gouraud;
   const int columns = column_end - column_begin, rows = row_end - row_begin;
   if (columns * rows <= kTinyCentres) {
@@ -847,17 +851,17 @@ template <int kLanes, bool kPlain>
       fill_tiny<kShading, kDepthTest, kLanes, kPlain>(v, count, c, style, frame, depth, column_begin, columns,
                                                      row_begin, rows);
     });
-    return true;
+    return false;
   }
   SmallPolygon p;
   p.column_begin = column_begin, p.column_end = column_end;
   p.row_begin = row_begin, p.row_end = row_end;
-  if (!small_polygon(v, count, c, style, depth != nullptr, p)) return false;
+  if (!small_polygon(v, count, c, style, depth != nullptr, p)) return fill_walked(v, count, style, frame, depth);
   if (depth != nullptr) depth->mark(column_begin, column_end, row_begin, row_end);
   for_style(gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
     fill_small<kShading, kDepthTest, kLanes, kPlain>(p, style, frame, depth);
   });
-  return true;
+  return false;
 }
 
 [[gnu::flatten]] bool fill_small_polygon_4(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth) {
@@ -1041,19 +1045,19 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   if (count <= 4 && style.small && !style.dither &&
       (style.shading == Shading::Flat || style.gouraud_rule == GouraudRule::Fan)) {
 #if defined(__SSE2__)
-    if (span_plain()) {
-      if (fill_small_polygon_plain(v, count, style, frame, depth)) return false;  // smaller than the frame
-    } else
+    if (span_plain()) return fill_small_polygon_plain(v, count, style, frame, depth);
 #endif
 #if defined(__x86_64__)
-    if (span_lanes() == 8) {
-      if (fill_small_polygon_8(v, count, style, frame, depth)) return false;
-    } else
+    if (span_lanes() == 8) return fill_small_polygon_8(v, count, style, frame, depth);
 #endif
-    if (fill_small_polygon_4(v, count, style, frame, depth)) {
-      return false;
-    }
+    return fill_small_polygon_4(v, count, style, frame, depth);
   }
+  return fill_walked(v, count, style, frame, depth);
+}
+
+namespace {
+
+bool fill_walked(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth) {
   int top = 0, bottom = 0, leftmost = 0, rightmost = 0;
   const int sub = style.subpixel_bits;
   assert(sub >= kMinSubpixelBits && sub <= kMaxSubpixelBits);
@@ -1100,4 +1104,5 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
   return whole_frame && finished;
 }
 
+}  // namespace
 }  // namespace mode13
