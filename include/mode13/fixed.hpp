@@ -95,21 +95,42 @@ inline constexpr auto kSqrtSeeds = [] {
   return seeds;
 }();
 
+// ceil(2^11 sqrt(t + 1)) for t = 0..1023: sqrt of a large n's top ten bits, from above.
+inline constexpr auto kSqrtSeedsFine = [] {
+  std::array<uint32_t, 1024> seeds{};
+  for (uint32_t t = 0; t < 1024; ++t) {
+    const uint64_t square = uint64_t{t + 1} << 22;
+    const uint32_t root = isqrt_bitwise(square);
+    seeds[t] = uint64_t{root} * root == square ? root : root + 1;
+  }
+  return seeds;
+}();
+
 // floor(sqrt(n)) for any 64-bit n, exact, no floating point: Newton's iteration
-// x <- (x + n / x) / 2 from a seed at or above the root falls to floor(sqrt(n)) and stops
-// there (the first step that does not decrease). The seed, from n's top eight bits (n =
-// top 2^s + rest, s even), is within 1.6 % above the root, so three or four steps do (the
-// point-light vectors normalise one vector per position with it).
+// x <- (x + n / x) / 2 from a seed at or above the root never falls below floor(sqrt(n)).
+// Below 2^32 it runs from a seed of n's top eight bits (within 1.6 % above the root) until
+// the first step that does not decrease, which is at floor(sqrt(n)). Above, the seed is of
+// n's top ten bits (within 2^-9), two steps bring it within 2^-39 of the root, so to the
+// floor or one above, and squares (no division) settle which (the point-light vectors
+// normalise one vector per position with it, where each division is a long wait).
 constexpr uint32_t isqrt(uint64_t n) {
   if (n < (uint64_t{1} << 16)) return isqrt_bitwise(n);
-  const int s = (std::bit_width(n) - 8 + 1) & ~1;  // n >> s has 7 or 8 bits; s >= 10
-  // ceil(16 sqrt(top + 1)) 2^(s/2 - 4) >= sqrt((top + 1) 2^s) > sqrt(n)
-  uint64_t x = uint64_t{kSqrtSeeds[n >> s]} << (s / 2 - 4);
-  for (;;) {
-    const uint64_t next = (x + n / x) / 2;
-    if (next >= x) return static_cast<uint32_t>(x);
-    x = next;
+  if (n < (uint64_t{1} << 32)) {
+    const int s = (std::bit_width(n) - 8 + 1) & ~1;  // n >> s has 7 or 8 bits; s >= 10
+    // ceil(16 sqrt(top + 1)) 2^(s/2 - 4) >= sqrt((top + 1) 2^s) > sqrt(n)
+    uint64_t x = uint64_t{kSqrtSeeds[n >> s]} << (s / 2 - 4);
+    for (;;) {
+      const uint64_t next = (x + n / x) / 2;
+      if (next >= x) return static_cast<uint32_t>(x);
+      x = next;
+    }
   }
+  const int s = (std::bit_width(n) - 10 + 1) & ~1;  // n >> s has 9 or 10 bits; s >= 24
+  uint64_t x = uint64_t{kSqrtSeedsFine[n >> s]} << (s / 2 - 11);  // <= 2^32
+  x = (x + n / x) / 2;
+  x = (x + n / x) / 2;
+  while (x > 0xFFFFFFFFu || x * x > n) --x;
+  return static_cast<uint32_t>(x);
 }
 
 }  // namespace mode13

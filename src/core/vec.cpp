@@ -71,25 +71,38 @@ Vec3Q12 normalize_q12(int64_t x, int64_t y, int64_t z) {
   // integer square root costs at most 2^-28 of the length, small enough that the sum of
   // squares (< 3 * 2^58) and the scaled numerators (< 2^42) stay inside 64 bits.
   // In one shift, by the largest component's bit width: halving k times (each truncating
-  // toward zero) is one truncating division by 2^k.
+  // toward zero) is one truncating division by 2^k, which is a shift after raising a
+  // negative number by 2^k - 1.
   const uint64_t largest = static_cast<uint64_t>(std::max({std::llabs(x), std::llabs(y), std::llabs(z)}));
   const int width = std::bit_width(largest);
   if (width > 29) {
-    const int64_t divisor = int64_t{1} << (width - 29);
-    x /= divisor;
-    y /= divisor;
-    z /= divisor;
+    const int k = width - 29;
+    const int64_t low = (int64_t{1} << k) - 1;
+    x = (x + ((x >> 63) & low)) >> k;
+    y = (y + ((y >> 63) & low)) >> k;
+    z = (z + ((z >> 63) & low)) >> k;
   } else if (width < 29) {
     const int up = 29 - width;
     x *= int64_t{1} << up;
     y *= int64_t{1} << up;
     z *= int64_t{1} << up;
   }
-  const int64_t length = isqrt(static_cast<uint64_t>(x * x + y * y + z * z));
+  const int64_t length = isqrt(static_cast<uint64_t>(x * x + y * y + z * z));  // [2^28, 2^30)
+  // div_round(c 4096, length) for each component, by one reciprocal: m = floor(2^49 /
+  // length) makes floor(a m / 2^49) floor(a / length) or one less, for the numerators' a <
+  // 2^42 (a m < 2^42 2^21 fits), and the remainder tells which.
+  constexpr int kReciprocalBits = 49;
+  const uint64_t m = (uint64_t{1} << kReciprocalBits) / static_cast<uint64_t>(length);
   auto unit = [&](int64_t c) {
-    return Q12::from_raw(static_cast<int32_t>(div_round(c * kQ12One, length)));
+    const int64_t a = c * kQ12One + length / 2;
+    const uint64_t magnitude = static_cast<uint64_t>(a < 0 ? -a : a);
+    uint64_t q = (magnitude * m) >> kReciprocalBits;
+    uint64_t r = magnitude - q * static_cast<uint64_t>(length);
+    if (r >= static_cast<uint64_t>(length)) ++q, r -= static_cast<uint64_t>(length);
+    return static_cast<int32_t>(a < 0 ? -static_cast<int64_t>(q) - (r != 0) : static_cast<int64_t>(q));
   };
-  return {unit(x), unit(y), unit(z)};
+  const int32_t ux = unit(x), uy = unit(y), uz = unit(z);
+  return {Q12::from_raw(ux), Q12::from_raw(uy), Q12::from_raw(uz)};
 }
 
 }  // namespace mode13
