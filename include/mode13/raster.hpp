@@ -105,7 +105,7 @@ struct FillStyle {
 // the depth test failed, a nearer one drawn before it (the buffer held 0, "nothing drawn",
 // at the frame's start) — so the frame's background was nowhere needed
 // (SceneSkips::background).
-bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+bool fill_convex(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
                  DepthBuffer* depth);
 
 inline constexpr int kMaxFillCorners = 80;

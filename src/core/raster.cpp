@@ -330,7 +330,7 @@ struct DepthPlane {
 // without intrinsics (the plain copy).
 template <Shading kShading, bool kDepthTest, bool kDither, int kLanes, bool kPlain = false>
 [[gnu::always_inline]] inline bool fill_rows(Chain& left, Chain& right, int row, int row_end,
-                                             FillStyle style, Frame& frame, DepthBuffer* depth,
+                                             const FillStyle& style, Frame& frame, DepthBuffer* depth,
                                              const DepthPlane& plane) {
   constexpr bool kPerPixelShade = kShading == Shading::Gouraud || kDither;
   const int shade_bits = style.shade_bits;
@@ -470,7 +470,7 @@ struct SmallPolygon {
 // row); lanes outside the polygon write back what they read. Each pixel's values are
 // functions of the pixel alone, so the four- and eight-lane copies draw the same.
 template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
-[[gnu::always_inline]] inline void fill_small(const SmallPolygon& p, FillStyle style, Frame& frame,
+[[gnu::always_inline]] inline void fill_small(const SmallPolygon& p, const FillStyle& style, Frame& frame,
                                               DepthBuffer* depth) {
   using I32 = I32v<kLanes>;
   using U32 = U32v<kLanes>;
@@ -596,7 +596,7 @@ struct FanCorners {
 //   through the larger triangle (as the walker's DepthPlane); per pixel and per row steps
 //   truncated toward zero, the value at the box's first centre exact to the step's
 //   truncation. Keys are kept to the corners' range at each pixel.
-bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, FillStyle style,
+bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, const FillStyle& style,
                    bool depth_test, SmallPolygon& p) {
   const int sub = style.subpixel_bits;
   const int64_t one = int64_t{1} << sub, half = one / 2;
@@ -722,7 +722,7 @@ __attribute__((target("avx2"))) inline uint32_t negative_lanes<8, false>(const I
 
 template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
 [[gnu::always_inline]] inline void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c,
-                                             FillStyle style, Frame& frame, DepthBuffer* depth,
+                                             const FillStyle& style, Frame& frame, DepthBuffer* depth,
                                              int column_begin, int columns, int row_begin, int rows) {
   using I32 = I32v<kLanes>;
   using U32 = U32v<kLanes>;
@@ -814,7 +814,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
 }
 
 // fill_convex by the edge walker: every polygon the small path below does not take.
-[[gnu::noinline]] bool fill_walked(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+[[gnu::noinline]] bool fill_walked(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
                                   DepthBuffer* depth);
 
 // fill_convex for a triangle or quad (FillStyle::small, no dithering): the bounding box of
@@ -823,7 +823,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
 // are too steep (small_polygon). Everything is inlined into each lane copy below, so that a
 // polygon costs one call.
 template <int kLanes, bool kPlain>
-[[gnu::always_inline]] inline bool fill_small_polygon(const ScreenVertex* v, int count, FillStyle style,
+[[gnu::always_inline]] inline bool fill_small_polygon(const ScreenVertex* v, int count, const FillStyle& style,
                                                       Frame& frame, DepthBuffer* depth) {
   const int sub = style.subpixel_bits;
   const ScreenVertex &v0 = v[0], &v1 = v[1], &v2 = v[2], &v3 = v[count == 4 ? 3 : 0];
@@ -864,16 +864,16 @@ template <int kLanes, bool kPlain>
   return false;
 }
 
-[[gnu::flatten]] bool fill_small_polygon_4(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth) {
+[[gnu::flatten]] bool fill_small_polygon_4(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth) {
   return fill_small_polygon<4, false>(v, count, style, frame, depth);
 }
 #if defined(__SSE2__)
-[[gnu::flatten]] bool fill_small_polygon_plain(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth) {
+[[gnu::flatten]] bool fill_small_polygon_plain(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth) {
   return fill_small_polygon<4, true>(v, count, style, frame, depth);
 }
 #endif
 #if defined(__x86_64__)
-[[gnu::flatten]] __attribute__((target("avx2"))) bool fill_small_polygon_8(const ScreenVertex* v, int count, FillStyle style,
+[[gnu::flatten]] __attribute__((target("avx2"))) bool fill_small_polygon_8(const ScreenVertex* v, int count, const FillStyle& style,
                                                           Frame& frame, DepthBuffer* depth) {
   return fill_small_polygon<8, false>(v, count, style, frame, depth);
 }
@@ -883,13 +883,13 @@ template <int kLanes, bool kPlain>
 // in a copy compiled for AVX2, which fill_convex takes where the processor has it. Both
 // compute the same values lane for lane, so the frames are identical.
 template <Shading kShading, bool kDepthTest, bool kDither>
-bool fill_rows_4(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
+bool fill_rows_4(Chain& left, Chain& right, int row, int row_end, const FillStyle& style, Frame& frame,
                  DepthBuffer* depth, const DepthPlane& plane) {
   return fill_rows<kShading, kDepthTest, kDither, 4>(left, right, row, row_end, style, frame, depth, plane);
 }
 #if defined(__SSE2__)
 template <Shading kShading, bool kDepthTest, bool kDither>
-bool fill_rows_plain(Chain& left, Chain& right, int row, int row_end, FillStyle style, Frame& frame,
+bool fill_rows_plain(Chain& left, Chain& right, int row, int row_end, const FillStyle& style, Frame& frame,
                      DepthBuffer* depth, const DepthPlane& plane) {
   return fill_rows<kShading, kDepthTest, kDither, 4, true>(left, right, row, row_end, style, frame, depth, plane);
 }
@@ -897,7 +897,7 @@ bool fill_rows_plain(Chain& left, Chain& right, int row, int row_end, FillStyle 
 #if defined(__x86_64__)
 template <Shading kShading, bool kDepthTest, bool kDither>
 __attribute__((target("avx2"))) bool fill_rows_8(Chain& left, Chain& right, int row, int row_end,
-                                                FillStyle style, Frame& frame, DepthBuffer* depth,
+                                                const FillStyle& style, Frame& frame, DepthBuffer* depth,
                                                 const DepthPlane& plane) {
   return fill_rows<kShading, kDepthTest, kDither, 8>(left, right, row, row_end, style, frame, depth, plane);
 }
@@ -966,7 +966,7 @@ namespace {
 
 // The edge walker over rows [row_begin, row_end) from the top corner to the bottom one:
 // false when a chain ran out of edges first (fill_rows).
-bool walk(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth,
+bool walk(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth,
           int top, int bottom, int row_begin, int row_end) {
   const int sub = style.subpixel_bits;
   // Clockwise in a y-down frame: from the top corner, the corner list runs down the left.
@@ -995,7 +995,7 @@ bool walk(const ScreenVertex* v, int count, FillStyle style, Frame& frame, Depth
 
 // One fan triangle by the walker: true when its rows were filled to the last (or it has
 // none).
-bool walk_triangle(const ScreenVertex* v, FillStyle style, Frame& frame, DepthBuffer* depth) {
+bool walk_triangle(const ScreenVertex* v, const FillStyle& style, Frame& frame, DepthBuffer* depth) {
   const int sub = style.subpixel_bits;
   int top = 0, bottom = 0;
   for (int i = 1; i < 3; ++i) {
@@ -1039,7 +1039,7 @@ bool convex_front(const ScreenVertex* v, int count) {
 
 }  // namespace
 
-bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame,
+bool fill_convex(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
                  DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);
   if (count <= 4 && style.small && !style.dither &&
@@ -1057,7 +1057,7 @@ bool fill_convex(const ScreenVertex* v, int count, FillStyle style, Frame& frame
 
 namespace {
 
-bool fill_walked(const ScreenVertex* v, int count, FillStyle style, Frame& frame, DepthBuffer* depth) {
+bool fill_walked(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth) {
   int top = 0, bottom = 0, leftmost = 0, rightmost = 0;
   const int sub = style.subpixel_bits;
   assert(sub >= kMinSubpixelBits && sub <= kMaxSubpixelBits);
