@@ -69,16 +69,27 @@ bool auto_per_object(const int64_t p[3], const Mesh& mesh) {
   return d2 >= least * least;
 }
 
-// The Gouraud shade of every position into out[] (shade_position).
+// The Gouraud shade of every position into out[] (shade_position); positions are read only
+// for a light per position, and may be null otherwise.
 void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
                      const Lighting& lighting, const Vec3Pos* positions, int32_t* out) {
   using detail::gouraud_shade;
   const Quality& quality = params.quality;
   const size_t count = mesh.positions.size();
-  if (quality.normal_mode == NormalMode::LightInObjectSpace && !lighting.per_vertex) {
-    for (size_t i = 0; i < count; ++i)
-      out[i] = gouraud_shade(dot_q24(mesh.vertex_normals[i], lighting.uniform), params.ambient,
-                             quality.shade_bits);
+  if (!lighting.per_vertex) {  // one light vector: the normals alone, no position read
+    // Copies of our own, which the stores to out[] cannot alias.
+    const Vec3Q12 l = lighting.uniform;
+    const int ambient = params.ambient, shade_bits = quality.shade_bits;
+    const Vec3Q12* normals = mesh.vertex_normals.data();
+    if (quality.normal_mode == NormalMode::LightInObjectSpace) {
+      for (size_t i = 0; i < count; ++i)
+        out[i] = gouraud_shade(dot_q24(normals[i], l), ambient, shade_bits);
+    } else {
+      const Mat3 turn = r;
+      const NormalMode mode = quality.normal_mode;
+      for (size_t i = 0; i < count; ++i)
+        out[i] = gouraud_shade(dot_q24(lighting_normal(turn, normals[i], mode), l), ambient, shade_bits);
+    }
     return;
   }
   for (size_t i = 0; i < count; ++i)
@@ -196,8 +207,8 @@ int32_t shade_position(const Mesh& mesh, const DrawParams& params, const Mat3& r
 }
 
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                           const Lighting& lighting, const Vec3Pos* positions, Workspace& work,
-                           ShadeCache* cache, bool& reused) {
+                           const Lighting& lighting, Workspace& work, ShadeCache* cache,
+                           bool& reused) {
   reused = false;
   const size_t count = mesh.positions.size();
   const bool lazy = lighting.per_vertex;
@@ -215,7 +226,7 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
   if (fresh) {
     shades->resize(count);
     if (lazy) known->assign(count, 0);
-    else shade_positions(mesh, params, r, lighting, positions, shades->data());
+    else shade_positions(mesh, params, r, lighting, nullptr, shades->data());
   }
   return {shades->data(), lazy ? known->data() : nullptr};
 }

@@ -141,7 +141,17 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   const Lighting lighting = make_lighting(params.light, r, position, quality, mesh, gouraud);
   const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
 
-  transform_positions(mesh, r, origin, camera, all_inside, work);
+  // Gouraud shades per position, unless the light is taken per polygon (then per corner).
+  // Computed all at once (known is null), they are taken before the positions, which
+  // carry them into work.screen and so into each polygon's corners.
+  const bool shade_per_corner = gouraud && lighting.per_polygon;
+  VertexShades shades;
+  bool reused = false;
+  if (gouraud && !shade_per_corner)
+    shades = vertex_shades(mesh, params, r, lighting, work, cache, reused);
+  const bool lazy = shades.known != nullptr;
+  const bool eager = gouraud && !shade_per_corner && !lazy;
+  transform_positions(mesh, r, origin, camera, all_inside, eager ? shades.shade : nullptr, work);
   // Where a point light is taken, in the normals' space.
   auto position_of = [&](uint32_t i) { return object_space ? mesh.positions[i] : work.view[i]; };
   auto centroid_light = [&](const uint32_t* index, int n) {
@@ -154,13 +164,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     }
     return light_from(lighting, div_round(sum[0], n), div_round(sum[1], n), div_round(sum[2], n));
   };
-  // Gouraud shades per position, unless the light is taken per polygon (then per corner).
-  const bool shade_per_corner = gouraud && lighting.per_polygon;
   const Vec3Pos* light_positions = object_space ? mesh.positions.data() : work.view.data();
-  VertexShades shades;
-  bool reused = false;
-  if (gouraud && !shade_per_corner)
-    shades = vertex_shades(mesh, params, r, lighting, light_positions, work, cache, reused);
   auto vertex_shade = [&](uint32_t i) {
     if (shades.known != nullptr && !shades.known[i]) {
       shades.shade[i] = shade_position(mesh, params, r, lighting, light_positions, i);
@@ -214,11 +218,11 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
         continue;
       }
       for (int k = 0; k < n; ++k) corners[k] = work.screen[index[k]];
-      if (shade_per_corner) {
+      if (lazy) {
+        for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade(index[k]);
+      } else if (shade_per_corner) {
         corner_shades(index, n);
         for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
-      } else if (gouraud) {
-        for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade(index[k]);
       }
     } else {
       if (gouraud) corner_shades(index, n);

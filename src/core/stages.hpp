@@ -53,9 +53,9 @@ Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params);
 
 // The vertex stage: every position into work.view (R p + origin), the planes it is outside
 // of into work.outside (all 0 when all_inside), and, when inside all of them, its screen
-// position into work.screen.
+// position into work.screen, with shades[i] as its shade when shades is not null.
 void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
-                         bool all_inside, Workspace& work);
+                         bool all_inside, const int32_t* shades, Workspace& work);
 
 // The signed distance of p from a clip plane (one ClipPlane bit), in focal * position units
 // (the near plane: position units); >= 0 inside.
@@ -68,9 +68,17 @@ inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
   assert(depth >= camera.near_z);
   const int sub = camera.subpixel_bits;
   const int64_t per_subpixel = depth << (kFocalBits - sub);
+  // div_round for this divisor (> 0): one division gives quotient and remainder, and a
+  // negative remainder means truncation rounded up, one above the floor.
+  const int64_t half = per_subpixel >> 1;
+  auto div_round_positive = [&](int64_t a) {
+    const int64_t n = a + half;
+    const int64_t q = n / per_subpixel, rem = n % per_subpixel;
+    return q + (rem >> 63);
+  };
   ScreenVertex s;
-  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round(kFocalX * p.x, per_subpixel));
-  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round(kFocalY * p.y, per_subpixel));
+  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round_positive(kFocalX * p.x));
+  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round_positive(kFocalY * p.y));
   s.depth = static_cast<int32_t>(int64_t{kDepthNear} * camera.near_z / depth);
   return s;
 }
@@ -128,8 +136,8 @@ struct VertexShades {
   uint8_t* known = nullptr;
 };
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                           const Lighting& lighting, const Vec3Pos* positions, Workspace& work,
-                           ShadeCache* cache, bool& reused);
+                           const Lighting& lighting, Workspace& work, ShadeCache* cache,
+                           bool& reused);
 
 // --- clip.cpp
 

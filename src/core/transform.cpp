@@ -4,6 +4,7 @@
 // position inside them all, its screen position (sub-pixel) and depth key (project,
 // stages.hpp). Guarantees: only positions inside the guard band are projected, so every
 // screen coordinate is below kMaxScreenCoord and every depth key is above 0.
+#include <algorithm>
 #include <cassert>
 
 #include "stages.hpp"
@@ -58,26 +59,61 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera) {
   }
 }
 
-void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
-                         bool all_inside, Workspace& work) {
-  // Copies of our own: the stores to work (int32, as the entries are) could otherwise alias
-  // the matrix, and its entries would be read again for every position.
+namespace {
+
+// The loop of transform_positions, with its two per-object choices made outside it. The
+// Workspace's arrays are raw pointers of our own: a store through the uint8_t flags may
+// alias anything, and would otherwise make every vector's data pointer be read again.
+template <bool kAllInside, bool kShades>
+void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3Pos origin,
+                    Camera camera, const int32_t* shades, Vec3Pos* view, ScreenVertex* screen,
+                    uint8_t* outside) {
+  // A copy of our own: the stores to work (int32, as the entries are) could otherwise
+  // alias the matrix, and its entries would be read again for every position.
   const Mat3 r = rotation;
+  for (size_t i = 0; i < count; ++i) {
+    Vec3Pos v = rotate(r, in[i]);
+    v.x += origin.x;
+    v.y += origin.y;
+    v.z += origin.z;
+    view[i] = v;
+    uint8_t out = 0;
+    if constexpr (kAllInside) {
+      assert(outside_planes(v, camera) == 0);
+    } else {
+      out = outside_planes(v, camera);
+      outside[i] = out;
+    }
+    // Only positions inside the guard band are projected: beyond it x_s would not fit
+    // int32 near the camera, and those positions reach the fill through the clips only.
+    if (out == 0) {
+      ScreenVertex s = project(v, camera);
+      if constexpr (kShades) s.shade = shades[i];
+      screen[i] = s;
+    }
+  }
+}
+
+}  // namespace
+
+void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
+                         bool all_inside, const int32_t* shades, Workspace& work) {
+  const Mat3& r = rotation;
   const size_t count = mesh.positions.size();
   work.view.resize(count);
   work.screen.resize(count);
   work.outside.resize(count);
-  for (size_t i = 0; i < count; ++i) {
-    Vec3Pos v = rotate(r, mesh.positions[i]);
-    v.x += origin.x;
-    v.y += origin.y;
-    v.z += origin.z;
-    work.view[i] = v;
-    work.outside[i] = all_inside ? 0 : outside_planes(v, camera);
-    assert(!all_inside || outside_planes(v, camera) == 0);
-    // Only positions inside the guard band are projected: beyond it x_s would not fit
-    // int32 near the camera, and those positions reach the fill through the clips only.
-    if (work.outside[i] == 0) work.screen[i] = project(v, camera);
+  const Vec3Pos* in = mesh.positions.data();
+  Vec3Pos* view = work.view.data();
+  ScreenVertex* screen = work.screen.data();
+  uint8_t* outside = work.outside.data();
+  if (all_inside) {
+    std::fill(outside, outside + count, uint8_t{0});
+    if (shades != nullptr) transform_loop<true, true>(in, count, r, origin, camera, shades, view, screen, outside);
+    else transform_loop<true, false>(in, count, r, origin, camera, shades, view, screen, outside);
+  } else {
+    if (shades != nullptr) transform_loop<false, true>(in, count, r, origin, camera, shades, view, screen, outside);
+    else transform_loop<false, false>(in, count, r, origin, camera, shades, view, screen, outside);
   }
 }
 
