@@ -63,8 +63,9 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera);
 
 // Screen position (sub-pixel) and depth key of a point in front of the near plane. x/z is
 // the same number in any position format, so only the sub-pixel bits enter.
-inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
-  const int64_t depth = -int64_t{p.z};
+// The components are taken as int64 (int32 values), as the vertex stage has them.
+inline ScreenVertex project(int64_t x, int64_t y, int64_t z, const Camera& camera) {
+  const int64_t depth = -z;
   assert(depth >= camera.near_z);
   const int sub = camera.subpixel_bits;
   const int64_t per_subpixel = depth << (kFocalBits - sub);
@@ -77,11 +78,13 @@ inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
     return q + (rem >> 63);
   };
   ScreenVertex s;
-  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round_positive(kFocalX * p.x));
-  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round_positive(kFocalY * p.y));
+  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round_positive(kFocalX * x));
+  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round_positive(kFocalY * y));
   s.depth = static_cast<int32_t>(int64_t{kDepthNear} * camera.near_z / depth);
   return s;
 }
+
+inline ScreenVertex project(Vec3Pos p, const Camera& camera) { return project(p.x, p.y, p.z, camera); }
 
 // --- light.cpp
 

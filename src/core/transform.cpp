@@ -6,6 +6,7 @@
 // screen coordinate is below kMaxScreenCoord and every depth key is above 0.
 #include <algorithm>
 #include <cassert>
+#include <type_traits>
 
 #include "stages.hpp"
 
@@ -19,12 +20,12 @@ constexpr int64_t kNearZFine = 53687091;
 constexpr int kNearZFineBits = 30;
 static_assert(shift_round(kNearZFine, kNearZFineBits - kPosBits) == kNearZ);
 
-// The planes p is outside of: plane_distance < 0 for each, written out for the vertex
+// The planes (x, y, z) is outside of (a view-space position's components): plane_distance < 0 for each, written out for the vertex
 // stage, which asks it of every position.
-uint8_t outside_planes(Vec3Pos p, const Camera& camera) {
+uint8_t outside_planes(int64_t x, int64_t y, int64_t z, const Camera& camera) {
   using namespace detail;
-  const int64_t depth = -int64_t{p.z};
-  const int64_t fx = kFocalX * p.x, fy = kFocalY * p.y, guard = kGuardScale * depth;
+  const int64_t depth = -z;
+  const int64_t fx = kFocalX * x, fy = kFocalY * y, guard = kGuardScale * depth;
   return static_cast<uint8_t>((depth - camera.near_z < 0 ? kClipNear : 0) |
                               (fx + guard < 0 ? kClipLeft : 0) | (guard - fx < 0 ? kClipRight : 0) |
                               (guard - fy < 0 ? kClipTop : 0) | (fy + guard < 0 ? kClipBottom : 0));
@@ -64,32 +65,46 @@ namespace {
 // The loop of transform_positions, with its two per-object choices made outside it. The
 // Workspace's arrays are raw pointers of our own: a store through the uint8_t flags may
 // alias anything, and would otherwise make every vector's data pointer be read again.
-template <bool kAllInside, bool kShades>
+// kSub, when not 0, is camera.subpixel_bits made a constant (the default's shifts and
+// screen centre as immediates).
+template <bool kAllInside, bool kShades, int kSub>
 void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3Pos origin,
                     Camera camera, const int32_t* shades, Vec3Pos* view, ScreenVertex* screen,
                     uint8_t* outside) {
+  if constexpr (kSub != 0) camera.subpixel_bits = kSub;
   // A copy of our own: the stores to work (int32, as the entries are) could otherwise
   // alias the matrix, and its entries would be read again for every position.
   const Mat3 r = rotation;
+  // R p + origin as rotate rounds it: the origin, a whole number of Q16 units, added before
+  // the shift (as origin 2^12) moves the floor by exactly the origin.
+  auto bias = [](int32_t o) { return (int64_t{o} << kQ12Bits) + (int64_t{1} << (kQ12Bits - 1)); };
+  const int64_t bias_x = bias(origin.x), bias_y = bias(origin.y), bias_z = bias(origin.z);
+  auto row = [&](int k, Vec3Pos p, int64_t b) {
+    return (int64_t{r.m[k][0].raw()} * p.x + int64_t{r.m[k][1].raw()} * p.y +
+            int64_t{r.m[k][2].raw()} * p.z + b) >> kQ12Bits;
+  };
   for (size_t i = 0; i < count; ++i) {
-    Vec3Pos v = rotate(r, in[i]);
-    v.x += origin.x;
-    v.y += origin.y;
-    v.z += origin.z;
-    view[i] = v;
+    const Vec3Pos p = in[i];
+    const int64_t x = row(0, p, bias_x), y = row(1, p, bias_y), z = row(2, p, bias_z);
+    view[i].x = static_cast<int32_t>(x);
+    view[i].y = static_cast<int32_t>(y);
+    view[i].z = static_cast<int32_t>(z);
     uint8_t out = 0;
     if constexpr (kAllInside) {
-      assert(outside_planes(v, camera) == 0);
+      assert(outside_planes(x, y, z, camera) == 0);
     } else {
-      out = outside_planes(v, camera);
+      out = outside_planes(x, y, z, camera);
       outside[i] = out;
     }
     // Only positions inside the guard band are projected: beyond it x_s would not fit
     // int32 near the camera, and those positions reach the fill through the clips only.
     if (out == 0) {
-      ScreenVertex s = project(v, camera);
-      if constexpr (kShades) s.shade = shades[i];
-      screen[i] = s;
+      const ScreenVertex s = project(x, y, z, camera);
+      ScreenVertex& to = screen[i];
+      to.x = s.x;
+      to.y = s.y;
+      to.shade = kShades ? shades[i] : 0;
+      to.depth = s.depth;
     }
   }
 }
@@ -107,14 +122,18 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
   Vec3Pos* view = work.view.data();
   ScreenVertex* screen = work.screen.data();
   uint8_t* outside = work.outside.data();
-  if (all_inside) {
-    std::fill(outside, outside + count, uint8_t{0});
-    if (shades != nullptr) transform_loop<true, true>(in, count, r, origin, camera, shades, view, screen, outside);
-    else transform_loop<true, false>(in, count, r, origin, camera, shades, view, screen, outside);
-  } else {
-    if (shades != nullptr) transform_loop<false, true>(in, count, r, origin, camera, shades, view, screen, outside);
-    else transform_loop<false, false>(in, count, r, origin, camera, shades, view, screen, outside);
-  }
+  if (all_inside) std::fill(outside, outside + count, uint8_t{0});
+  auto run = [&](auto all_inside_c, auto shades_c) {
+    constexpr bool kAllInside = decltype(all_inside_c)::value, kShades = decltype(shades_c)::value;
+    if (camera.subpixel_bits == kSubpixelBits)
+      transform_loop<kAllInside, kShades, kSubpixelBits>(in, count, r, origin, camera, shades, view, screen, outside);
+    else
+      transform_loop<kAllInside, kShades, 0>(in, count, r, origin, camera, shades, view, screen, outside);
+  };
+  using Yes = std::true_type;
+  using No = std::false_type;
+  if (all_inside) shades != nullptr ? run(Yes{}, Yes{}) : run(Yes{}, No{});
+  else shades != nullptr ? run(No{}, Yes{}) : run(No{}, No{});
 }
 
 }  // namespace detail
