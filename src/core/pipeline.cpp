@@ -197,32 +197,56 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   DrawStats stats;
   std::array<ScreenVertex, kMaxFillCorners> corners;
   std::array<ClipVertex, kMaxFillCorners> clip_a, clip_b;
+  // Copies of the arrays' addresses: fill_convex, opaque here, could otherwise have changed
+  // the vectors, which would be read again for every polygon.
+  const uint32_t* const mesh_corners = mesh.corners.data();
+  const ScreenVertex* const screen = work.screen.data();
+  const uint8_t* const outside = work.outside.data();
+  // Whether the corners need shades beyond those work.screen carries (none flat, or the
+  // eager Gouraud shades): the lazy ones, or those taken per corner.
+  const bool shade_corners = lazy || shade_per_corner;
   for (const Polygon& polygon : mesh.polygons) {
-    const uint32_t* index = mesh.corners.data() + polygon.first;
+    const uint32_t* index = mesh_corners + polygon.first;
     const int n_in = static_cast<int>(polygon.count);
-    uint8_t any_out = 0, all_out = all_inside ? 0 : 0xff;
+    uint8_t any_out = 0;
     if (!all_inside) {
+      uint8_t all_out = 0xff;
       for (int k = 0; k < n_in; ++k) {
-        any_out |= work.outside[index[k]];
-        all_out &= work.outside[index[k]];
+        any_out |= outside[index[k]];
+        all_out &= outside[index[k]];
       }
-    }
-    if (all_out != 0) {  // wholly outside one plane
-      ++stats.clipped_away;
-      continue;
+      if (all_out != 0) {  // wholly outside one plane
+        ++stats.clipped_away;
+        continue;
+      }
     }
     int n = n_in;
     if (any_out == 0) {
-      if (signed_area2(work.screen.data(), index, n) <= 0) {
-        ++stats.culled;
-        continue;
+      if (n == 4) {  // the common quad, its corners read once for the cull and the copy
+        const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
+                           &d = screen[index[3]];
+        if (signed_area2(screen, index, 4) <= 0) {
+          ++stats.culled;
+          continue;
+        }
+        corners[0] = a;
+        corners[1] = b;
+        corners[2] = c;
+        corners[3] = d;
+      } else {
+        if (signed_area2(screen, index, n) <= 0) {
+          ++stats.culled;
+          continue;
+        }
+        for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
       }
-      for (int k = 0; k < n; ++k) corners[k] = work.screen[index[k]];
-      if (lazy) {
-        for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade(index[k]);
-      } else if (shade_per_corner) {
-        corner_shades(index, n);
-        for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
+      if (shade_corners) {
+        if (lazy) {
+          for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade(index[k]);
+        } else {
+          corner_shades(index, n);
+          for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
+        }
       }
     } else {
       if (gouraud) corner_shades(index, n);
