@@ -69,17 +69,18 @@ inline ScreenVertex project(int64_t x, int64_t y, int64_t z, const Camera& camer
   assert(depth >= camera.near_z);
   const int sub = camera.subpixel_bits;
   const int64_t per_subpixel = depth << (kFocalBits - sub);
-  // div_round for this divisor (> 0): one division gives quotient and remainder, and a
-  // negative remainder means truncation rounded up, one above the floor.
-  const int64_t half = per_subpixel >> 1;
-  auto div_round_positive = [&](int64_t a) {
-    const int64_t n = a + half;
-    const int64_t q = n / per_subpixel, rem = n % per_subpixel;
-    return q + (rem >> 63);
-  };
+  // div_round(focal * c, per_subpixel) as a truncating division: a point inside the guard
+  // band (or, clipped, within a unit of it) has focal * c > -kGuardScale depth - 2^30, so
+  // adding 2 kGuardScale depth, a whole 2^(14 + sub) sub-pixels, makes the numerator
+  // positive (below 2^62), where truncation is the floor.
+  const int64_t lift = 2 * kGuardScale * depth + (per_subpixel >> 1);
+  const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
+  assert(kFocalX * x + lift > 0 && kFocalY * y + lift > 0);
   ScreenVertex s;
-  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round_positive(kFocalX * x));
-  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round_positive(kFocalY * y));
+  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) - lift_subpixels +
+                             (kFocalX * x + lift) / per_subpixel);
+  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) + lift_subpixels -
+                             (kFocalY * y + lift) / per_subpixel);
   s.depth = static_cast<int32_t>(int64_t{kDepthNear} * camera.near_z / depth);
   return s;
 }
