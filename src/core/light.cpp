@@ -69,31 +69,29 @@ bool auto_per_object(const int64_t p[3], const Mesh& mesh) {
   return d2 >= least * least;
 }
 
-// The Gouraud shade of every position into out[] (shade_position); positions are read only
+// The Gouraud shade of every position into out[] (PositionShader); positions are read only
 // for a light per position, and may be null otherwise.
 void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
                      const Lighting& lighting, const Vec3Pos* positions, int32_t* out) {
-  using detail::gouraud_shade;
   const Quality& quality = params.quality;
   const size_t count = mesh.positions.size();
   if (!lighting.per_vertex) {  // one light vector: the normals alone, no position read
     // Copies of our own, which the stores to out[] cannot alias.
     const Vec3Q12 l = lighting.uniform;
-    const int ambient = params.ambient, shade_bits = quality.shade_bits;
+    const detail::GouraudRule gouraud(params.ambient, quality.shade_bits);
     const Vec3Q12* normals = mesh.vertex_normals.data();
     if (quality.normal_mode == NormalMode::LightInObjectSpace) {
-      for (size_t i = 0; i < count; ++i)
-        out[i] = gouraud_shade(dot_q24(normals[i], l), ambient, shade_bits);
+      for (size_t i = 0; i < count; ++i) out[i] = gouraud(dot_q24(normals[i], l));
     } else {
       const Mat3 turn = r;
       const NormalMode mode = quality.normal_mode;
       for (size_t i = 0; i < count; ++i)
-        out[i] = gouraud_shade(dot_q24(lighting_normal(turn, normals[i], mode), l), ambient, shade_bits);
+        out[i] = gouraud(dot_q24(detail::turn_normal(turn, normals[i], mode), l));
     }
     return;
   }
-  for (size_t i = 0; i < count; ++i)
-    out[i] = detail::shade_position(mesh, params, r, lighting, positions, i);
+  const detail::PositionShader shade(mesh, params, r, lighting, positions);
+  for (size_t i = 0; i < count; ++i) out[i] = shade(i);
 }
 
 // Everything shade_positions reads, for the light carried into object space (the normals
@@ -117,10 +115,7 @@ ShadeCache::Key shade_key(const Mesh& mesh, const DrawParams& params, const Ligh
 }  // namespace
 
 Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode) {
-  if (mode == NormalMode::LightInObjectSpace) return n;
-  const Vec3Q12 turned = rotate(r, n);
-  if (mode == NormalMode::RotateNormals) return turned;
-  return normalize_q12(turned.x.raw(), turned.y.raw(), turned.z.raw());
+  return detail::turn_normal(r, n, mode);
 }
 
 bool light_per_object(const Mesh& mesh, const DrawParams& params) {
@@ -198,12 +193,13 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
   return out;
 }
 
-int32_t shade_position(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                       const Lighting& lighting, const Vec3Pos* positions, size_t i) {
-  const Vec3Pos p = positions[i];
-  const Vec3Q12 l = lighting.per_vertex ? light_from(lighting, p.x, p.y, p.z) : lighting.uniform;
-  const Vec3Q12 n = lighting_normal(r, mesh.vertex_normals[i], params.quality.normal_mode);
-  return gouraud_shade(dot_q24(n, l), params.ambient, params.quality.shade_bits);
+int32_t PositionShader::operator()(size_t i) const {
+  Vec3Q12 l = lighting.uniform;
+  if (lighting.per_vertex) {
+    const Vec3Pos p = positions[i];
+    l = light_from(lighting, p.x, p.y, p.z);
+  }
+  return gouraud(dot_q24(turn_normal(r, normals[i], mode), l));
 }
 
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,

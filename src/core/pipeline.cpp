@@ -165,13 +165,18 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     return light_from(lighting, div_round(sum[0], n), div_round(sum[1], n), div_round(sum[2], n));
   };
   const Vec3Pos* light_positions = object_space ? mesh.positions.data() : work.view.data();
-  auto vertex_shade = [&](uint32_t i) {
-    if (shades.known != nullptr && !shades.known[i]) {
-      shades.shade[i] = shade_position(mesh, params, r, lighting, light_positions, i);
-      shades.known[i] = 1;
+  // The shade of position i, lit now if lazy and not yet known.
+  const PositionShader shade_position(mesh, params, r, lighting, light_positions);
+  int32_t* const shade = shades.shade;
+  uint8_t* const known = shades.known;
+  auto lazy_shade = [&](uint32_t i) {
+    if (!known[i]) {
+      shade[i] = shade_position(i);
+      known[i] = 1;
     }
-    return shades.shade[i];
+    return shade[i];
   };
+  auto vertex_shade = [&](uint32_t i) { return lazy ? lazy_shade(i) : shade[i]; };
   std::array<int32_t, kMaxPolygonCorners> shade_of{};
   auto corner_shades = [&](const uint32_t* index, int n) {
     if (!shade_per_corner) {
@@ -242,7 +247,14 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       }
       if (shade_corners) {
         if (lazy) {
-          for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade(index[k]);
+          for (int k = 0; k < n; ++k) {  // lazy_shade, written out: the lambda costs more here
+            const uint32_t i = index[k];
+            if (!known[i]) {
+              shade[i] = shade_position(i);
+              known[i] = 1;
+            }
+            corners[k].shade = shade[i];
+          }
         } else {
           corner_shades(index, n);
           for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];

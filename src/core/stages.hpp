@@ -96,11 +96,22 @@ inline int flat_shade(int64_t n_dot_l, int ambient) {
   return static_cast<int>(std::min<int64_t>(ambient + lit, kMaxShade));
 }
 
+// gouraud_shade with the numbers of one ambient and shade_bits worked out once, for the
+// loops that take it position by position.
+struct GouraudRule {
+  GouraudRule(int ambient, int shade_bits)
+      : shift(2 * kQ12Bits - shade_bits), half(int64_t{1} << (shift - 1)),
+        base(int64_t{ambient} << shade_bits), top(int64_t{kMaxShade} << shade_bits) {}
+  int32_t operator()(int64_t n_dot_l) const {
+    const int64_t lit = (kMaxShade * std::max<int64_t>(n_dot_l, 0) + half) >> shift;  // shift_round
+    return static_cast<int32_t>(std::min<int64_t>(base + lit, top));
+  }
+  int shift;
+  int64_t half, base, top;
+};
+
 inline int32_t gouraud_shade(int64_t n_dot_l, int ambient, int shade_bits) {
-  const int64_t lit =
-      shift_round(kMaxShade * std::max<int64_t>(n_dot_l, 0), 2 * kQ12Bits - shade_bits);
-  return static_cast<int32_t>(
-      std::min<int64_t>((int64_t{ambient} << shade_bits) + lit, int64_t{kMaxShade} << shade_bits));
+  return GouraudRule(ambient, shade_bits)(n_dot_l);
 }
 
 // The light as the shading sees it (Quality::light_mode and normal_mode): in object space,
@@ -124,10 +135,35 @@ inline Vec3Q12 light_from(const Lighting& lighting, int64_t x, int64_t y, int64_
   return normalize_q12(dx, dy, dz);
 }
 
+// lighting_normal (pipeline.hpp), inline for the loops that take it position by position.
+inline Vec3Q12 turn_normal(const Mat3& r, Vec3Q12 n, NormalMode mode) {
+  if (mode == NormalMode::LightInObjectSpace) return n;
+  const Vec3Q12 turned = rotate(r, n);
+  if (mode == NormalMode::RotateNormals) return turned;
+  return normalize_q12(turned.x.raw(), turned.y.raw(), turned.z.raw());
+}
+
 // The Gouraud shade of position i (shade_bits of fraction): the light per object or per
-// position, at positions[i] (the normals' space, the mesh's pos_bits).
-int32_t shade_position(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                       const Lighting& lighting, const Vec3Pos* positions, size_t i);
+// position, at positions[i] (the normals' space, the mesh's pos_bits). What it reads of
+// the mesh, the DrawParams and the Lighting is copied once, for the loops that shade one
+// position after another.
+struct PositionShader {
+  PositionShader(const Mesh& mesh, const DrawParams& params, const Mat3& rotation,
+                 const Lighting& light, const Vec3Pos* at)
+      : r(rotation), lighting(light), normals(mesh.vertex_normals.data()), positions(at),
+        mode(params.quality.normal_mode), gouraud(params.ambient, params.quality.shade_bits) {}
+
+  // Out of line (light.cpp): the polygon loop calls it for a lazy shade not yet known,
+  // with a square root, and keeps its own registers.
+  int32_t operator()(size_t i) const;
+
+  Mat3 r;
+  Lighting lighting;
+  const Vec3Q12* normals;
+  const Vec3Pos* positions;  // read only with a light per position
+  NormalMode mode;
+  GouraudRule gouraud;
+};
 
 // The Gouraud shades of the positions: in work.vertex_shade, or, with a cache and the
 // light in object space, kept in the cache and recomputed only when its key changes
