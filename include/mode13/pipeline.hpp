@@ -110,16 +110,15 @@ struct ShadeCache {
     friend bool operator==(const Key&, const Key&) = default;
   };
   Key key;
-  std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction
-  std::vector<uint8_t> known;   // a light per position: which shades are there yet (lazy)
+  std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction; with a light
+                                // per position, -1 where not lit yet (they are lit lazily)
 };
 
 // Per-frame scratch space, kept between frames so that a frame allocates nothing.
 struct Workspace {
   std::vector<Vec3Pos> view;            // view-space positions
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
-  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits
-  std::vector<uint8_t> vertex_shade_known;  // which of them are computed (lazy: light.cpp)
+  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits; -1: not lit yet (lazy: light.cpp)
   std::vector<uint8_t> outside;         // clip planes each position is outside of
   std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
   bool last_frame_covered = false;      // render_scene's last frame (SceneSkips::background)

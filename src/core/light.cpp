@@ -209,7 +209,6 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
   const size_t count = mesh.positions.size();
   const bool lazy = lighting.per_vertex;
   std::vector<int32_t>* shades = &work.vertex_shade;
-  std::vector<uint8_t>* known = &work.vertex_shade_known;
   bool fresh = true;
   if (cache != nullptr && params.quality.normal_mode == NormalMode::LightInObjectSpace) {
     const ShadeCache::Key key = shade_key(mesh, params, lighting);
@@ -217,14 +216,16 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
     fresh = !reused;
     cache->key = key;
     shades = &cache->shades;
-    known = &cache->known;
   }
   if (fresh) {
-    shades->resize(count);
-    if (lazy) known->assign(count, 0);
-    else shade_positions(mesh, params, r, lighting, nullptr, shades->data());
+    if (lazy) {
+      shades->assign(count, kShadeUnknown);
+    } else {
+      shades->resize(count);
+      shade_positions(mesh, params, r, lighting, nullptr, shades->data());
+    }
   }
-  return {shades->data(), lazy ? known->data() : nullptr};
+  return {shades->data(), lazy};
 }
 
 }  // namespace detail

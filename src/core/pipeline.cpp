@@ -142,14 +142,14 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
 
   // Gouraud shades per position, unless the light is taken per polygon (then per corner).
-  // Computed all at once (known is null), they are taken before the positions, which
+  // Computed all at once (not lazy), they are taken before the positions, which
   // carry them into work.screen and so into each polygon's corners.
   const bool shade_per_corner = gouraud && lighting.per_polygon;
   VertexShades shades;
   bool reused = false;
   if (gouraud && !shade_per_corner)
     shades = vertex_shades(mesh, params, r, lighting, work, cache, reused);
-  const bool lazy = shades.known != nullptr;
+  const bool lazy = shades.lazy;
   const bool eager = gouraud && !shade_per_corner && !lazy;
   transform_positions(mesh, r, origin, camera, all_inside, eager ? shades.shade : nullptr, work);
   // Where a point light is taken, in the normals' space.
@@ -165,15 +165,11 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     return light_from(lighting, div_round(sum[0], n), div_round(sum[1], n), div_round(sum[2], n));
   };
   const Vec3Pos* light_positions = object_space ? mesh.positions.data() : work.view.data();
-  // The shade of position i, lit now if lazy and not yet known.
+  // The shade of position i, lit now if lazy and not yet lit.
   const PositionShader shade_position(mesh, params, r, lighting, light_positions);
   int32_t* const shade = shades.shade;
-  uint8_t* const known = shades.known;
   auto lazy_shade = [&](uint32_t i) {
-    if (!known[i]) {
-      shade[i] = shade_position(i);
-      known[i] = 1;
-    }
+    if (shade[i] == kShadeUnknown) shade[i] = shade_position(i);
     return shade[i];
   };
   auto vertex_shade = [&](uint32_t i) { return lazy ? lazy_shade(i) : shade[i]; };
@@ -249,11 +245,9 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
         if (lazy) {
           for (int k = 0; k < n; ++k) {  // lazy_shade, written out: the lambda costs more here
             const uint32_t i = index[k];
-            if (!known[i]) {
-              shade[i] = shade_position(i);
-              known[i] = 1;
-            }
-            corners[k].shade = shade[i];
+            int32_t s = shade[i];
+            if (s == kShadeUnknown) shade[i] = s = shade_position(i);
+            corners[k].shade = s;
           }
         } else {
           corner_shades(index, n);

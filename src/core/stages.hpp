@@ -153,7 +153,7 @@ struct PositionShader {
       : r(rotation), lighting(light), normals(mesh.vertex_normals.data()), positions(at),
         mode(params.quality.normal_mode), gouraud(params.ambient, params.quality.shade_bits) {}
 
-  // Out of line (light.cpp): the polygon loop calls it for a lazy shade not yet known,
+  // Out of line (light.cpp): the polygon loop calls it for a lazy shade not yet lit,
   // with a square root, and keeps its own registers.
   int32_t operator()(size_t i) const;
 
@@ -168,12 +168,12 @@ struct PositionShader {
 // The Gouraud shades of the positions: in work.vertex_shade, or, with a cache and the
 // light in object space, kept in the cache and recomputed only when its key changes
 // (reused tells which). With a light per position (a square root each) they are computed
-// lazily, position by position as drawn polygons ask for them (known[i] != 0 once shade i
-// is there), so that the positions only culled faces use are never lit; else all at once
-// (known is null).
+// lazily, position by position as drawn polygons ask for them (shade[i] is kShadeUnknown
+// until then), so that the positions only culled faces use are never lit; else all at once.
+inline constexpr int32_t kShadeUnknown = -1;  // below every shade (ambient and light >= 0)
 struct VertexShades {
   int32_t* shade = nullptr;
-  uint8_t* known = nullptr;
+  bool lazy = false;
 };
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
                            const Lighting& lighting, Workspace& work, ShadeCache* cache,
