@@ -116,7 +116,8 @@ struct ShadeCache {
 
 // Per-frame scratch space, kept between frames so that a frame allocates nothing.
 struct Workspace {
-  std::vector<Vec3Pos> view;            // view-space positions
+  std::vector<Vec3Pos> view;            // view-space positions, when the frame needs them
+                                        // (clips, or a light in view space)
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
   std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits; -1: not lit yet (lazy: light.cpp)
   std::vector<uint8_t> outside;         // clip planes each position is outside of

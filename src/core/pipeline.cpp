@@ -151,7 +151,10 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     shades = vertex_shades(mesh, params, r, lighting, work, cache, reused);
   const bool lazy = shades.lazy;
   const bool eager = gouraud && !shade_per_corner && !lazy;
-  transform_positions(mesh, r, origin, camera, all_inside, eager ? shades.shade : nullptr, work);
+  // The view-space positions are read by the clips and by a light in view space only.
+  const bool keep_view = !all_inside || !object_space;
+  transform_positions(mesh, r, origin, camera, all_inside, keep_view,
+                      eager ? shades.shade : nullptr, work);
   // Where a point light is taken, in the normals' space.
   auto position_of = [&](uint32_t i) { return object_space ? mesh.positions[i] : work.view[i]; };
   auto centroid_light = [&](const uint32_t* index, int n) {

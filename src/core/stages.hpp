@@ -51,11 +51,14 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
 // The object's centre in the mesh's format, rounded symmetrically about the camera.
 Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params);
 
-// The vertex stage: every position into work.view (R p + origin), the planes it is outside
-// of into work.outside (all 0 when all_inside), and, when inside all of them, its screen
-// position into work.screen, with shades[i] as its shade when shades is not null.
+// The vertex stage: every position into work.view (R p + origin) when keep_view (which
+// only all_inside may leave out: nothing then reads them but a light in view space), the
+// planes it is outside of into work.outside (all 0 when all_inside), and, when inside all
+// of them, its screen position into work.screen, with shades[i] as its shade when shades
+// is not null.
 void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
-                         bool all_inside, const int32_t* shades, Workspace& work);
+                         bool all_inside, bool keep_view, const int32_t* shades,
+                         Workspace& work);
 
 // The signed distance of p from a clip plane (one ClipPlane bit), in focal * position units
 // (the near plane: position units); >= 0 inside.

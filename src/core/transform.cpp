@@ -62,12 +62,12 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera) {
 
 namespace {
 
-// The loop of transform_positions, with its two per-object choices made outside it. The
+// The loop of transform_positions, with its per-object choices made outside it. The
 // Workspace's arrays are raw pointers of our own: a store through the uint8_t flags may
 // alias anything, and would otherwise make every vector's data pointer be read again.
 // kSub, when not 0, is camera.subpixel_bits made a constant (the default's shifts and
 // screen centre as immediates).
-template <bool kAllInside, bool kShades, int kSub>
+template <bool kAllInside, bool kView, bool kShades, int kSub>
 void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3Pos origin,
                     Camera camera, const int32_t* shades, Vec3Pos* view, ScreenVertex* screen,
                     uint8_t* outside) {
@@ -86,9 +86,11 @@ void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3P
   for (size_t i = 0; i < count; ++i) {
     const Vec3Pos p = in[i];
     const int64_t x = row(0, p, bias_x), y = row(1, p, bias_y), z = row(2, p, bias_z);
-    view[i].x = static_cast<int32_t>(x);
-    view[i].y = static_cast<int32_t>(y);
-    view[i].z = static_cast<int32_t>(z);
+    if constexpr (kView) {
+      view[i].x = static_cast<int32_t>(x);
+      view[i].y = static_cast<int32_t>(y);
+      view[i].z = static_cast<int32_t>(z);
+    }
     uint8_t out = 0;
     if constexpr (kAllInside) {
       assert(outside_planes(x, y, z, camera) == 0);
@@ -112,7 +114,9 @@ void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3P
 }  // namespace
 
 void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
-                         bool all_inside, const int32_t* shades, Workspace& work) {
+                         bool all_inside, bool keep_view, const int32_t* shades,
+                         Workspace& work) {
+  assert(keep_view || all_inside);  // the clips start from the view-space corners
   const Mat3& r = rotation;
   const size_t count = mesh.positions.size();
   work.view.resize(count);
@@ -123,17 +127,21 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
   ScreenVertex* screen = work.screen.data();
   uint8_t* outside = work.outside.data();
   if (all_inside) std::fill(outside, outside + count, uint8_t{0});
-  auto run = [&](auto all_inside_c, auto shades_c) {
-    constexpr bool kAllInside = decltype(all_inside_c)::value, kShades = decltype(shades_c)::value;
+  auto run = [&](auto all_inside_c, auto view_c, auto shades_c) {
+    constexpr bool kAllInside = decltype(all_inside_c)::value, kView = decltype(view_c)::value,
+                   kShades = decltype(shades_c)::value;
     if (camera.subpixel_bits == kSubpixelBits)
-      transform_loop<kAllInside, kShades, kSubpixelBits>(in, count, r, origin, camera, shades, view, screen, outside);
+      transform_loop<kAllInside, kView, kShades, kSubpixelBits>(in, count, r, origin, camera, shades, view, screen, outside);
     else
-      transform_loop<kAllInside, kShades, 0>(in, count, r, origin, camera, shades, view, screen, outside);
+      transform_loop<kAllInside, kView, kShades, 0>(in, count, r, origin, camera, shades, view, screen, outside);
   };
-  using Yes = std::true_type;
-  using No = std::false_type;
-  if (all_inside) shades != nullptr ? run(Yes{}, Yes{}) : run(Yes{}, No{});
-  else shades != nullptr ? run(No{}, Yes{}) : run(No{}, No{});
+  auto run_shades = [&](auto all_inside_c, auto view_c) {
+    if (shades != nullptr) run(all_inside_c, view_c, std::true_type{});
+    else run(all_inside_c, view_c, std::false_type{});
+  };
+  if (!all_inside) run_shades(std::false_type{}, std::true_type{});
+  else if (keep_view) run_shades(std::true_type{}, std::true_type{});
+  else run_shades(std::true_type{}, std::false_type{});
 }
 
 }  // namespace detail
