@@ -193,6 +193,8 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   FillStyle style;
   style.shading = params.shading;
   const uint8_t object_base = palette_index(params.ramp, 0);
+  style.base = object_base;
+  uint8_t style_ramp = kObjectRamp;  // the ramp of style.base
   style.subpixel_bits = quality.subpixel_bits;
   style.shade_bits = quality.shade_bits;
   style.dither = quality.dither;
@@ -288,7 +290,10 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, params.ambient, quality.shade_bits);
     }
     assert(polygon.ramp == kObjectRamp || polygon.ramp < kRamps);
-    style.base = polygon.ramp == kObjectRamp ? object_base : palette_index(polygon.ramp, 0);
+    if (polygon.ramp != style_ramp) {  // most polygons share their neighbour's ramp
+      style_ramp = polygon.ramp;
+      style.base = style_ramp == kObjectRamp ? object_base : palette_index(style_ramp, 0);
+    }
     if (fill_convex(corners.data(), n, style, frame, depth_buffer)) stats.covered = true;
     ++stats.drawn;
   }
