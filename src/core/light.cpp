@@ -194,6 +194,10 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
 }
 
 int32_t PositionShader::operator()(size_t i) const {
+  if (lighting.per_vertex && mode == NormalMode::LightInObjectSpace) {  // the lazy shades' case
+    const Vec3Pos p = positions[i];
+    return gouraud(dot_q24(normals[i], light_from(lighting, p.x, p.y, p.z)));
+  }
   Vec3Q12 l = lighting.uniform;
   if (lighting.per_vertex) {
     const Vec3Pos p = positions[i];
