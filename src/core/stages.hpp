@@ -73,9 +73,10 @@ inline ScreenVertex project(int64_t x, int64_t y, int64_t z, const Camera& camer
   const int sub = camera.subpixel_bits;
   const int64_t per_subpixel = depth << (kFocalBits - sub);
   // div_round(focal * c, per_subpixel) as a truncating division: a point inside the guard
-  // band (or, clipped, within a unit of it) has focal * c > -kGuardScale depth - 2^30, so
-  // adding 2 kGuardScale depth, a whole 2^(14 + sub) sub-pixels, makes the numerator
-  // positive (below 2^62), where truncation is the floor.
+  // band (or, clipped, within a unit of it) has focal * c > -kGuardScale depth - 2^30, and
+  // kGuardScale depth > 2^30 (depth >= near_z >= 13 in every position format), so adding
+  // 2 kGuardScale depth, a whole 2^(14 + sub) sub-pixels, makes the numerator positive
+  // (and below 2^62), where truncation is the floor.
   const int64_t lift = 2 * kGuardScale * depth + (per_subpixel >> 1);
   const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
   assert(kFocalX * x + lift > 0 && kFocalY * y + lift > 0);
@@ -88,7 +89,9 @@ inline ScreenVertex project(int64_t x, int64_t y, int64_t z, const Camera& camer
   return s;
 }
 
-inline ScreenVertex project(Vec3Pos p, const Camera& camera) { return project(p.x, p.y, p.z, camera); }
+inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
+  return project(p.x, p.y, p.z, camera);
+}
 
 // --- light.cpp
 

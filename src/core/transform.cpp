@@ -1,9 +1,10 @@
 // The vertex stage. In: the mesh's positions (object space, Mesh::pos_bits), the rotation R
 // (vec.cpp) and the object's origin in view space. Out: each position in view space
-// (R p + origin, int32: pipeline.cpp's ranges), the clip planes it is outside of, and, for a
-// position inside them all, its screen position (sub-pixel) and depth key (project,
-// stages.hpp). Guarantees: only positions inside the guard band are projected, so every
-// screen coordinate is below kMaxScreenCoord and every depth key is above 0.
+// (R p + origin, int32: pipeline.cpp's ranges) where anything reads it, the clip planes it
+// is outside of, and, for a position inside them all, its screen position (sub-pixel),
+// depth key (project, stages.hpp) and Gouraud shade when given. Guarantees: only positions
+// inside the guard band are projected, so every screen coordinate is below kMaxScreenCoord
+// and every depth key is above 0.
 #include <algorithm>
 #include <cassert>
 #include <type_traits>
@@ -20,8 +21,8 @@ constexpr int64_t kNearZFine = 53687091;
 constexpr int kNearZFineBits = 30;
 static_assert(shift_round(kNearZFine, kNearZFineBits - kPosBits) == kNearZ);
 
-// The planes (x, y, z) is outside of (a view-space position's components): plane_distance < 0 for each, written out for the vertex
-// stage, which asks it of every position.
+// The planes a view-space position (x, y, z) is outside of: plane_distance < 0 for each,
+// written out for the vertex stage, which asks it of every position.
 uint8_t outside_planes(int64_t x, int64_t y, int64_t z, const Camera& camera) {
   using namespace detail;
   const int64_t depth = -z;
@@ -117,7 +118,6 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
                          bool all_inside, bool keep_view, const int32_t* shades,
                          Workspace& work) {
   assert(keep_view || all_inside);  // the clips start from the view-space corners
-  const Mat3& r = rotation;
   const size_t count = mesh.positions.size();
   work.view.resize(count);
   work.screen.resize(count);
@@ -131,9 +131,11 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
     constexpr bool kAllInside = decltype(all_inside_c)::value, kView = decltype(view_c)::value,
                    kShades = decltype(shades_c)::value;
     if (camera.subpixel_bits == kSubpixelBits)
-      transform_loop<kAllInside, kView, kShades, kSubpixelBits>(in, count, r, origin, camera, shades, view, screen, outside);
+      transform_loop<kAllInside, kView, kShades, kSubpixelBits>(in, count, rotation, origin, camera,
+                                                                shades, view, screen, outside);
     else
-      transform_loop<kAllInside, kView, kShades, 0>(in, count, r, origin, camera, shades, view, screen, outside);
+      transform_loop<kAllInside, kView, kShades, 0>(in, count, rotation, origin, camera, shades,
+                                                    view, screen, outside);
   };
   auto run_shades = [&](auto all_inside_c, auto view_c) {
     if (shades != nullptr) run(all_inside_c, view_c, std::true_type{});
