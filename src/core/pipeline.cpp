@@ -141,7 +141,20 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   const Lighting lighting = make_lighting(params.light, r, position, quality, mesh, gouraud);
   const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
 
-  transform_positions(mesh, r, origin, camera, all_inside, work);
+  // Gouraud shades per position, unless the light is taken per polygon (then per corner).
+  // Computed all at once (not lazy), they are taken before the positions, which
+  // carry them into work.screen and so into each polygon's corners.
+  const bool shade_per_corner = gouraud && lighting.per_polygon;
+  VertexShades shades;
+  bool reused = false;
+  if (gouraud && !shade_per_corner)
+    shades = vertex_shades(mesh, params, r, lighting, work, cache, reused);
+  const bool lazy = shades.lazy;
+  const bool eager = gouraud && !shade_per_corner && !lazy;
+  // The view-space positions are read by the clips and by a light in view space only.
+  const bool keep_view = !all_inside || !object_space;
+  transform_positions(mesh, r, origin, camera, all_inside, keep_view,
+                      eager ? shades.shade : nullptr, work);
   // Where a point light is taken, in the normals' space.
   auto position_of = [&](uint32_t i) { return object_space ? mesh.positions[i] : work.view[i]; };
   auto centroid_light = [&](const uint32_t* index, int n) {
@@ -154,20 +167,15 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     }
     return light_from(lighting, div_round(sum[0], n), div_round(sum[1], n), div_round(sum[2], n));
   };
-  // Gouraud shades per position, unless the light is taken per polygon (then per corner).
-  const bool shade_per_corner = gouraud && lighting.per_polygon;
   const Vec3Pos* light_positions = object_space ? mesh.positions.data() : work.view.data();
-  VertexShades shades;
-  bool reused = false;
-  if (gouraud && !shade_per_corner)
-    shades = vertex_shades(mesh, params, r, lighting, light_positions, work, cache, reused);
-  auto vertex_shade = [&](uint32_t i) {
-    if (shades.known != nullptr && !shades.known[i]) {
-      shades.shade[i] = shade_position(mesh, params, r, lighting, light_positions, i);
-      shades.known[i] = 1;
-    }
-    return shades.shade[i];
+  // The shade of position i, lit now if lazy and not yet lit.
+  const PositionShader shade_position(mesh, params, r, lighting, light_positions);
+  int32_t* const shade = shades.shade;
+  auto lazy_shade = [&](uint32_t i) {
+    if (shade[i] == kShadeUnknown) shade[i] = shade_position(i);
+    return shade[i];
   };
+  auto vertex_shade = [&](uint32_t i) { return lazy ? lazy_shade(i) : shade[i]; };
   std::array<int32_t, kMaxPolygonCorners> shade_of{};
   auto corner_shades = [&](const uint32_t* index, int n) {
     if (!shade_per_corner) {
@@ -185,6 +193,8 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   FillStyle style;
   style.shading = params.shading;
   const uint8_t object_base = palette_index(params.ramp, 0);
+  style.base = object_base;
+  uint8_t style_ramp = kObjectRamp;  // the ramp of style.base
   style.subpixel_bits = quality.subpixel_bits;
   style.shade_bits = quality.shade_bits;
   style.dither = quality.dither;
@@ -193,32 +203,61 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   DrawStats stats;
   std::array<ScreenVertex, kMaxFillCorners> corners;
   std::array<ClipVertex, kMaxFillCorners> clip_a, clip_b;
+  // Copies of the arrays' addresses: fill_convex, opaque here, could otherwise have changed
+  // the vectors, which would be read again for every polygon.
+  const uint32_t* const mesh_corners = mesh.corners.data();
+  const ScreenVertex* const screen = work.screen.data();
+  const uint8_t* const outside = work.outside.data();
+  // Whether the corners need shades beyond those work.screen carries (none flat, or the
+  // eager Gouraud shades): the lazy ones, or those taken per corner.
+  const bool shade_corners = lazy || shade_per_corner;
   for (const Polygon& polygon : mesh.polygons) {
-    const uint32_t* index = mesh.corners.data() + polygon.first;
+    const uint32_t* index = mesh_corners + polygon.first;
     const int n_in = static_cast<int>(polygon.count);
-    uint8_t any_out = 0, all_out = all_inside ? 0 : 0xff;
+    uint8_t any_out = 0;
     if (!all_inside) {
+      uint8_t all_out = 0xff;
       for (int k = 0; k < n_in; ++k) {
-        any_out |= work.outside[index[k]];
-        all_out &= work.outside[index[k]];
+        any_out |= outside[index[k]];
+        all_out &= outside[index[k]];
       }
-    }
-    if (all_out != 0) {  // wholly outside one plane
-      ++stats.clipped_away;
-      continue;
+      if (all_out != 0) {  // wholly outside one plane
+        ++stats.clipped_away;
+        continue;
+      }
     }
     int n = n_in;
     if (any_out == 0) {
-      if (signed_area2(work.screen.data(), index, n) <= 0) {
-        ++stats.culled;
-        continue;
+      if (n == 4) {  // the common quad, its corners read once for the cull and the copy
+        const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
+                           &d = screen[index[3]];
+        if (signed_area2(screen, index, 4) <= 0) {
+          ++stats.culled;
+          continue;
+        }
+        corners[0] = a;
+        corners[1] = b;
+        corners[2] = c;
+        corners[3] = d;
+      } else {
+        if (signed_area2(screen, index, n) <= 0) {
+          ++stats.culled;
+          continue;
+        }
+        for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
       }
-      for (int k = 0; k < n; ++k) corners[k] = work.screen[index[k]];
-      if (shade_per_corner) {
-        corner_shades(index, n);
-        for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
-      } else if (gouraud) {
-        for (int k = 0; k < n; ++k) corners[k].shade = vertex_shade(index[k]);
+      if (shade_corners) {
+        if (lazy) {
+          for (int k = 0; k < n; ++k) {  // lazy_shade, written out: the lambda costs more here
+            const uint32_t i = index[k];
+            int32_t s = shade[i];
+            if (s == kShadeUnknown) shade[i] = s = shade_position(i);
+            corners[k].shade = s;
+          }
+        } else {
+          corner_shades(index, n);
+          for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
+        }
       }
     } else {
       if (gouraud) corner_shades(index, n);
@@ -251,7 +290,10 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, params.ambient, quality.shade_bits);
     }
     assert(polygon.ramp == kObjectRamp || polygon.ramp < kRamps);
-    style.base = polygon.ramp == kObjectRamp ? object_base : palette_index(polygon.ramp, 0);
+    if (polygon.ramp != style_ramp) {  // most polygons share their neighbour's ramp
+      style_ramp = polygon.ramp;
+      style.base = style_ramp == kObjectRamp ? object_base : palette_index(style_ramp, 0);
+    }
     if (fill_convex(corners.data(), n, style, frame, depth_buffer)) stats.covered = true;
     ++stats.drawn;
   }

@@ -51,11 +51,14 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
 // The object's centre in the mesh's format, rounded symmetrically about the camera.
 Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params);
 
-// The vertex stage: every position into work.view (R p + origin), the planes it is outside
-// of into work.outside (all 0 when all_inside), and, when inside all of them, its screen
-// position into work.screen.
+// The vertex stage: every position into work.view (R p + origin) when keep_view (which
+// only all_inside may leave out: nothing then reads them but a light in view space), the
+// planes it is outside of into work.outside (all 0 when all_inside), and, when inside all
+// of them, its screen position into work.screen, with shades[i] as its shade when shades
+// is not null.
 void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
-                         bool all_inside, Workspace& work);
+                         bool all_inside, bool keep_view, const int32_t* shades,
+                         Workspace& work);
 
 // The signed distance of p from a clip plane (one ClipPlane bit), in focal * position units
 // (the near plane: position units); >= 0 inside.
@@ -63,16 +66,31 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera);
 
 // Screen position (sub-pixel) and depth key of a point in front of the near plane. x/z is
 // the same number in any position format, so only the sub-pixel bits enter.
-inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
-  const int64_t depth = -int64_t{p.z};
+// The components are taken as int64 (int32 values), as the vertex stage has them.
+inline ScreenVertex project(int64_t x, int64_t y, int64_t z, const Camera& camera) {
+  const int64_t depth = -z;
   assert(depth >= camera.near_z);
   const int sub = camera.subpixel_bits;
   const int64_t per_subpixel = depth << (kFocalBits - sub);
+  // div_round(focal * c, per_subpixel) as a truncating division: a point inside the guard
+  // band (or, clipped, within a unit of it) has focal * c > -kGuardScale depth - 2^30, and
+  // kGuardScale depth > 2^30 (depth >= near_z >= 13 in every position format), so adding
+  // 2 kGuardScale depth, a whole 2^(14 + sub) sub-pixels, makes the numerator positive
+  // (and below 2^62), where truncation is the floor.
+  const int64_t lift = 2 * kGuardScale * depth + (per_subpixel >> 1);
+  const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
+  assert(kFocalX * x + lift > 0 && kFocalY * y + lift > 0);
   ScreenVertex s;
-  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) + div_round(kFocalX * p.x, per_subpixel));
-  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) - div_round(kFocalY * p.y, per_subpixel));
+  s.x = static_cast<int32_t>((int64_t{kFrameWidth / 2} << sub) - lift_subpixels +
+                             (kFocalX * x + lift) / per_subpixel);
+  s.y = static_cast<int32_t>((int64_t{kFrameHeight / 2} << sub) + lift_subpixels -
+                             (kFocalY * y + lift) / per_subpixel);
   s.depth = static_cast<int32_t>(int64_t{kDepthNear} * camera.near_z / depth);
   return s;
+}
+
+inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
+  return project(p.x, p.y, p.z, camera);
 }
 
 // --- light.cpp
@@ -84,11 +102,22 @@ inline int flat_shade(int64_t n_dot_l, int ambient) {
   return static_cast<int>(std::min<int64_t>(ambient + lit, kMaxShade));
 }
 
+// gouraud_shade with the numbers of one ambient and shade_bits worked out once, for the
+// loops that take it position by position.
+struct GouraudRule {
+  GouraudRule(int ambient, int shade_bits)
+      : shift(2 * kQ12Bits - shade_bits), half(int64_t{1} << (shift - 1)),
+        base(int64_t{ambient} << shade_bits), top(int64_t{kMaxShade} << shade_bits) {}
+  int32_t operator()(int64_t n_dot_l) const {
+    const int64_t lit = (kMaxShade * std::max<int64_t>(n_dot_l, 0) + half) >> shift;  // shift_round
+    return static_cast<int32_t>(std::min<int64_t>(base + lit, top));
+  }
+  int shift;
+  int64_t half, base, top;
+};
+
 inline int32_t gouraud_shade(int64_t n_dot_l, int ambient, int shade_bits) {
-  const int64_t lit =
-      shift_round(kMaxShade * std::max<int64_t>(n_dot_l, 0), 2 * kQ12Bits - shade_bits);
-  return static_cast<int32_t>(
-      std::min<int64_t>((int64_t{ambient} << shade_bits) + lit, int64_t{kMaxShade} << shade_bits));
+  return GouraudRule(ambient, shade_bits)(n_dot_l);
 }
 
 // The light as the shading sees it (Quality::light_mode and normal_mode): in object space,
@@ -112,24 +141,49 @@ inline Vec3Q12 light_from(const Lighting& lighting, int64_t x, int64_t y, int64_
   return normalize_q12(dx, dy, dz);
 }
 
+// lighting_normal (pipeline.hpp), inline for the loops that take it position by position.
+inline Vec3Q12 turn_normal(const Mat3& r, Vec3Q12 n, NormalMode mode) {
+  if (mode == NormalMode::LightInObjectSpace) return n;
+  const Vec3Q12 turned = rotate(r, n);
+  if (mode == NormalMode::RotateNormals) return turned;
+  return normalize_q12(turned.x.raw(), turned.y.raw(), turned.z.raw());
+}
+
 // The Gouraud shade of position i (shade_bits of fraction): the light per object or per
-// position, at positions[i] (the normals' space, the mesh's pos_bits).
-int32_t shade_position(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                       const Lighting& lighting, const Vec3Pos* positions, size_t i);
+// position, at positions[i] (the normals' space, the mesh's pos_bits). What it reads of
+// the mesh, the DrawParams and the Lighting is copied once, for the loops that shade one
+// position after another.
+struct PositionShader {
+  PositionShader(const Mesh& mesh, const DrawParams& params, const Mat3& rotation,
+                 const Lighting& light, const Vec3Pos* at)
+      : r(rotation), lighting(light), normals(mesh.vertex_normals.data()), positions(at),
+        mode(params.quality.normal_mode), gouraud(params.ambient, params.quality.shade_bits) {}
+
+  // Out of line (light.cpp): the polygon loop calls it for a lazy shade not yet lit,
+  // with a square root, and keeps its own registers.
+  int32_t operator()(size_t i) const;
+
+  Mat3 r;
+  Lighting lighting;
+  const Vec3Q12* normals;
+  const Vec3Pos* positions;  // read only with a light per position
+  NormalMode mode;
+  GouraudRule gouraud;
+};
 
 // The Gouraud shades of the positions: in work.vertex_shade, or, with a cache and the
 // light in object space, kept in the cache and recomputed only when its key changes
 // (reused tells which). With a light per position (a square root each) they are computed
-// lazily, position by position as drawn polygons ask for them (known[i] != 0 once shade i
-// is there), so that the positions only culled faces use are never lit; else all at once
-// (known is null).
+// lazily, position by position as drawn polygons ask for them (shade[i] is kShadeUnknown
+// until then), so that the positions only culled faces use are never lit; else all at once.
+inline constexpr int32_t kShadeUnknown = -1;  // below every shade (ambient and light >= 0)
 struct VertexShades {
   int32_t* shade = nullptr;
-  uint8_t* known = nullptr;
+  bool lazy = false;
 };
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                           const Lighting& lighting, const Vec3Pos* positions, Workspace& work,
-                           ShadeCache* cache, bool& reused);
+                           const Lighting& lighting, Workspace& work, ShadeCache* cache,
+                           bool& reused);
 
 // --- clip.cpp
 
