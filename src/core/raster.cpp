@@ -687,15 +687,21 @@ bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, const 
 // so every copy draws the same.
 constexpr int kTinyCentres = 16;
 
-// Lane k of a box `columns` wide holds the centre at column k % columns, row k / columns.
+// Lane k of a box `columns` wide holds the centre at column k % columns, row k / columns,
+// offset row kFrameWidth + column from the box's first pixel.
 struct TinyLanes {
   int32_t column[kTinyCentres + 1][kTinyCentres];
   int32_t row[kTinyCentres + 1][kTinyCentres];
+  int32_t offset[kTinyCentres + 1][kTinyCentres];
 };
 constexpr TinyLanes make_tiny_lanes() {
   TinyLanes t{};
-  for (int w = 1; w <= kTinyCentres; ++w)
-    for (int k = 0; k < kTinyCentres; ++k) t.column[w][k] = k % w, t.row[w][k] = k / w;
+  for (int w = 1; w <= kTinyCentres; ++w) {
+    for (int k = 0; k < kTinyCentres; ++k) {
+      t.column[w][k] = k % w, t.row[w][k] = k / w;
+      t.offset[w][k] = k / w * kFrameWidth + k % w;
+    }
+  }
   return t;
 }
 constexpr TinyLanes kTinyLanes = make_tiny_lanes();
@@ -750,6 +756,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   // value, exact by the bound above, is read as int32).
   const int32_t* lane_column = kTinyLanes.column[columns];
   const int32_t* lane_row = kTinyLanes.row[columns];
+  const int32_t* lane_offset = kTinyLanes.offset[columns];
   const int centres = columns * rows;
   uint32_t outside = 0;
   int32_t centre_x[kTinyCentres], centre_y[kTinyCentres];  // P, for the pixels drawn
@@ -789,7 +796,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   do {
     const int k = __builtin_ctz(inside);
     inside &= inside - 1;
-    const int offset = lane_row[k] * kFrameWidth + lane_column[k];
+    const int offset = lane_offset[k];
     // The centre's fan triangle (0, b, c), its weights for b and c (E_20, E_30, E_01,
     // unbiased), and its area.
     const int32_t px = centre_x[k], py = centre_y[k];
