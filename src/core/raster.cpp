@@ -759,20 +759,22 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   const int32_t* lane_offset = kTinyLanes.offset[columns];
   const int centres = columns * rows;
   uint32_t outside = 0;
-  int32_t centre_x[kTinyCentres], centre_y[kTinyCentres];  // P, for the pixels drawn
+  // E_01, E_30 and E_20 unbiased at each centre: the barycentric weights of the pixels drawn.
+  int32_t weight_01[kTinyCentres], weight_30[kTinyCentres], weight_20[kTinyCentres];
   for (int j = 0; j * kLanes < centres; ++j) {
     U32 col, row;
     std::memcpy(&col, lane_column + j * kLanes, sizeof col);
     std::memcpy(&row, lane_row + j * kLanes, sizeof row);
     const U32 px = (col << sub) + static_cast<uint32_t>(ox), py = (row << sub) + static_cast<uint32_t>(oy);
-    std::memcpy(centre_x + j * kLanes, &px, sizeof px);
-    std::memcpy(centre_y + j * kLanes, &py, sizeof py);
     // (Written out, not through a lambda: fill_small's reason.)
-#define MODE13_EDGE(dx, dy, k) \
-  (px * static_cast<uint32_t>(dy) - py * static_cast<uint32_t>(dx) + static_cast<uint32_t>(k))
-    const U32 any = MODE13_EDGE(x1, y1, b0) | MODE13_EDGE(dx1, dy1, k1) | MODE13_EDGE(dx2, dy2, k2) |
-                    MODE13_EDGE(-x3, -y3, b3);
+#define MODE13_EDGE(dx, dy) (px * static_cast<uint32_t>(dy) - py * static_cast<uint32_t>(dx))
+    const U32 e01 = MODE13_EDGE(x1, y1), e30 = MODE13_EDGE(-x3, -y3), e20 = MODE13_EDGE(-x2, -y2);
+    const U32 any = (e01 + static_cast<uint32_t>(b0)) | (MODE13_EDGE(dx1, dy1) + static_cast<uint32_t>(k1)) |
+                    (MODE13_EDGE(dx2, dy2) + static_cast<uint32_t>(k2)) | (e30 + static_cast<uint32_t>(b3));
 #undef MODE13_EDGE
+    std::memcpy(weight_01 + j * kLanes, &e01, sizeof e01);
+    std::memcpy(weight_30 + j * kLanes, &e30, sizeof e30);
+    std::memcpy(weight_20 + j * kLanes, &e20, sizeof e20);
     outside |= negative_lanes<kLanes, kPlain>(reinterpret_cast<I32>(any)) << (j * kLanes);
   }
   uint32_t inside = ~outside & ((uint32_t{1} << centres) - 1);
@@ -797,13 +799,11 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
     const int k = __builtin_ctz(inside);
     inside &= inside - 1;
     const int offset = lane_offset[k];
-    // The centre's fan triangle (0, b, c), its weights for b and c (E_20, E_30, E_01,
-    // unbiased), and its area.
-    const int32_t px = centre_x[k], py = centre_y[k];
-    const int32_t d = x2 * py - y2 * px;
+    // The centre's fan triangle (0, b, c), its weights for b and c, and its area.
+    const int32_t d = weight_20[k];
     const bool in_a = d >= a_from;
-    const int64_t wb = in_a ? d : x3 * py - y3 * px;
-    const int64_t wc = in_a ? y1 * px - x1 * py : -d;
+    const int64_t wb = in_a ? d : weight_30[k];
+    const int64_t wc = in_a ? weight_01[k] : -d;
     const int64_t area = in_a ? area_a : area_b;
     if constexpr (kDepthTest) {
       const int64_t z = z0 + ((in_a ? dz1 : dz2) * wb + (in_a ? dz2 : dz3) * wc) / area;
