@@ -829,7 +829,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
 // or the small one; fill_walked when it is larger, not convex and clockwise, or its planes
 // are too steep (small_polygon). Everything is inlined into each lane copy below, so that a
 // polygon costs one call.
-template <int kLanes, bool kPlain>
+template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain>
 [[gnu::always_inline]] inline bool fill_small_polygon(const ScreenVertex* v, int count, const FillStyle& style,
                                                       Frame& frame, DepthBuffer* depth) {
   const int sub = style.subpixel_bits;
@@ -850,41 +850,42 @@ template <int kLanes, bool kPlain>
     return fill_walked(v, count, style, frame, depth);
   FanCorners c;
   if (!fan_corners(v, count, c)) return fill_walked(v, count, style, frame, depth);
-  const bool gouraud = style.shading == Shading::Gouraud;
   const int columns = column_end - column_begin, rows = row_end - row_begin;
   if (columns * rows <= kTinyCentres) {
-    if (depth != nullptr) depth->mark(column_begin, column_end, row_begin, row_end);
-    for_style(gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
-      fill_tiny<kShading, kDepthTest, kLanes, kPlain>(v, count, c, style, frame, depth, column_begin, columns,
-                                                     row_begin, rows);
-    });
+    if constexpr (kDepthTest) depth->mark(column_begin, column_end, row_begin, row_end);
+    fill_tiny<kShading, kDepthTest, kLanes, kPlain>(v, count, c, style, frame, depth, column_begin, columns,
+                                                   row_begin, rows);
     return false;
   }
   SmallPolygon p;
   p.column_begin = column_begin, p.column_end = column_end;
   p.row_begin = row_begin, p.row_end = row_end;
-  if (!small_polygon(v, count, c, style, depth != nullptr, p)) return fill_walked(v, count, style, frame, depth);
-  if (depth != nullptr) depth->mark(column_begin, column_end, row_begin, row_end);
-  for_style(gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
-    fill_small<kShading, kDepthTest, kLanes, kPlain>(p, style, frame, depth);
-  });
+  if (!small_polygon(v, count, c, style, kDepthTest, p)) return fill_walked(v, count, style, frame, depth);
+  if constexpr (kDepthTest) depth->mark(column_begin, column_end, row_begin, row_end);
+  fill_small<kShading, kDepthTest, kLanes, kPlain>(p, style, frame, depth);
   return false;
 }
 
-[[gnu::flatten]] bool fill_small_polygon_4(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth) {
-  return fill_small_polygon<4, false>(v, count, style, frame, depth);
+// One function for each copy, shading and depth test (fill_convex picks it), so that each
+// holds one pixel loop and its registers.
+#define MODE13_SMALL_ARGS const ScreenVertex *v, int count, const FillStyle &style, Frame &frame, DepthBuffer *depth
+template <Shading kShading, bool kDepthTest>
+[[gnu::flatten]] bool fill_small_polygon_4(MODE13_SMALL_ARGS) {
+  return fill_small_polygon<kShading, kDepthTest, 4, false>(v, count, style, frame, depth);
 }
 #if defined(__SSE2__)
-[[gnu::flatten]] bool fill_small_polygon_plain(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth) {
-  return fill_small_polygon<4, true>(v, count, style, frame, depth);
+template <Shading kShading, bool kDepthTest>
+[[gnu::flatten]] bool fill_small_polygon_plain(MODE13_SMALL_ARGS) {
+  return fill_small_polygon<kShading, kDepthTest, 4, true>(v, count, style, frame, depth);
 }
 #endif
 #if defined(__x86_64__)
-[[gnu::flatten]] __attribute__((target("avx2"))) bool fill_small_polygon_8(const ScreenVertex* v, int count, const FillStyle& style,
-                                                          Frame& frame, DepthBuffer* depth) {
-  return fill_small_polygon<8, false>(v, count, style, frame, depth);
+template <Shading kShading, bool kDepthTest>
+[[gnu::flatten]] __attribute__((target("avx2"))) bool fill_small_polygon_8(MODE13_SMALL_ARGS) {
+  return fill_small_polygon<kShading, kDepthTest, 8, false>(v, count, style, frame, depth);
 }
 #endif
+#undef MODE13_SMALL_ARGS
 
 // The rows in groups of four lanes, for any x86-64 (SSE2) or other machine, or of eight
 // in a copy compiled for AVX2, which fill_convex takes where the processor has it. Both
@@ -1051,13 +1052,17 @@ bool fill_convex(const ScreenVertex* v, int count, const FillStyle& style, Frame
   assert(count >= 3 && count <= kMaxFillCorners);
   if (count <= 4 && style.small && !style.dither &&
       (style.shading == Shading::Flat || style.gouraud_rule == GouraudRule::Fan)) {
+    const bool plain = span_plain();
+    [[maybe_unused]] const bool eight_lanes = !plain && span_lanes() == 8;  // x86-64 only
+    return for_style(style.shading == Shading::Gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
 #if defined(__SSE2__)
-    if (span_plain()) return fill_small_polygon_plain(v, count, style, frame, depth);
+      if (plain) return fill_small_polygon_plain<kShading, kDepthTest>(v, count, style, frame, depth);
 #endif
 #if defined(__x86_64__)
-    if (span_lanes() == 8) return fill_small_polygon_8(v, count, style, frame, depth);
+      if (eight_lanes) return fill_small_polygon_8<kShading, kDepthTest>(v, count, style, frame, depth);
 #endif
-    return fill_small_polygon_4(v, count, style, frame, depth);
+      return fill_small_polygon_4<kShading, kDepthTest>(v, count, style, frame, depth);
+    });
   }
   return fill_walked(v, count, style, frame, depth);
 }
