@@ -780,18 +780,22 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   uint32_t inside = ~outside & ((uint32_t{1} << centres) - 1);
   if (inside == 0) return;
 
-  const int64_t area_a = -c.area1, area_b = -c.area2;
   // Which fan triangle a centre's values come from: (0, 1, 2) where E_20 >= 0, unless one
   // of them has no area.
-  const int32_t a_from = area_a == 0 ? INT32_MAX : area_b == 0 ? INT32_MIN : 0;  // (|E| < 2^30)
+  const int32_t a_from = c.area1 == 0 ? INT32_MAX : c.area2 == 0 ? INT32_MIN : 0;  // (|E| < 2^30)
   const ScreenVertex& v3 = v[count == 4 ? 3 : 0];
   int32_t z_low = 0, z_high = 0;
   if constexpr (kDepthTest) depth_range(v, count, z_low, z_high);
-  // Corner values from corner 0's, in locals: a pixel store may alias the corners.
+  // Each fan triangle's area and its corners' values from corner 0's (in locals: a pixel
+  // store may alias the corners); the shade's rounding half added to corner 0's.
+  struct Triangle {
+    int64_t area, dz_b, dz_c, ds_b, ds_c;
+  };
   const int64_t z0 = v[0].depth, dz1 = v[1].depth - z0, dz2 = v[2].depth - z0, dz3 = v3.depth - z0;
-  const int64_t s0 = v[0].shade, ds1 = v[1].shade - s0, ds2 = v[2].shade - s0, ds3 = v3.shade - s0;
+  const int64_t shade0 = v[0].shade, ds1 = v[1].shade - shade0, ds2 = v[2].shade - shade0, ds3 = v3.shade - shade0;
+  const Triangle triangles[2] = {{-c.area1, dz1, dz2, ds1, ds2}, {-c.area2, dz2, dz3, ds2, ds3}};
   const int shade_bits = style.shade_bits, base = style.base;
-  const int64_t half = int64_t{1} << (shade_bits - 1);
+  const int64_t s0 = shade0 + (int64_t{1} << (shade_bits - 1));
   const uint8_t flat = static_cast<uint8_t>(style.base + style.flat_shade);
   uint8_t* const pixels = frame.row(row_begin) + column_begin;
   int32_t* const keys = kDepthTest ? depth->row(row_begin) + column_begin : nullptr;
@@ -799,22 +803,22 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
     const int k = __builtin_ctz(inside);
     inside &= inside - 1;
     const int offset = lane_offset[k];
-    // The centre's fan triangle (0, b, c), its weights for b and c, and its area.
+    // The centre's fan triangle (0, b, c) and its weights for b and c.
     const int32_t d = weight_20[k];
     const bool in_a = d >= a_from;
+    const Triangle& t = triangles[in_a ? 0 : 1];
     const int64_t wb = in_a ? d : weight_30[k];
     const int64_t wc = in_a ? weight_01[k] : -d;
-    const int64_t area = in_a ? area_a : area_b;
     if constexpr (kDepthTest) {
-      const int64_t z = z0 + ((in_a ? dz1 : dz2) * wb + (in_a ? dz2 : dz3) * wc) / area;
+      const int64_t z = z0 + (t.dz_b * wb + t.dz_c * wc) / t.area;
       const int32_t key = static_cast<int32_t>(std::clamp<int64_t>(z, z_low, z_high));
       if (key <= keys[offset]) continue;
       keys[offset] = key;
     }
     uint8_t color = flat;
     if constexpr (kShading == Shading::Gouraud) {
-      const int64_t shade = s0 + ((in_a ? ds1 : ds2) * wb + (in_a ? ds2 : ds3) * wc) / area;
-      color = static_cast<uint8_t>(base + std::clamp<int64_t>((shade + half) >> shade_bits, 0, kMaxShade));
+      const int64_t shade = s0 + (t.ds_b * wb + t.ds_c * wc) / t.area;
+      color = static_cast<uint8_t>(base + std::clamp<int64_t>(shade >> shade_bits, 0, kMaxShade));
     }
     pixels[offset] = color;
   } while (inside != 0);
