@@ -580,9 +580,10 @@ struct FanCorners {
   c.area2 = 0;
   if (count == 3) return c.area1 < 0;
   c.area2 = c.x2 * c.y3 - c.x3 * c.y2;
+  // (1, 3, 0)'s area is the whole's, area1 + area2, less (1, 2, 3)'s.
+  const int64_t whole = c.area1 + c.area2;
   const int64_t area3 = (c.x2 - c.x1) * (c.y3 - c.y1) - (c.x3 - c.x1) * (c.y2 - c.y1);
-  const int64_t area4 = c.x1 * c.y3 - c.x3 * c.y1;
-  return c.area1 <= 0 && c.area2 <= 0 && area3 <= 0 && area4 <= 0 && c.area1 + c.area2 != 0;
+  return c.area1 <= 0 && c.area2 <= 0 && area3 <= 0 && whole <= area3 && whole != 0;
 }
 
 // The set-up of a SmallPolygon from corners whose extent is below kSmallPixels each way and
