@@ -93,6 +93,9 @@ struct FillStyle {
   // Off: every polygon takes the edge walker (for the tests that hold the two paths' pixels
   // equal). The pixels drawn are the same either way.
   bool small = true;
+  // Set when the caller has marked a rectangle of the depth buffer holding every pixel the
+  // polygon can cover (DepthBuffer::mark), so that the fill need not mark its own.
+  bool depth_marked = false;
 };
 
 // Fills a convex front-facing polygon of 3..kMaxFillCorners corners. With depth != nullptr,

@@ -857,7 +857,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain>
   if (!fan_corners(v, count, c)) return fill_walked(v, count, style, frame, depth);
   const int columns = column_end - column_begin, rows = row_end - row_begin;
   if (columns * rows <= kTinyCentres) {
-    if constexpr (kDepthTest) depth->mark(column_begin, column_end, row_begin, row_end);
+    if (kDepthTest && !style.depth_marked) depth->mark(column_begin, column_end, row_begin, row_end);
     fill_tiny<kShading, kDepthTest, kLanes, kPlain>(v, count, c, style, frame, depth, column_begin, columns,
                                                    row_begin, rows);
     return false;
@@ -866,7 +866,7 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain>
   p.column_begin = column_begin, p.column_end = column_end;
   p.row_begin = row_begin, p.row_end = row_end;
   if (!small_polygon(v, count, c, style, kDepthTest, p)) return fill_walked(v, count, style, frame, depth);
-  if constexpr (kDepthTest) depth->mark(column_begin, column_end, row_begin, row_end);
+  if (kDepthTest && !style.depth_marked) depth->mark(column_begin, column_end, row_begin, row_end);
   fill_small<kShading, kDepthTest, kLanes, kPlain>(p, style, frame, depth);
   return false;
 }
@@ -1100,7 +1100,7 @@ bool fill_walked(const ScreenVertex* v, int count, const FillStyle& style, Frame
   if (column_begin >= column_end) return false;
   const bool whole_frame = row_begin == 0 && row_end == kFrameHeight && column_begin == 0 &&
                            column_end == kFrameWidth && covers_frame(v, count, sub, depth != nullptr);
-  if (depth != nullptr)
+  if (depth != nullptr && !style.depth_marked)
     depth->mark(static_cast<int>(column_begin), static_cast<int>(column_end), row_begin, row_end);
 
   const bool gouraud = style.shading == Shading::Gouraud;
