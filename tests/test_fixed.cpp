@@ -69,6 +69,19 @@ TEST(Fixed, IsqrtIsExactForEverySmallNumber) {
   }
 }
 
+// Above 2^32 the root comes from a finer seed and two Newton steps settled by squares: check
+// it where that settling matters, at perfect squares and their neighbours, up to 2^64 - 1.
+TEST(Fixed, IsqrtIsExactAtAndBesideSquares) {
+  std::mt19937_64 rng(17);
+  for (int i = 0; i < 300000; ++i) {
+    const uint64_t r = rng() >> (32 + rng() % 17);  // roots of 16 to 32 bits
+    const uint64_t square = r * r;
+    ASSERT_EQ(isqrt(square), r) << square;
+    if (r > 0) ASSERT_EQ(isqrt(square - 1), r - 1) << square - 1;
+    if (r < 0xFFFFFFFFu) ASSERT_EQ(isqrt(square + 2 * r), r) << square + 2 * r;  // (r + 1)^2 - 1
+  }
+}
+
 TEST(Fixed, IsqrtBracketsLargeNumbers) {
   std::mt19937_64 rng(7);
   for (int i = 0; i < 200000; ++i) {

@@ -551,6 +551,13 @@ TEST(Raster, TheSmallPolygonPathCoversExactlyWhatTheWalkerCovers) {
     if (t % 17 == 0 && v.size() == 4) v[3] = v[2];                        // a repeated corner
     if (t % 19 == 0) v[1] = {(v[0].x + v[2].x) / 2, (v[0].y + v[2].y) / 2, v[1].shade, v[1].depth};  // on a line
     if (signed_area2(v.data(), static_cast<int>(v.size())) <= 0) continue;
+    // (Keys are exact on the tiny path only, a box of at most 16 pixel centres; the small
+    // path steps its planes.)
+    auto first_centre = [](int32_t c) { return static_cast<int>(std::ceil((double(c) - kSubpixelOne / 2) / kSubpixelOne)); };
+    int32_t x_low = v[0].x, x_high = v[0].x, y_low = v[0].y, y_high = v[0].y;
+    for (const ScreenVertex& c : v)
+      x_low = std::min(x_low, c.x), x_high = std::max(x_high, c.x), y_low = std::min(y_low, c.y), y_high = std::max(y_high, c.y);
+    const bool tiny = (first_centre(x_high) - first_centre(x_low)) * (first_centre(y_high) - first_centre(y_low)) <= 16;
     const bool depth_test = t % 3 != 0;
     FillStyle walker = style;
     walker.small = false;
@@ -602,7 +609,7 @@ TEST(Raster, TheFanRuleCoversWhatEdgeAndSpanCovers) {
 // Tiny polygons (a few pixel centres) take each drawn pixel's shade from its exact
 // barycentric weights in its fan triangle: the level is the exact plane's at the centre,
 // rounded, but where the plane lies within the one truncation of a level's boundary.
-TEST(Raster, TinyPolygonsShadeEachPixelByTheExactPlane) {
+TEST(Raster, TinyPolygonsShadeAndKeyEachPixelByTheExactPlane) {
   std::mt19937 rng(4242);
   std::uniform_real_distribution<double> u(0, 1);
   int checked = 0;
@@ -610,10 +617,22 @@ TEST(Raster, TinyPolygonsShadeEachPixelByTheExactPlane) {
     std::vector<ScreenVertex> v = random_convex(rng, 4 + 312 * u(rng), 4 + 192 * u(rng), 0.4 + 1.6 * u(rng), 3 + t % 2);
     if (!convex_clockwise(v)) continue;
     for (ScreenVertex& c : v) c.shade = static_cast<int32_t>(u(rng) * (kMaxShade + 0.4) * kShadeOne);
+    for (ScreenVertex& c : v) c.depth = static_cast<int32_t>(1 + u(rng) * (kDepthNear - 1));
     FillStyle style{Shading::Gouraud, 16, 0};
     auto frame = std::make_unique<Frame>();
+    auto depth = std::make_unique<DepthBuffer>();
     frame->clear(0);
-    fill_convex(v.data(), static_cast<int>(v.size()), style, *frame, nullptr);
+    // (Keys are exact on the tiny path only, a box of at most 16 pixel centres; the small
+    // path steps its planes.)
+    auto first_centre = [](int32_t c) { return static_cast<int>(std::ceil((double(c) - kSubpixelOne / 2) / kSubpixelOne)); };
+    int32_t x_low = v[0].x, x_high = v[0].x, y_low = v[0].y, y_high = v[0].y;
+    for (const ScreenVertex& c : v)
+      x_low = std::min(x_low, c.x), x_high = std::max(x_high, c.x), y_low = std::min(y_low, c.y), y_high = std::max(y_high, c.y);
+    const bool tiny = (first_centre(x_high) - first_centre(x_low)) * (first_centre(y_high) - first_centre(y_low)) <= 16;
+    const bool depth_test = t % 3 != 0;
+    fill_convex(v.data(), static_cast<int>(v.size()), style, *frame, depth_test ? depth.get() : nullptr);
+    int32_t low = v[0].depth, high = v[0].depth;
+    for (const ScreenVertex& c : v) low = std::min(low, c.depth), high = std::max(high, c.depth);
     // The fan triangle (0, i, i + 1) holding a centre, and the plane's value there.
     auto area = [](const ScreenVertex& a, const ScreenVertex& b, double px, double py) {
       return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
@@ -626,6 +645,13 @@ TEST(Raster, TinyPolygonsShadeEachPixelByTheExactPlane) {
       const double whole = area(a, b, c.x, c.y);
       const double wb = area(c, a, px, py) / whole, wc = area(a, b, px, py) / whole;
       const double shade = (a.shade + (b.shade - a.shade) * wb + (c.shade - a.shade) * wc) / kShadeOne;
+      if (depth_test && tiny) {  // the key: corner 0's plus the plane's rise, truncated, kept to the corners'
+        const double rise = (double(b.depth) - a.depth) * wb + (double(c.depth) - a.depth) * wc;
+        if (std::abs(rise - std::round(rise)) > 1e-6) {  // (else on an integer: either side)
+          const int64_t want = std::clamp<int64_t>(a.depth + static_cast<int64_t>(std::trunc(rise)), low, high);
+          ASSERT_EQ(depth->depth[p], want) << "polygon " << t << " pixel " << p % kFrameWidth << "," << p / kFrameWidth;
+        }
+      }
       if (std::abs(shade - std::floor(shade) - 0.5) < 1e-3) continue;  // on a boundary
       const int want = 16 + std::clamp(static_cast<int>(std::floor(shade + 0.5)), 0, kMaxShade);
       ASSERT_EQ(frame->pixels[p], want) << "polygon " << t << " pixel " << p % kFrameWidth << "," << p / kFrameWidth;
@@ -633,4 +659,37 @@ TEST(Raster, TinyPolygonsShadeEachPixelByTheExactPlane) {
     }
   }
   EXPECT_GT(checked, 3000);
+}
+
+// A caller that marked the rectangle itself (FillStyle::depth_marked) gets the same pixels
+// and keys, and its rectangle is left as it was.
+TEST(Raster, ADepthMarkedStyleDrawsTheSameAndLeavesTheMarks) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int t = 0; t < 300; ++t) {
+    std::vector<ScreenVertex> v = random_convex(rng, 20 + 280 * u(rng), 20 + 160 * u(rng), 0.5 + 40 * u(rng), 3 + t % 4);
+    if (signed_area2(v.data(), static_cast<int>(v.size())) <= 0) continue;
+    for (ScreenVertex& c : v) c.depth = static_cast<int32_t>(1 + u(rng) * (kDepthNear - 1));
+    FillStyle style{t % 2 ? Shading::Gouraud : Shading::Flat, 32, 5};
+    auto frame = std::make_unique<Frame>(), marked_frame = std::make_unique<Frame>();
+    auto depth = std::make_unique<DepthBuffer>(), marked_depth = std::make_unique<DepthBuffer>();
+    frame->clear(0);
+    marked_frame->clear(0);
+    fill_convex(v.data(), static_cast<int>(v.size()), style, *frame, depth.get());
+    marked_depth->mark(0, kFrameWidth, 0, kFrameHeight);
+    style.depth_marked = true;
+    fill_convex(v.data(), static_cast<int>(v.size()), style, *marked_frame, marked_depth.get());
+    ASSERT_EQ(frame->pixels, marked_frame->pixels) << "polygon " << t;
+    ASSERT_EQ(depth->depth, marked_depth->depth) << "polygon " << t;
+    EXPECT_EQ(marked_depth->x_begin, 0);
+    EXPECT_EQ(marked_depth->x_end, kFrameWidth);
+    EXPECT_EQ(marked_depth->y_begin, 0);
+    EXPECT_EQ(marked_depth->y_end, kFrameHeight);
+    // Without the flag the fill marks its own box, which holds every key it wrote.
+    for (int p = 0; p < kFramePixels; ++p) {
+      if (depth->depth[p] == 0) continue;
+      const int x = p % kFrameWidth, y = p / kFrameWidth;
+      ASSERT_TRUE(x >= depth->x_begin && x < depth->x_end && y >= depth->y_begin && y < depth->y_end);
+    }
+  }
 }

@@ -1,6 +1,7 @@
 // The rotation matrix against double precision, and lengths of turned unit vectors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -112,6 +113,40 @@ TEST(Rotation, InverseUndoesTheRotation) {
     EXPECT_NEAR(back.x.raw(), n.x.raw(), 6);
     EXPECT_NEAR(back.y.raw(), n.y.raw(), 6);
     EXPECT_NEAR(back.z.raw(), n.z.raw(), 6);
+  }
+}
+
+// normalize_q12's definition, written plainly: the largest component brought to 29 bits
+// (truncating toward zero), then each component times 4096 over the floor of the length,
+// rounded to nearest (ties up). The engine's takes shortcuts (a shift, one reciprocal) that
+// must give the same numbers.
+Vec3Q12 normalize_plainly(int64_t x, int64_t y, int64_t z) {
+  const int64_t largest = std::max({std::llabs(x), std::llabs(y), std::llabs(z)});
+  int width = 0;
+  while (width < 63 && (int64_t{1} << width) <= largest) ++width;
+  if (width > 29) {
+    const int64_t divisor = int64_t{1} << (width - 29);
+    x /= divisor, y /= divisor, z /= divisor;
+  } else {
+    x *= int64_t{1} << (29 - width), y *= int64_t{1} << (29 - width), z *= int64_t{1} << (29 - width);
+  }
+  const int64_t length = isqrt(static_cast<uint64_t>(x * x + y * y + z * z));
+  auto unit = [&](int64_t c) {
+    const int64_t a = c * kQ12One + length / 2;
+    return Q12::from_raw(static_cast<int32_t>(a >= 0 ? a / length : -((-a + length - 1) / length)));
+  };
+  return {unit(x), unit(y), unit(z)};
+}
+
+TEST(Normalize, IsItsPlainDefinitionAtEveryMagnitude) {
+  std::mt19937_64 rng(23);
+  for (int bits = 1; bits <= 62; ++bits) {
+    std::uniform_int_distribution<int64_t> c(-(int64_t{1} << bits) + 1, (int64_t{1} << bits) - 1);
+    for (int i = 0; i < 20000; ++i) {
+      const int64_t x = c(rng), y = i % 5 == 0 ? 0 : c(rng), z = c(rng);
+      if (x == 0 && y == 0 && z == 0) continue;
+      ASSERT_EQ(normalize_q12(x, y, z), normalize_plainly(x, y, z)) << x << "," << y << "," << z;
+    }
   }
 }
 
