@@ -935,6 +935,9 @@ bool processor_has_avx2() {
 // thread is no data race (each polygon reads it once).
 std::atomic<int> chosen_lanes{0};
 std::atomic<bool> chosen_plain{false};  // set_span_plain
+// What fill_convex runs, from the two above: 1 for the plain copy, else the lanes; 0 until
+// first asked or set.
+std::atomic<int> chosen_copy{0};
 
 // fill_convex's whole-frame test (raster.hpp), for a polygon whose extent already reaches
 // every edge of the frame: the centres of the frame's four corner pixels strictly inside
@@ -971,9 +974,26 @@ int span_lanes() {
 void set_span_lanes(int lanes) {
   assert(lanes == 4 || lanes == widest_span_lanes());
   chosen_lanes.store(lanes == 8 && !processor_has_avx2() ? 4 : lanes, std::memory_order_relaxed);
+  chosen_copy.store(span_plain() ? 1 : span_lanes(), std::memory_order_relaxed);
 }
 bool span_plain() { return chosen_plain.load(std::memory_order_relaxed); }
-void set_span_plain(bool plain) { chosen_plain.store(plain, std::memory_order_relaxed); }
+void set_span_plain(bool plain) {
+  chosen_plain.store(plain, std::memory_order_relaxed);
+  chosen_copy.store(plain ? 1 : span_lanes(), std::memory_order_relaxed);
+}
+
+namespace {
+
+// One load a polygon; the first fill before any setter stores the default (unless a setter
+// got there first).
+int fill_copy() {
+  int copy = chosen_copy.load(std::memory_order_relaxed);
+  if (copy != 0) return copy;
+  chosen_copy.compare_exchange_strong(copy, widest_span_lanes(), std::memory_order_relaxed);
+  return chosen_copy.load(std::memory_order_relaxed);
+}
+
+}  // namespace
 
 namespace {
 
@@ -1057,8 +1077,8 @@ bool fill_convex(const ScreenVertex* v, int count, const FillStyle& style, Frame
   assert(count >= 3 && count <= kMaxFillCorners);
   if (count <= 4 && style.small && !style.dither &&
       (style.shading == Shading::Flat || style.gouraud_rule == GouraudRule::Fan)) {
-    const bool plain = span_plain();
-    [[maybe_unused]] const bool eight_lanes = !plain && span_lanes() == 8;  // x86-64 only
+    const int copy = fill_copy();
+    [[maybe_unused]] const bool plain = copy == 1, eight_lanes = copy == 8;  // (x86-64 only)
     return for_style(style.shading == Shading::Gouraud, depth != nullptr, [&]<Shading kShading, bool kDepthTest>() {
 #if defined(__SSE2__)
       if (plain) return fill_small_polygon_plain<kShading, kDepthTest>(v, count, style, frame, depth);
