@@ -8,6 +8,7 @@
 #include <atomic>
 #include <climits>
 #include <cassert>
+#include <cstddef>
 #include <cstdlib>
 #include <cstring>
 #if defined(__x86_64__)
@@ -556,12 +557,6 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   }
 }
 
-// The least and greatest depth key of a triangle's or quad's corners.
-[[gnu::always_inline]] inline void depth_range(const ScreenVertex* v, int count, int32_t& low, int32_t& high) {
-  const int32_t last = v[count == 4 ? 3 : 0].depth;
-  low = std::min(std::min(v[0].depth, v[1].depth), std::min(v[2].depth, last));
-  high = std::max(std::max(v[0].depth, v[1].depth), std::max(v[2].depth, last));
-}
 
 // A triangle's or quad's corners 1..3 from corner 0, and its fan triangles' areas, x y' - x' y
 // (< 0 for a front face): area1 of (0, 1, 2), area2 of (0, 2, 3) (0 for a triangle). False
@@ -667,8 +662,7 @@ bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, const 
     bool ok = second ? plane(x2, y2, x3, y3, area2, k0, v2.depth - k0, v3.depth - k0, kMaxKeyStep, p.z, p.z_x, p.z_y)
                      : plane(x1, y1, x2, y2, area1, k0, v1.depth - k0, v2.depth - k0, kMaxKeyStep, p.z, p.z_x, p.z_y);
     if (!ok) return false;
-    depth_range(v, count, p.z_low, p.z_high);
-    const int64_t z = p.z;
+    const int64_t z = p.z;  // (p.z_low, p.z_high: the caller's)
     if (z < -(int64_t{1} << 30) || z > (int64_t{1} << 30)) return false;
   }
   return true;
@@ -730,7 +724,8 @@ __attribute__((target("avx2"))) inline uint32_t negative_lanes<8, false>(const I
 template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
 [[gnu::always_inline]] inline void fill_tiny(const ScreenVertex* v, int count, const FanCorners& c,
                                              const FillStyle& style, Frame& frame, DepthBuffer* depth,
-                                             int column_begin, int columns, int row_begin, int rows) {
+                                             int column_begin, int columns, int row_begin, int rows,
+                                             int32_t z_low, int32_t z_high) {
   using I32 = I32v<kLanes>;
   using U32 = U32v<kLanes>;
   const int sub = style.subpixel_bits;
@@ -785,8 +780,6 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   // of them has no area.
   const int32_t a_from = c.area1 == 0 ? INT32_MAX : c.area2 == 0 ? INT32_MIN : 0;  // (|E| < 2^30)
   const ScreenVertex& v3 = v[count == 4 ? 3 : 0];
-  int32_t z_low = 0, z_high = 0;
-  if constexpr (kDepthTest) depth_range(v, count, z_low, z_high);
   // Each fan triangle's area and its corners' values from corner 0's (in locals: a pixel
   // store may alias the corners); the shade's rounding half added to corner 0's.
   struct Triangle {
@@ -838,20 +831,29 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain>
 [[gnu::always_inline]] inline bool fill_small_polygon(const ScreenVertex* v, int count, const FillStyle& style,
                                                       Frame& frame, DepthBuffer* depth) {
   const int sub = style.subpixel_bits;
-  const ScreenVertex &v0 = v[0], &v1 = v[1], &v2 = v[2], &v3 = v[count == 4 ? 3 : 0];
-  const int32_t x_low = std::min(std::min(v0.x, v1.x), std::min(v2.x, v3.x));
-  const int32_t x_high = std::max(std::max(v0.x, v1.x), std::max(v2.x, v3.x));
-  const int32_t y_low = std::min(std::min(v0.y, v1.y), std::min(v2.y, v3.y));
-  const int32_t y_high = std::max(std::max(v0.y, v1.y), std::max(v2.y, v3.y));
-  // The box of pixel centres, as fill_convex finds it (a centre on the bottom or rightmost
-  // corner is outside).
-  const int row_begin = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(y_low, sub), 0));
-  const int row_end = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(y_high, sub), kFrameHeight));
-  const int column_begin = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(x_low, sub), 0));
-  const int column_end = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(x_high, sub), kFrameWidth));
+  // The corners' least and greatest x and y (and shade and key), four lanes a corner (a
+  // ScreenVertex is x, y, shade, depth), and from them the box of pixel centres, as
+  // fill_convex finds it (a centre on the bottom or rightmost corner is outside), in int32:
+  // coordinates are below kMaxScreenCoord.
+  using V4 = I32v<4>;
+  static_assert(sizeof(ScreenVertex) == sizeof(V4) && offsetof(ScreenVertex, y) == 4);
+  V4 c0, c1, c2, c3;
+  std::memcpy(&c0, &v[0], sizeof c0);
+  std::memcpy(&c1, &v[1], sizeof c1);
+  std::memcpy(&c2, &v[2], sizeof c2);
+  std::memcpy(&c3, &v[count == 4 ? 3 : 0], sizeof c3);
+  const V4 low01 = c0 < c1 ? c0 : c1, low23 = c2 < c3 ? c2 : c3;
+  const V4 high01 = c0 > c1 ? c0 : c1, high23 = c2 > c3 ? c2 : c3;
+  const V4 low = low01 < low23 ? low01 : low23, high = high01 > high23 ? high01 : high23;
+  const int32_t half = int32_t{1} << (sub - 1);
+  V4 begin = -((half - low) >> sub), end = -((half - high) >> sub);  // first_centre_at_or_after
+  begin = begin < 0 ? 0 : begin;
+  end = end > V4{kFrameWidth, kFrameHeight} ? V4{kFrameWidth, kFrameHeight} : end;
+  const int column_begin = begin[0], row_begin = begin[1], column_end = end[0], row_end = end[1];
   if (row_begin >= row_end || column_begin >= column_end) return false;  // no centre inside
-  if (int64_t{x_high} - x_low >= (int64_t{kSmallPixels} << sub) ||
-      int64_t{y_high} - y_low >= (int64_t{kSmallPixels} << sub))
+  // (Unsigned: the shade lanes, unused here, may hold any int32.)
+  const U32v<4> extent = reinterpret_cast<const U32v<4>&>(high) - reinterpret_cast<const U32v<4>&>(low);
+  if (extent[0] >= uint32_t{kSmallPixels} << sub || extent[1] >= uint32_t{kSmallPixels} << sub)
     return fill_walked(v, count, style, frame, depth);
   FanCorners c;
   if (!fan_corners(v, count, c)) return fill_walked(v, count, style, frame, depth);
@@ -859,12 +861,13 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain>
   if (columns * rows <= kTinyCentres) {
     if (kDepthTest && !style.depth_marked) depth->mark(column_begin, column_end, row_begin, row_end);
     fill_tiny<kShading, kDepthTest, kLanes, kPlain>(v, count, c, style, frame, depth, column_begin, columns,
-                                                   row_begin, rows);
+                                                   row_begin, rows, low[3], high[3]);
     return false;
   }
   SmallPolygon p;
   p.column_begin = column_begin, p.column_end = column_end;
   p.row_begin = row_begin, p.row_end = row_end;
+  p.z_low = low[3], p.z_high = high[3];
   if (!small_polygon(v, count, c, style, kDepthTest, p)) return fill_walked(v, count, style, frame, depth);
   if (kDepthTest && !style.depth_marked) depth->mark(column_begin, column_end, row_begin, row_end);
   fill_small<kShading, kDepthTest, kLanes, kPlain>(p, style, frame, depth);
