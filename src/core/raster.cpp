@@ -507,54 +507,81 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   }
   const I32 flat = I32{} + (style.base + style.flat_shade);
   const I32 base = I32{} + style.base;
-  for (int row = p.row_begin; row < p.row_end; ++row) {
-    uint8_t* pixels = frame.row(row) + x_start;
-    int32_t* zrow = nullptr;
-    if constexpr (kDepthTest) zrow = depth->row(row) + x_start;
-    U32 a0 = e0, a1 = e1, a2 = e2, a3 = e3, a_diag = diag, a_s0 = s0, a_s1 = s1, a_z = z;
-    for (int g = 0; g < groups; ++g) {
-      I32 draw = reinterpret_cast<I32>(a0 | a1 | a2 | a3) >= 0;  // -1: inside every edge
-      if constexpr (kDepthTest) {
-        I32 key = reinterpret_cast<I32>(a_z);
-        key = key < z_low ? z_low : key;
-        key = key > z_high ? z_high : key;
-        I32 old;
-        std::memcpy(&old, zrow, sizeof old);
-        draw &= key > old;
-        const I32 kept = draw ? key : old;
-        std::memcpy(zrow, &kept, sizeof kept);
-        a_z += g_z;
-        zrow += kLanes;
-      }
-      I32 color = flat;
-      if constexpr (kShading == Shading::Gouraud) {
-        const U32 shade = reinterpret_cast<I32>(a_diag) >= 0 ? a_s0 : a_s1;
-        I32 level = reinterpret_cast<I32>(shade) >> shade_bits;
-        level = level < 0 ? 0 : level;
-        level = level > kMaxShade ? kMaxShade : level;
-        color = level + base;
-        a_diag += g_diag;
-        a_s0 += g_s0;
-        a_s1 += g_s1;
-      }
-      blend_pixels<kLanes, kPlain>(pixels, draw, color);
-      pixels += kLanes;
-      a0 += g0;
-      a1 += g1;
-      a2 += g2;
-      a3 += g3;
-    }
-    e0 += static_cast<uint32_t>(p.e_y[0]);
-    e1 += static_cast<uint32_t>(p.e_y[1]);
-    e2 += static_cast<uint32_t>(p.e_y[2]);
-    e3 += static_cast<uint32_t>(p.e_y[3]);
-    if constexpr (kShading == Shading::Gouraud) {
-      diag += static_cast<uint32_t>(p.d_y);
-      s0 += static_cast<uint32_t>(p.s_y[0]);
-      s1 += static_cast<uint32_t>(p.s_y[1]);
-    }
-    if constexpr (kDepthTest) z += static_cast<uint32_t>(p.z_y);
+  // The steps per row, as lanes.
+  U32 r0 = U32{} + static_cast<uint32_t>(p.e_y[0]), r1 = U32{} + static_cast<uint32_t>(p.e_y[1]);
+  U32 r2 = U32{} + static_cast<uint32_t>(p.e_y[2]), r3 = U32{} + static_cast<uint32_t>(p.e_y[3]);
+  U32 r_diag{}, r_s0{}, r_s1{}, r_z{};
+  if constexpr (kShading == Shading::Gouraud) {
+    r_diag = U32{} + static_cast<uint32_t>(p.d_y);
+    r_s0 = U32{} + static_cast<uint32_t>(p.s_y[0]), r_s1 = U32{} + static_cast<uint32_t>(p.s_y[1]);
   }
+  if constexpr (kDepthTest) r_z = U32{} + static_cast<uint32_t>(p.z_y);
+  // The rows back and forth (right, then down, then left, ...), the lanes' values carried
+  // from group to group and row to row, so that nothing is kept for a row's start; each
+  // pixel's values are the same in any order (sums modulo 2^32).
+  uint8_t* pixels = frame.row(p.row_begin) + x_start;
+  int32_t* zrow = nullptr;
+  if constexpr (kDepthTest) zrow = depth->row(p.row_begin) + x_start;
+  U32& a0 = e0; U32& a1 = e1; U32& a2 = e2; U32& a3 = e3;
+  U32& a_diag = diag; U32& a_s0 = s0; U32& a_s1 = s1; U32& a_z = z;
+#define MODE13_GROUP_PIXELS()                                                              \
+  do {                                                                                     \
+    I32 draw = reinterpret_cast<I32>(a0 | a1 | a2 | a3) >= 0; /* -1: inside every edge */ \
+    if constexpr (kDepthTest) {                                                            \
+      I32 key = reinterpret_cast<I32>(a_z);                                                \
+      key = key < z_low ? z_low : key;                                                     \
+      key = key > z_high ? z_high : key;                                                   \
+      I32 old;                                                                             \
+      std::memcpy(&old, zrow, sizeof old);                                                 \
+      draw &= key > old;                                                                   \
+      const I32 kept = draw ? key : old;                                                   \
+      std::memcpy(zrow, &kept, sizeof kept);                                               \
+    }                                                                                      \
+    I32 color = flat;                                                                      \
+    if constexpr (kShading == Shading::Gouraud) {                                          \
+      const U32 shade = reinterpret_cast<I32>(a_diag) >= 0 ? a_s0 : a_s1;                  \
+      I32 level = reinterpret_cast<I32>(shade) >> shade_bits;                              \
+      level = level < 0 ? 0 : level;                                                       \
+      level = level > kMaxShade ? kMaxShade : level;                                       \
+      color = level + base;                                                                \
+    }                                                                                      \
+    blend_pixels<kLanes, kPlain>(pixels, draw, color);                                     \
+  } while (false)
+#define MODE13_STEP(op, g0_, g1_, g2_, g3_, gd, gs0, gs1, gz) \
+  do {                                                         \
+    a0 op g0_, a1 op g1_, a2 op g2_, a3 op g3_;                \
+    if constexpr (kShading == Shading::Gouraud) {              \
+      a_diag op gd, a_s0 op gs0, a_s1 op gs1;                  \
+    }                                                          \
+    if constexpr (kDepthTest) a_z op gz;                       \
+  } while (false)
+  const int last = groups - 1;
+  for (int row = p.row_begin;;) {
+    for (int g = 0;; ++g) {  // rightwards
+      MODE13_GROUP_PIXELS();
+      if (g == last) break;
+      MODE13_STEP(+=, g0, g1, g2, g3, g_diag, g_s0, g_s1, g_z);
+      pixels += kLanes;
+      if constexpr (kDepthTest) zrow += kLanes;
+    }
+    if (++row == p.row_end) break;
+    MODE13_STEP(+=, r0, r1, r2, r3, r_diag, r_s0, r_s1, r_z);
+    pixels += kFrameWidth;
+    if constexpr (kDepthTest) zrow += kFrameWidth;
+    for (int g = 0;; ++g) {  // leftwards
+      MODE13_GROUP_PIXELS();
+      if (g == last) break;
+      MODE13_STEP(-=, g0, g1, g2, g3, g_diag, g_s0, g_s1, g_z);
+      pixels -= kLanes;
+      if constexpr (kDepthTest) zrow -= kLanes;
+    }
+    if (++row == p.row_end) break;
+    MODE13_STEP(+=, r0, r1, r2, r3, r_diag, r_s0, r_s1, r_z);
+    pixels += kFrameWidth;
+    if constexpr (kDepthTest) zrow += kFrameWidth;
+  }
+#undef MODE13_GROUP_PIXELS
+#undef MODE13_STEP
 }
 
 
