@@ -665,14 +665,12 @@ bool small_polygon(const ScreenVertex* v, int count, const FanCorners& c, const 
     const int64_t s1 = int64_t{v1.shade} - v0.shade, s2 = int64_t{v2.shade} - v0.shade;
     const int64_t s3 = int64_t{v3.shade} - v0.shade;
     // (area1 and area2 are not both 0: the checks above.)
-    int32_t at[2] = {}, step_x[2] = {}, step_y[2] = {};
-    if (area1 != 0 && !plane(x1, y1, x2, y2, area1, v0.shade, s1, s2, kMaxShadeStep, at[0], step_x[0], step_y[0]))
+    if (area1 != 0 && !plane(x1, y1, x2, y2, area1, v0.shade, s1, s2, kMaxShadeStep, p.s[0], p.s_x[0], p.s_y[0]))
       return false;
-    if (area2 != 0 && !plane(x2, y2, x3, y3, area2, v0.shade, s2, s3, kMaxShadeStep, at[1], step_x[1], step_y[1]))
+    if (area2 != 0 && !plane(x2, y2, x3, y3, area2, v0.shade, s2, s3, kMaxShadeStep, p.s[1], p.s_x[1], p.s_y[1]))
       return false;
-    const int first = area1 != 0 ? 0 : 1, second = area2 != 0 ? 1 : 0;
-    p.s[0] = at[first], p.s_x[0] = step_x[first], p.s_y[0] = step_y[first];
-    p.s[1] = at[second], p.s_x[1] = step_x[second], p.s_y[1] = step_y[second];
+    if (area1 == 0) p.s[0] = p.s[1], p.s_x[0] = p.s_x[1], p.s_y[0] = p.s_y[1];
+    if (area2 == 0) p.s[1] = p.s[0], p.s_x[1] = p.s_x[0], p.s_y[1] = p.s_y[0];
     if (count == 4) {  // edge 2 -> 0
       p.d = static_cast<int32_t>(x2 * oy - y2 * ox);
       p.d_x = static_cast<int32_t>(-y2 * one);
