@@ -4,10 +4,15 @@
 // is outside of, and, for a position inside them all, its screen position (sub-pixel),
 // depth key (project, stages.hpp) and Gouraud shade when given. Guarantees: only positions
 // inside the guard band are projected, so every screen coordinate is below kMaxScreenCoord
-// and every depth key is above 0.
+// and every depth key is above 0. The rotation takes the three rows at once in AVX2 where
+// the processor has it (chosen at run time), with the same sums: the frame is the same.
 #include <algorithm>
 #include <cassert>
 #include <type_traits>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "stages.hpp"
 
@@ -63,30 +68,81 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera) {
 
 namespace {
 
+// R p + origin as rotate rounds it, row by row in 64 bits: the origin, a whole number of
+// Q16 units, added before the shift (as origin 2^12) moves the floor by exactly the origin.
+int64_t rotation_bias(int32_t o) { return (int64_t{o} << kQ12Bits) + (int64_t{1} << (kQ12Bits - 1)); }
+
+struct PlainRotation {
+  PlainRotation(const Mat3& r, Vec3Pos origin)
+      : r(r), bias{rotation_bias(origin.x), rotation_bias(origin.y), rotation_bias(origin.z)} {}
+  void operator()(const Vec3Pos& p, int64_t& x, int64_t& y, int64_t& z) const {
+    auto row = [&](int k) {
+      return (int64_t{r.m[k][0].raw()} * p.x + int64_t{r.m[k][1].raw()} * p.y +
+              int64_t{r.m[k][2].raw()} * p.z + bias[k]) >> kQ12Bits;
+    };
+    x = row(0);
+    y = row(1);
+    z = row(2);
+  }
+  // A copy of our own: the stores to work (int32, as the entries are) could otherwise
+  // alias the matrix, and its entries would be read again for every position.
+  Mat3 r;
+  int64_t bias[3];
+};
+
+#if defined(__x86_64__)
+// The same sums, the three rows at once in the 64-bit lanes of an AVX2 register (x, y, z,
+// unused): one signed 32 x 32 -> 64 product per column. The shift is logical (AVX2 has no
+// 64-bit arithmetic one), which leaves the low 32 bits of each lane as the arithmetic
+// shift's: the rotated components fit int32 (pipeline.cpp's ranges).
+struct Avx2Rotation {
+  // (No lambdas: they would not be compiled for AVX2.)
+  __attribute__((target("avx2"))) Avx2Rotation(const Mat3& r, Vec3Pos origin) {
+    c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), r.m[2][0].raw(), 0);
+    c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), r.m[2][1].raw(), 0);
+    c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), r.m[2][2].raw(), 0);
+    bias = _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y),
+                              rotation_bias(origin.z), 0);
+  }
+  __attribute__((target("avx2"))) void operator()(const Vec3Pos& p, int64_t& x, int64_t& y,
+                                                  int64_t& z) const {
+    const __m256i sum = _mm256_add_epi64(
+        _mm256_add_epi64(_mm256_mul_epi32(c0, _mm256_set1_epi32(p.x)),
+                         _mm256_mul_epi32(c1, _mm256_set1_epi32(p.y))),
+        _mm256_add_epi64(_mm256_mul_epi32(c2, _mm256_set1_epi32(p.z)), bias));
+    const __m256i shifted = _mm256_srli_epi64(sum, kQ12Bits);
+    const __m128i low = _mm256_castsi256_si128(shifted);
+    x = static_cast<int32_t>(_mm_cvtsi128_si32(low));
+    y = static_cast<int32_t>(_mm_extract_epi32(low, 2));
+    z = static_cast<int32_t>(_mm_cvtsi128_si32(_mm256_extracti128_si256(shifted, 1)));
+  }
+  __m256i c0, c1, c2, bias;
+};
+
+// Whether the processor runs the AVX2 rotation: read once (libgcc's __builtin_cpu_supports
+// also checks that the system saves the AVX registers).
+bool processor_has_avx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+#endif
+
 // The loop of transform_positions, with its per-object choices made outside it. The
 // Workspace's arrays are raw pointers of our own: a store through the uint8_t flags may
 // alias anything, and would otherwise make every vector's data pointer be read again.
 // kSub, when not 0, is camera.subpixel_bits made a constant (the default's shifts and
 // screen centre as immediates).
-template <bool kAllInside, bool kView, bool kShades, int kSub>
-void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3Pos origin,
-                    Camera camera, const int32_t* shades, Vec3Pos* view, ScreenVertex* screen,
-                    uint8_t* outside) {
+template <bool kAllInside, bool kView, bool kShades, int kSub, class Rotation>
+inline void transform_loop(const Vec3Pos* in, size_t count, const Rotation& rotate, Camera camera,
+                           const int32_t* shades, Vec3Pos* view, ScreenVertex* screen,
+                           uint8_t* outside) {
   if constexpr (kSub != 0) camera.subpixel_bits = kSub;
-  // A copy of our own: the stores to work (int32, as the entries are) could otherwise
-  // alias the matrix, and its entries would be read again for every position.
-  const Mat3 r = rotation;
-  // R p + origin as rotate rounds it: the origin, a whole number of Q16 units, added before
-  // the shift (as origin 2^12) moves the floor by exactly the origin.
-  auto bias = [](int32_t o) { return (int64_t{o} << kQ12Bits) + (int64_t{1} << (kQ12Bits - 1)); };
-  const int64_t bias_x = bias(origin.x), bias_y = bias(origin.y), bias_z = bias(origin.z);
-  auto row = [&](int k, Vec3Pos p, int64_t b) {
-    return (int64_t{r.m[k][0].raw()} * p.x + int64_t{r.m[k][1].raw()} * p.y +
-            int64_t{r.m[k][2].raw()} * p.z + b) >> kQ12Bits;
-  };
   for (size_t i = 0; i < count; ++i) {
-    const Vec3Pos p = in[i];
-    const int64_t x = row(0, p, bias_x), y = row(1, p, bias_y), z = row(2, p, bias_z);
+    int64_t x, y, z;
+    rotate(in[i], x, y, z);
     if constexpr (kView) {
       view[i].x = static_cast<int32_t>(x);
       view[i].y = static_cast<int32_t>(y);
@@ -112,6 +168,26 @@ void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3P
   }
 }
 
+template <bool kAllInside, bool kView, bool kShades, int kSub>
+void transform_plain(const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
+                     const int32_t* shades, Vec3Pos* view, ScreenVertex* screen, uint8_t* outside) {
+  const PlainRotation rotate(r, origin);
+  transform_loop<kAllInside, kView, kShades, kSub>(in, count, rotate, camera, shades, view, screen,
+                                                   outside);
+}
+
+#if defined(__x86_64__)
+// Compiled for AVX2 as a whole (flatten: the loop and the rotation inlined into it).
+template <bool kAllInside, bool kView, bool kShades, int kSub>
+[[gnu::flatten]] __attribute__((target("avx2"))) void transform_avx2(
+    const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
+    const int32_t* shades, Vec3Pos* view, ScreenVertex* screen, uint8_t* outside) {
+  const Avx2Rotation rotate(r, origin);
+  transform_loop<kAllInside, kView, kShades, kSub>(in, count, rotate, camera, shades, view, screen,
+                                                   outside);
+}
+#endif
+
 }  // namespace
 
 void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
@@ -130,12 +206,21 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
   auto run = [&](auto all_inside_c, auto view_c, auto shades_c) {
     constexpr bool kAllInside = decltype(all_inside_c)::value, kView = decltype(view_c)::value,
                    kShades = decltype(shades_c)::value;
+    auto with_sub = [&](auto sub_c) {
+      constexpr int kSub = decltype(sub_c)::value;
+#if defined(__x86_64__)
+      if (processor_has_avx2())
+        return transform_avx2<kAllInside, kView, kShades, kSub>(in, count, rotation, origin,
+                                                                camera, shades, view, screen,
+                                                                outside);
+#endif
+      transform_plain<kAllInside, kView, kShades, kSub>(in, count, rotation, origin, camera,
+                                                        shades, view, screen, outside);
+    };
     if (camera.subpixel_bits == kSubpixelBits)
-      transform_loop<kAllInside, kView, kShades, kSubpixelBits>(in, count, rotation, origin, camera,
-                                                                shades, view, screen, outside);
+      with_sub(std::integral_constant<int, kSubpixelBits>{});
     else
-      transform_loop<kAllInside, kView, kShades, 0>(in, count, rotation, origin, camera, shades,
-                                                    view, screen, outside);
+      with_sub(std::integral_constant<int, 0>{});
   };
   auto run_shades = [&](auto all_inside_c, auto view_c) {
     if (shades != nullptr) run(all_inside_c, view_c, std::true_type{});
