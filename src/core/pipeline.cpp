@@ -112,6 +112,66 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
 }
 
 namespace detail {
+namespace {
+
+// The polygon loop for an object inside every clip plane drawn Gouraud with a shade per
+// position: eager (carried in screen), or kLazy (shade[i], lit as first asked for). The
+// general loop's per-object choices made once, its counts kept in registers; the same
+// polygons reach the fill in the same order, with the same corners.
+template <bool kLazy>
+void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
+                         const PositionShader& shade_position, FillStyle& style,
+                         uint8_t object_base, Frame& frame, DepthBuffer* depth,
+                         DrawStats& stats) {
+  const uint32_t* const mesh_corners = mesh.corners.data();
+  const Polygon* const end = mesh.polygons.data() + mesh.polygons.size();
+  std::array<ScreenVertex, kMaxFillCorners> corners;
+  uint8_t style_ramp = kObjectRamp;  // the ramp of style.base
+  style.base = object_base;
+  int culled = 0;  // every other polygon is drawn
+  bool covered = false;
+  for (const Polygon* polygon = mesh.polygons.data(); polygon != end; ++polygon) {
+    const uint32_t* index = mesh_corners + polygon->first;
+    const int n = static_cast<int>(polygon->count);
+    if (n == 4) {  // the common quad, its corners read once for the cull and the copy
+      const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
+                         &d = screen[index[3]];
+      if (signed_area2(screen, index, 4) <= 0) {
+        ++culled;
+        continue;
+      }
+      corners[0] = a;
+      corners[1] = b;
+      corners[2] = c;
+      corners[3] = d;
+    } else {
+      if (signed_area2(screen, index, n) <= 0) {
+        ++culled;
+        continue;
+      }
+      for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
+    }
+    if constexpr (kLazy) {
+      for (int k = 0; k < n; ++k) {
+        const uint32_t i = index[k];
+        int32_t s = shade[i];
+        if (s == kShadeUnknown) shade[i] = s = shade_position(i);
+        corners[k].shade = s;
+      }
+    }
+    assert(polygon->ramp == kObjectRamp || polygon->ramp < kRamps);
+    if (polygon->ramp != style_ramp) {  // most polygons share their neighbour's ramp
+      style_ramp = polygon->ramp;
+      style.base = style_ramp == kObjectRamp ? object_base : palette_index(style_ramp, 0);
+    }
+    covered |= fill_convex(corners.data(), n, style, frame, depth);
+  }
+  stats.drawn += static_cast<int>(mesh.polygons.size()) - culled;
+  stats.culled += culled;
+  stats.covered = stats.covered || covered;
+}
+
+}  // namespace
 
 bool mesh_is_valid(const Mesh& mesh) {
   try {
@@ -201,6 +261,17 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   style.gouraud_rule = quality.gouraud_rule;
 
   DrawStats stats;
+  if (all_inside && gouraud && !shade_per_corner) {
+    const ScreenVertex* const screen = work.screen.data();
+    if (lazy)
+      draw_inside_gouraud<true>(mesh, screen, shade, shade_position, style, object_base, frame,
+                                depth_buffer, stats);
+    else
+      draw_inside_gouraud<false>(mesh, screen, shade, shade_position, style, object_base, frame,
+                                 depth_buffer, stats);
+    stats.shades_reused = reused ? 1 : 0;
+    return stats;
+  }
   std::array<ScreenVertex, kMaxFillCorners> corners;
   std::array<ClipVertex, kMaxFillCorners> clip_a, clip_b;
   // Copies of the arrays' addresses: fill_convex, opaque here, could otherwise have changed
