@@ -20,6 +20,11 @@
 #include <cassert>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "stages.hpp"
 
@@ -114,15 +119,57 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
 namespace detail {
 namespace {
 
+// The cull and copy of a quad in the loop below: whether signed_area2 > 0 (a front face),
+// and then its corners copied into corners[0..4).
+struct PlainQuad {
+  bool operator()(const ScreenVertex* screen, const uint32_t* index, ScreenVertex* corners) const {
+    const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
+                       &d = screen[index[3]];
+    if (signed_area2(screen, index, 4) <= 0) return false;
+    corners[0] = a;
+    corners[1] = b;
+    corners[2] = c;
+    corners[3] = d;
+    return true;
+  }
+};
+
+#if defined(__x86_64__)
+// The same, each corner one 16-byte register: signed_area2's diagonal form (c - a) x (d - b)
+// with the differences in 32-bit lanes (exact: the corners are inside the guard band, below
+// 2^22 sub-pixels) and the two products in 64 bits, as in raster.hpp.
+struct Avx2Quad {
+  __attribute__((target("avx2"))) bool operator()(const ScreenVertex* screen,
+                                                  const uint32_t* index,
+                                                  ScreenVertex* corners) const {
+    auto* to = reinterpret_cast<__m128i*>(corners);
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[0]));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[1]));
+    const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[2]));
+    const __m128i d = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[3]));
+    const __m128i e = _mm_sub_epi32(c, a), f = _mm_sub_epi32(d, b);  // (x, y, ...) each
+    const __m128i ey_fx = _mm_mul_epi32(_mm_srli_epi64(e, 32), f);
+    const __m128i ex_fy = _mm_mul_epi32(e, _mm_srli_epi64(f, 32));
+    if (_mm_cvtsi128_si64(_mm_sub_epi64(ey_fx, ex_fy)) <= 0) return false;
+    _mm_storeu_si128(to, a);
+    _mm_storeu_si128(to + 1, b);
+    _mm_storeu_si128(to + 2, c);
+    _mm_storeu_si128(to + 3, d);
+    return true;
+  }
+};
+#endif
+
 // The polygon loop for an object inside every clip plane drawn Gouraud with a shade per
 // position: eager (carried in screen), or kLazy (shade[i], lit as first asked for). The
 // general loop's per-object choices made once, its counts kept in registers; the same
 // polygons reach the fill in the same order, with the same corners.
-template <bool kLazy>
-void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
-                         const PositionShader& shade_position, FillStyle& style,
-                         uint8_t object_base, Frame& frame, DepthBuffer* depth,
-                         DrawStats& stats) {
+template <bool kLazy, class Quad>
+inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
+                                const PositionShader& shade_position, FillStyle& style,
+                                uint8_t object_base, Frame& frame, DepthBuffer* depth,
+                                DrawStats& stats) {
+  const Quad front_quad;
   const uint32_t* const mesh_corners = mesh.corners.data();
   const Polygon* const end = mesh.polygons.data() + mesh.polygons.size();
   std::array<ScreenVertex, kMaxFillCorners> corners;
@@ -134,16 +181,10 @@ void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* 
     const uint32_t* index = mesh_corners + polygon->first;
     const int n = static_cast<int>(polygon->count);
     if (n == 4) {  // the common quad, its corners read once for the cull and the copy
-      const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
-                         &d = screen[index[3]];
-      if (signed_area2(screen, index, 4) <= 0) {
+      if (!front_quad(screen, index, corners.data())) {
         ++culled;
         continue;
       }
-      corners[0] = a;
-      corners[1] = b;
-      corners[2] = c;
-      corners[3] = d;
     } else {
       if (signed_area2(screen, index, n) <= 0) {
         ++culled;
@@ -170,6 +211,27 @@ void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* 
   stats.culled += culled;
   stats.covered = stats.covered || covered;
 }
+
+template <bool kLazy>
+void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
+                         const PositionShader& shade_position, FillStyle& style,
+                         uint8_t object_base, Frame& frame, DepthBuffer* depth,
+                         DrawStats& stats) {
+  inside_gouraud_loop<kLazy, PlainQuad>(mesh, screen, shade, shade_position, style, object_base,
+                                        frame, depth, stats);
+}
+
+#if defined(__x86_64__)
+// Compiled for AVX2 as a whole (flatten: the loop and the quad's cull inlined into it).
+template <bool kLazy>
+[[gnu::flatten]] __attribute__((target("avx2"))) void draw_inside_gouraud_avx2(
+    const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
+    const PositionShader& shade_position, FillStyle& style, uint8_t object_base, Frame& frame,
+    DepthBuffer* depth, DrawStats& stats) {
+  inside_gouraud_loop<kLazy, Avx2Quad>(mesh, screen, shade, shade_position, style, object_base,
+                                       frame, depth, stats);
+}
+#endif
 
 }  // namespace
 
@@ -263,12 +325,18 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   DrawStats stats;
   if (all_inside && gouraud && !shade_per_corner) {
     const ScreenVertex* const screen = work.screen.data();
-    if (lazy)
-      draw_inside_gouraud<true>(mesh, screen, shade, shade_position, style, object_base, frame,
-                                depth_buffer, stats);
-    else
-      draw_inside_gouraud<false>(mesh, screen, shade, shade_position, style, object_base, frame,
+    auto draw = [&](auto lazy_c) {
+      constexpr bool kLazy = decltype(lazy_c)::value;
+#if defined(__x86_64__)
+      if (processor_has_avx2())
+        return draw_inside_gouraud_avx2<kLazy>(mesh, screen, shade, shade_position, style,
+                                               object_base, frame, depth_buffer, stats);
+#endif
+      draw_inside_gouraud<kLazy>(mesh, screen, shade, shade_position, style, object_base, frame,
                                  depth_buffer, stats);
+    };
+    if (lazy) draw(std::true_type{});
+    else draw(std::false_type{});
     stats.shades_reused = reused ? 1 : 0;
     return stats;
   }

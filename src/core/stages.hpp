@@ -46,6 +46,11 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
   return pos_bits == kPosBits ? v : shift_round(v, kPosBits - pos_bits);
 }
 
+// Whether the processor runs the stages' AVX2 copies (the rotation, the polygon loop's
+// quads): read once, on first use (libgcc's __builtin_cpu_supports also checks that the
+// system saves the AVX registers). False off x86-64.
+bool processor_has_avx2();
+
 // --- transform.cpp
 
 // The object's centre in the mesh's format, rounded symmetrically about the camera.

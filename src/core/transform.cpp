@@ -49,6 +49,18 @@ int32_t near_plane_z(int pos_bits) {
 
 namespace detail {
 
+bool processor_has_avx2() {
+#if defined(__x86_64__)
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+#else
+  return false;
+#endif
+}
+
 Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params) {
   const Vec3Pos position = object_position(params);  // kPosBits
   auto origin_of = [&](int32_t c) { return static_cast<int32_t>(-to_pos_bits(-int64_t{c}, mesh.pos_bits)); };
@@ -118,16 +130,6 @@ struct Avx2Rotation {
   }
   __m256i c0, c1, c2, bias;
 };
-
-// Whether the processor runs the AVX2 rotation: read once (libgcc's __builtin_cpu_supports
-// also checks that the system saves the AVX registers).
-bool processor_has_avx2() {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has;
-}
 #endif
 
 // The loop of transform_positions, with its per-object choices made outside it. The
