@@ -179,14 +179,83 @@ void transform_plain(const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos ori
 }
 
 #if defined(__x86_64__)
+// Whether the screen vertex the AVX2 loop below made for position p is project's, x and
+// y and depth (for assert).
+[[maybe_unused]] bool projects_as_plain(const Vec3Pos& p, const Mat3& r, Vec3Pos origin, const Camera& camera,
+                       const ScreenVertex& made) {
+  int64_t x, y, z;
+  PlainRotation(r, origin)(p, x, y, z);
+  const ScreenVertex s = detail::project(x, y, z, camera);
+  return s.x == made.x && s.y == made.y && s.depth == made.depth;
+}
+
+// transform_loop for an object inside every plane, in AVX2 with the projection's products
+// in the lanes too. The rotation's lanes are x, y, z, z; one more signed product per lane
+// makes focal x, focal y, lift and per_subpixel (project, stages.hpp: lift and per_subpixel
+// are depth times a constant below 2^31, -z times its negative), lift is added to the first
+// two, and only the three divisions are scalar. The depth key is taken as kDepthNear near_z
+// per_subpixel / depth over per_subpixel, the same quotient.
+template <bool kView, bool kShades, int kSub>
+[[gnu::flatten]] __attribute__((target("avx2"))) void transform_inside_avx2(
+    const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
+    const int32_t* shades, Vec3Pos* view, ScreenVertex* screen) {
+  using detail::kGuardScale;
+  if constexpr (kSub != 0) camera.subpixel_bits = kSub;
+  const int sub = camera.subpixel_bits;
+  const __m256i c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), r.m[2][0].raw(), r.m[2][0].raw());
+  const __m256i c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), r.m[2][1].raw(), r.m[2][1].raw());
+  const __m256i c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), r.m[2][2].raw(), r.m[2][2].raw());
+  const int64_t bias_z = rotation_bias(origin.z);
+  const __m256i bias =
+      _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y), bias_z, bias_z);
+  const int64_t per_subpixel_per_depth = int64_t{1} << (kFocalBits - sub);
+  const int64_t lift_per_depth = 2 * kGuardScale + (per_subpixel_per_depth >> 1);
+  static_assert(2 * kGuardScale + (int64_t{1} << (kFocalBits - 1)) < (int64_t{1} << 31) &&
+                kFocalX < (int64_t{1} << 31) && kFocalY < (int64_t{1} << 31));
+  const __m256i scale = _mm256_setr_epi64x(kFocalX, kFocalY, -lift_per_depth, -per_subpixel_per_depth);
+  const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
+  const int64_t x0 = (int64_t{kFrameWidth / 2} << sub) - lift_subpixels;
+  const int64_t y0 = (int64_t{kFrameHeight / 2} << sub) + lift_subpixels;
+  const int64_t depth_key = (int64_t{kDepthNear} * camera.near_z) << (kFocalBits - sub);  // < 2^55
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3Pos& p = in[i];
+    const __m256i sum = _mm256_add_epi64(
+        _mm256_add_epi64(_mm256_mul_epi32(c0, _mm256_set1_epi32(p.x)),
+                         _mm256_mul_epi32(c1, _mm256_set1_epi32(p.y))),
+        _mm256_add_epi64(_mm256_mul_epi32(c2, _mm256_set1_epi32(p.z)), bias));
+    // The low 32 bits of each lane are the arithmetic shift's (Avx2Rotation).
+    const __m256i rotated = _mm256_srli_epi64(sum, kQ12Bits);
+    if constexpr (kView) {
+      const __m128i low = _mm256_castsi256_si128(rotated);
+      view[i].x = _mm_cvtsi128_si32(low);
+      view[i].y = _mm_extract_epi32(low, 2);
+      view[i].z = _mm_cvtsi128_si32(_mm256_extracti128_si256(rotated, 1));
+    }
+    const __m256i scaled = _mm256_mul_epi32(rotated, scale);
+    const __m256i numerators = _mm256_add_epi64(scaled, _mm256_permute4x64_epi64(scaled, 0xaa));
+    const __m128i low = _mm256_castsi256_si128(numerators);
+    const int64_t per_subpixel = _mm_extract_epi64(_mm256_extracti128_si256(scaled, 1), 1);
+    ScreenVertex& to = screen[i];
+    to.x = static_cast<int32_t>(x0 + _mm_cvtsi128_si64(low) / per_subpixel);
+    to.y = static_cast<int32_t>(y0 - _mm_extract_epi64(low, 1) / per_subpixel);
+    to.shade = kShades ? shades[i] : 0;
+    to.depth = static_cast<int32_t>(depth_key / per_subpixel);
+    assert(projects_as_plain(p, r, origin, camera, to));
+  }
+}
+
 // Compiled for AVX2 as a whole (flatten: the loop and the rotation inlined into it).
 template <bool kAllInside, bool kView, bool kShades, int kSub>
 [[gnu::flatten]] __attribute__((target("avx2"))) void transform_avx2(
     const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
     const int32_t* shades, Vec3Pos* view, ScreenVertex* screen, uint8_t* outside) {
-  const Avx2Rotation rotate(r, origin);
-  transform_loop<kAllInside, kView, kShades, kSub>(in, count, rotate, camera, shades, view, screen,
-                                                   outside);
+  if constexpr (kAllInside) {
+    transform_inside_avx2<kView, kShades, kSub>(in, count, r, origin, camera, shades, view, screen);
+  } else {
+    const Avx2Rotation rotate(r, origin);
+    transform_loop<kAllInside, kView, kShades, kSub>(in, count, rotate, camera, shades, view,
+                                                     screen, outside);
+  }
 }
 #endif
 
