@@ -194,10 +194,7 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
 }
 
 int32_t PositionShader::operator()(size_t i) const {
-  if (lighting.per_vertex && mode == NormalMode::LightInObjectSpace) {  // the lazy shades' case
-    const Vec3Pos p = positions[i];
-    return gouraud(dot_q24(normals[i], light_from(lighting, p.x, p.y, p.z)));
-  }
+  if (lit_in_object_space()) return object_space_shade(i);  // the lazy shades' case
   Vec3Q12 l = lighting.uniform;
   if (lighting.per_vertex) {
     const Vec3Pos p = positions[i];

@@ -161,10 +161,11 @@ struct Avx2Quad {
 #endif
 
 // The polygon loop for an object inside every clip plane drawn Gouraud with a shade per
-// position: eager (carried in screen), or kLazy (shade[i], lit as first asked for). The
+// position: eager (carried in screen), or kLazy (shade[i], lit as first asked for; inline
+// when kObjectSpace, shade_position.lit_in_object_space()). The
 // general loop's per-object choices made once, its counts kept in registers; the same
 // polygons reach the fill in the same order, with the same corners.
-template <bool kLazy, class Quad>
+template <bool kLazy, bool kObjectSpace, class Quad>
 inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
                                 const PositionShader& shade_position, FillStyle& style,
                                 uint8_t object_base, Frame& frame, DepthBuffer* depth,
@@ -196,7 +197,8 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
       for (int k = 0; k < n; ++k) {
         const uint32_t i = index[k];
         int32_t s = shade[i];
-        if (s == kShadeUnknown) shade[i] = s = shade_position(i);
+        if (s == kShadeUnknown)
+          shade[i] = s = kObjectSpace ? shade_position.object_space_shade(i) : shade_position(i);
         corners[k].shade = s;
       }
     }
@@ -212,24 +214,24 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
   stats.covered = stats.covered || covered;
 }
 
-template <bool kLazy>
+template <bool kLazy, bool kObjectSpace>
 void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
                          const PositionShader& shade_position, FillStyle& style,
                          uint8_t object_base, Frame& frame, DepthBuffer* depth,
                          DrawStats& stats) {
-  inside_gouraud_loop<kLazy, PlainQuad>(mesh, screen, shade, shade_position, style, object_base,
-                                        frame, depth, stats);
+  inside_gouraud_loop<kLazy, kObjectSpace, PlainQuad>(mesh, screen, shade, shade_position, style,
+                                                      object_base, frame, depth, stats);
 }
 
 #if defined(__x86_64__)
 // Compiled for AVX2 as a whole (flatten: the loop and the quad's cull inlined into it).
-template <bool kLazy>
+template <bool kLazy, bool kObjectSpace>
 [[gnu::flatten]] __attribute__((target("avx2"))) void draw_inside_gouraud_avx2(
     const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
     const PositionShader& shade_position, FillStyle& style, uint8_t object_base, Frame& frame,
     DepthBuffer* depth, DrawStats& stats) {
-  inside_gouraud_loop<kLazy, Avx2Quad>(mesh, screen, shade, shade_position, style, object_base,
-                                       frame, depth, stats);
+  inside_gouraud_loop<kLazy, kObjectSpace, Avx2Quad>(mesh, screen, shade, shade_position, style,
+                                                     object_base, frame, depth, stats);
 }
 #endif
 
@@ -325,18 +327,20 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   DrawStats stats;
   if (all_inside && gouraud && !shade_per_corner) {
     const ScreenVertex* const screen = work.screen.data();
-    auto draw = [&](auto lazy_c) {
+    auto draw = [&](auto lazy_c, auto object_space_c) {
       constexpr bool kLazy = decltype(lazy_c)::value;
+      constexpr bool kObjectSpace = decltype(object_space_c)::value;
 #if defined(__x86_64__)
       if (processor_has_avx2())
-        return draw_inside_gouraud_avx2<kLazy>(mesh, screen, shade, shade_position, style,
-                                               object_base, frame, depth_buffer, stats);
+        return draw_inside_gouraud_avx2<kLazy, kObjectSpace>(
+            mesh, screen, shade, shade_position, style, object_base, frame, depth_buffer, stats);
 #endif
-      draw_inside_gouraud<kLazy>(mesh, screen, shade, shade_position, style, object_base, frame,
-                                 depth_buffer, stats);
+      draw_inside_gouraud<kLazy, kObjectSpace>(mesh, screen, shade, shade_position, style,
+                                               object_base, frame, depth_buffer, stats);
     };
-    if (lazy) draw(std::true_type{});
-    else draw(std::false_type{});
+    if (!lazy) draw(std::false_type{}, std::false_type{});
+    else if (shade_position.lit_in_object_space()) draw(std::true_type{}, std::true_type{});
+    else draw(std::true_type{}, std::false_type{});
     stats.shades_reused = reused ? 1 : 0;
     return stats;
   }

@@ -168,6 +168,16 @@ struct PositionShader {
   // with a square root, and keeps its own registers.
   int32_t operator()(size_t i) const;
 
+  // The lazy shades' common case, a light per position in object space (the normals as
+  // loaded), inline for the polygon loop that has registers to spare.
+  bool lit_in_object_space() const {
+    return lighting.per_vertex && mode == NormalMode::LightInObjectSpace;
+  }
+  int32_t object_space_shade(size_t i) const {
+    const Vec3Pos p = positions[i];
+    return gouraud(dot_q24(normals[i], light_from(lighting, p.x, p.y, p.z)));
+  }
+
   Mat3 r;
   Lighting lighting;
   const Vec3Q12* normals;
