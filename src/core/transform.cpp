@@ -82,7 +82,9 @@ namespace {
 
 // R p + origin as rotate rounds it, row by row in 64 bits: the origin, a whole number of
 // Q16 units, added before the shift (as origin 2^12) moves the floor by exactly the origin.
-int64_t rotation_bias(int32_t o) { return (int64_t{o} << kQ12Bits) + (int64_t{1} << (kQ12Bits - 1)); }
+int64_t rotation_bias(int32_t o) {
+  return (int64_t{o} << kQ12Bits) + (int64_t{1} << (kQ12Bits - 1));
+}
 
 struct PlainRotation {
   PlainRotation(const Mat3& r, Vec3Pos origin)
@@ -181,8 +183,8 @@ void transform_plain(const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos ori
 #if defined(__x86_64__)
 // Whether the screen vertex the AVX2 loop below made for position p is project's, x and
 // y and depth (for assert).
-[[maybe_unused]] bool projects_as_plain(const Vec3Pos& p, const Mat3& r, Vec3Pos origin, const Camera& camera,
-                       const ScreenVertex& made) {
+[[maybe_unused]] bool projects_as_plain(const Vec3Pos& p, const Mat3& r, Vec3Pos origin,
+                                        const Camera& camera, const ScreenVertex& made) {
   int64_t x, y, z;
   PlainRotation(r, origin)(p, x, y, z);
   const ScreenVertex s = detail::project(x, y, z, camera);
@@ -202,9 +204,10 @@ template <bool kView, bool kShades, int kSub>
   using detail::kGuardScale;
   if constexpr (kSub != 0) camera.subpixel_bits = kSub;
   const int sub = camera.subpixel_bits;
-  const __m256i c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), r.m[2][0].raw(), r.m[2][0].raw());
-  const __m256i c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), r.m[2][1].raw(), r.m[2][1].raw());
-  const __m256i c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), r.m[2][2].raw(), r.m[2][2].raw());
+  const int32_t z0 = r.m[2][0].raw(), z1 = r.m[2][1].raw(), z2 = r.m[2][2].raw();
+  const __m256i c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), z0, z0);
+  const __m256i c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), z1, z1);
+  const __m256i c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), z2, z2);
   const int64_t bias_z = rotation_bias(origin.z);
   const __m256i bias =
       _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y), bias_z, bias_z);
@@ -212,7 +215,8 @@ template <bool kView, bool kShades, int kSub>
   const int64_t lift_per_depth = 2 * kGuardScale + (per_subpixel_per_depth >> 1);
   static_assert(2 * kGuardScale + (int64_t{1} << (kFocalBits - 1)) < (int64_t{1} << 31) &&
                 kFocalX < (int64_t{1} << 31) && kFocalY < (int64_t{1} << 31));
-  const __m256i scale = _mm256_setr_epi64x(kFocalX, kFocalY, -lift_per_depth, -per_subpixel_per_depth);
+  const __m256i scale =
+      _mm256_setr_epi64x(kFocalX, kFocalY, -lift_per_depth, -per_subpixel_per_depth);
   const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
   const int64_t x0 = (int64_t{kFrameWidth / 2} << sub) - lift_subpixels;
   const int64_t y0 = (int64_t{kFrameHeight / 2} << sub) + lift_subpixels;
