@@ -194,12 +194,20 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
       for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
     }
     if constexpr (kLazy) {
-      for (int k = 0; k < n; ++k) {
+      auto light = [&](int k) {
         const uint32_t i = index[k];
         int32_t s = shade[i];
         if (s == kShadeUnknown)
           shade[i] = s = kObjectSpace ? shade_position.object_space_shade(i) : shade_position(i);
         corners[k].shade = s;
+      };
+      if (n == 4) {  // unrolled for the common quad
+        light(0);
+        light(1);
+        light(2);
+        light(3);
+      } else {
+        for (int k = 0; k < n; ++k) light(k);
       }
     }
     assert(polygon->ramp == kObjectRamp || polygon->ramp < kRamps);
