@@ -7,6 +7,10 @@
 // the per-position one (the proof below).
 #include <vector>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "mode13/int128.hpp"  // Int128: __int128, or two words where there is none (i686)
 #include "stages.hpp"
 
@@ -69,6 +73,68 @@ bool auto_per_object(const int64_t p[3], const Mesh& mesh) {
   return d2 >= least * least;
 }
 
+#if defined(__x86_64__)
+static_assert(sizeof(Vec3Q12) == 3 * sizeof(int32_t));
+
+// GouraudRule on four 64-bit lanes of n.l: max(0, .) (then 15 x, plus half, shifted: not
+// negative, so the logical shift is the arithmetic one), plus base, at most top.
+__attribute__((target("avx2"))) inline __m256i gouraud_lanes(__m256i n_dot_l, __m128i shift,
+                                                             __m256i half, __m256i base,
+                                                             __m256i top) {
+  const __m256i negative = _mm256_cmpgt_epi64(_mm256_setzero_si256(), n_dot_l);
+  const __m256i lit = _mm256_andnot_si256(negative, n_dot_l);
+  const __m256i scaled = _mm256_add_epi64(_mm256_sub_epi64(_mm256_slli_epi64(lit, 4), lit), half);
+  static_assert(kMaxShade == 15);
+  const __m256i shade = _mm256_add_epi64(base, _mm256_srl_epi64(scaled, shift));
+  return _mm256_blendv_epi8(shade, top, _mm256_cmpgt_epi64(shade, top));
+}
+
+// out[i] = gouraud(dot_q24(normals[i], l)) for the first count - count % 8 positions, eight
+// at a time in AVX2: three loads of eight components each, sorted into x, y and z lanes
+// (two blends and a permutation each), the products in 64 bits (vpmuldq: the even
+// positions, then the odd ones shifted down), the sums and GouraudRule exact as the scalar
+// loop's. Returns the positions done.
+__attribute__((target("avx2"))) size_t shade_normals_avx2(const Vec3Q12* normals, size_t count,
+                                                          Vec3Q12 l,
+                                                          const detail::GouraudRule& gouraud,
+                                                          int32_t* out) {
+  const __m256i lx = _mm256_set1_epi64x(l.x.raw()), ly = _mm256_set1_epi64x(l.y.raw()),
+                lz = _mm256_set1_epi64x(l.z.raw());
+  const __m128i shift = _mm_cvtsi32_si128(gouraud.shift);
+  const __m256i half = _mm256_set1_epi64x(gouraud.half), base = _mm256_set1_epi64x(gouraud.base),
+                top = _mm256_set1_epi64x(gouraud.top);
+  const __m256i x_order = _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5);
+  const __m256i y_order = _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6);
+  const __m256i z_order = _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7);
+  const size_t whole = count - count % 8;
+  const auto* in = reinterpret_cast<const __m256i*>(normals);
+  for (size_t i = 0; i < whole; i += 8, in += 3) {
+    // x0 y0 z0 x1 y1 z1 x2 y2 | z2 x3 y3 z3 x4 y4 z4 x5 | y5 z5 x6 y6 z6 x7 y7 z7
+    const __m256i a = _mm256_loadu_si256(in), b = _mm256_loadu_si256(in + 1),
+                  c = _mm256_loadu_si256(in + 2);
+    const __m256i x = _mm256_permutevar8x32_epi32(
+        _mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x92), c, 0x24), x_order);
+    const __m256i y = _mm256_permutevar8x32_epi32(
+        _mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x24), c, 0x49), y_order);
+    const __m256i z = _mm256_permutevar8x32_epi32(
+        _mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92), z_order);
+    const __m256i even =
+        _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(x, lx), _mm256_mul_epi32(y, ly)),
+                         _mm256_mul_epi32(z, lz));
+    const __m256i odd = _mm256_add_epi64(
+        _mm256_add_epi64(_mm256_mul_epi32(_mm256_srli_epi64(x, 32), lx),
+                         _mm256_mul_epi32(_mm256_srli_epi64(y, 32), ly)),
+        _mm256_mul_epi32(_mm256_srli_epi64(z, 32), lz));
+    // Each shade fits 32 bits (at most top): the odd ones into the even ones' high halves.
+    const __m256i shades =
+        _mm256_blend_epi32(gouraud_lanes(even, shift, half, base, top),
+                           _mm256_slli_epi64(gouraud_lanes(odd, shift, half, base, top), 32), 0xaa);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), shades);
+  }
+  return whole;
+}
+#endif
+
 // The Gouraud shade of every position into out[] (PositionShader); positions are read only
 // for a light per position, and may be null otherwise.
 void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
@@ -81,7 +147,11 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
     const detail::GouraudRule gouraud(params.ambient, quality.shade_bits);
     const Vec3Q12* normals = mesh.vertex_normals.data();
     if (quality.normal_mode == NormalMode::LightInObjectSpace) {
-      for (size_t i = 0; i < count; ++i) out[i] = gouraud(dot_q24(normals[i], l));
+      size_t done = 0;
+#if defined(__x86_64__)
+      if (detail::processor_has_avx2()) done = shade_normals_avx2(normals, count, l, gouraud, out);
+#endif
+      for (size_t i = done; i < count; ++i) out[i] = gouraud(dot_q24(normals[i], l));
     } else {
       const Mat3 turn = r;
       const NormalMode mode = quality.normal_mode;
