@@ -46,6 +46,11 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
   return pos_bits == kPosBits ? v : shift_round(v, kPosBits - pos_bits);
 }
 
+// Whether the processor runs the stages' AVX2 copies (the rotation, the polygon loop's
+// quads): read once, on first use (libgcc's __builtin_cpu_supports also checks that the
+// system saves the AVX registers). False off x86-64.
+bool processor_has_avx2();
+
 // --- transform.cpp
 
 // The object's centre in the mesh's format, rounded symmetrically about the camera.
@@ -162,6 +167,16 @@ struct PositionShader {
   // Out of line (light.cpp): the polygon loop calls it for a lazy shade not yet lit,
   // with a square root, and keeps its own registers.
   int32_t operator()(size_t i) const;
+
+  // The lazy shades' common case, a light per position in object space (the normals as
+  // loaded), inline for the polygon loop that has registers to spare.
+  bool lit_in_object_space() const {
+    return lighting.per_vertex && mode == NormalMode::LightInObjectSpace;
+  }
+  int32_t object_space_shade(size_t i) const {
+    const Vec3Pos p = positions[i];
+    return gouraud(dot_q24(normals[i], light_from(lighting, p.x, p.y, p.z)));
+  }
 
   Mat3 r;
   Lighting lighting;

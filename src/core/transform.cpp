@@ -4,10 +4,15 @@
 // is outside of, and, for a position inside them all, its screen position (sub-pixel),
 // depth key (project, stages.hpp) and Gouraud shade when given. Guarantees: only positions
 // inside the guard band are projected, so every screen coordinate is below kMaxScreenCoord
-// and every depth key is above 0.
+// and every depth key is above 0. The rotation takes the three rows at once in AVX2 where
+// the processor has it (chosen at run time), with the same sums: the frame is the same.
 #include <algorithm>
 #include <cassert>
 #include <type_traits>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "stages.hpp"
 
@@ -44,6 +49,18 @@ int32_t near_plane_z(int pos_bits) {
 
 namespace detail {
 
+bool processor_has_avx2() {
+#if defined(__x86_64__)
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+#else
+  return false;
+#endif
+}
+
 Vec3Pos mesh_origin(const Mesh& mesh, const DrawParams& params) {
   const Vec3Pos position = object_position(params);  // kPosBits
   auto origin_of = [&](int32_t c) { return static_cast<int32_t>(-to_pos_bits(-int64_t{c}, mesh.pos_bits)); };
@@ -63,30 +80,73 @@ int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera) {
 
 namespace {
 
+// R p + origin as rotate rounds it, row by row in 64 bits: the origin, a whole number of
+// Q16 units, added before the shift (as origin 2^12) moves the floor by exactly the origin.
+int64_t rotation_bias(int32_t o) {
+  return (int64_t{o} << kQ12Bits) + (int64_t{1} << (kQ12Bits - 1));
+}
+
+struct PlainRotation {
+  PlainRotation(const Mat3& r, Vec3Pos origin)
+      : r(r), bias{rotation_bias(origin.x), rotation_bias(origin.y), rotation_bias(origin.z)} {}
+  void operator()(const Vec3Pos& p, int64_t& x, int64_t& y, int64_t& z) const {
+    auto row = [&](int k) {
+      return (int64_t{r.m[k][0].raw()} * p.x + int64_t{r.m[k][1].raw()} * p.y +
+              int64_t{r.m[k][2].raw()} * p.z + bias[k]) >> kQ12Bits;
+    };
+    x = row(0);
+    y = row(1);
+    z = row(2);
+  }
+  // A copy of our own: the stores to work (int32, as the entries are) could otherwise
+  // alias the matrix, and its entries would be read again for every position.
+  Mat3 r;
+  int64_t bias[3];
+};
+
+#if defined(__x86_64__)
+// The same sums, the three rows at once in the 64-bit lanes of an AVX2 register (x, y, z,
+// unused): one signed 32 x 32 -> 64 product per column. The shift is logical (AVX2 has no
+// 64-bit arithmetic one), which leaves the low 32 bits of each lane as the arithmetic
+// shift's: the rotated components fit int32 (pipeline.cpp's ranges).
+struct Avx2Rotation {
+  // (No lambdas: they would not be compiled for AVX2.)
+  __attribute__((target("avx2"))) Avx2Rotation(const Mat3& r, Vec3Pos origin) {
+    c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), r.m[2][0].raw(), 0);
+    c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), r.m[2][1].raw(), 0);
+    c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), r.m[2][2].raw(), 0);
+    bias = _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y),
+                              rotation_bias(origin.z), 0);
+  }
+  __attribute__((target("avx2"))) void operator()(const Vec3Pos& p, int64_t& x, int64_t& y,
+                                                  int64_t& z) const {
+    const __m256i sum = _mm256_add_epi64(
+        _mm256_add_epi64(_mm256_mul_epi32(c0, _mm256_set1_epi32(p.x)),
+                         _mm256_mul_epi32(c1, _mm256_set1_epi32(p.y))),
+        _mm256_add_epi64(_mm256_mul_epi32(c2, _mm256_set1_epi32(p.z)), bias));
+    const __m256i shifted = _mm256_srli_epi64(sum, kQ12Bits);
+    const __m128i low = _mm256_castsi256_si128(shifted);
+    x = static_cast<int32_t>(_mm_cvtsi128_si32(low));
+    y = static_cast<int32_t>(_mm_extract_epi32(low, 2));
+    z = static_cast<int32_t>(_mm_cvtsi128_si32(_mm256_extracti128_si256(shifted, 1)));
+  }
+  __m256i c0, c1, c2, bias;
+};
+#endif
+
 // The loop of transform_positions, with its per-object choices made outside it. The
 // Workspace's arrays are raw pointers of our own: a store through the uint8_t flags may
 // alias anything, and would otherwise make every vector's data pointer be read again.
 // kSub, when not 0, is camera.subpixel_bits made a constant (the default's shifts and
 // screen centre as immediates).
-template <bool kAllInside, bool kView, bool kShades, int kSub>
-void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3Pos origin,
-                    Camera camera, const int32_t* shades, Vec3Pos* view, ScreenVertex* screen,
-                    uint8_t* outside) {
+template <bool kAllInside, bool kView, bool kShades, int kSub, class Rotation>
+inline void transform_loop(const Vec3Pos* in, size_t count, const Rotation& rotate, Camera camera,
+                           const int32_t* shades, Vec3Pos* view, ScreenVertex* screen,
+                           uint8_t* outside) {
   if constexpr (kSub != 0) camera.subpixel_bits = kSub;
-  // A copy of our own: the stores to work (int32, as the entries are) could otherwise
-  // alias the matrix, and its entries would be read again for every position.
-  const Mat3 r = rotation;
-  // R p + origin as rotate rounds it: the origin, a whole number of Q16 units, added before
-  // the shift (as origin 2^12) moves the floor by exactly the origin.
-  auto bias = [](int32_t o) { return (int64_t{o} << kQ12Bits) + (int64_t{1} << (kQ12Bits - 1)); };
-  const int64_t bias_x = bias(origin.x), bias_y = bias(origin.y), bias_z = bias(origin.z);
-  auto row = [&](int k, Vec3Pos p, int64_t b) {
-    return (int64_t{r.m[k][0].raw()} * p.x + int64_t{r.m[k][1].raw()} * p.y +
-            int64_t{r.m[k][2].raw()} * p.z + b) >> kQ12Bits;
-  };
   for (size_t i = 0; i < count; ++i) {
-    const Vec3Pos p = in[i];
-    const int64_t x = row(0, p, bias_x), y = row(1, p, bias_y), z = row(2, p, bias_z);
+    int64_t x, y, z;
+    rotate(in[i], x, y, z);
     if constexpr (kView) {
       view[i].x = static_cast<int32_t>(x);
       view[i].y = static_cast<int32_t>(y);
@@ -112,6 +172,97 @@ void transform_loop(const Vec3Pos* in, size_t count, const Mat3& rotation, Vec3P
   }
 }
 
+template <bool kAllInside, bool kView, bool kShades, int kSub>
+void transform_plain(const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
+                     const int32_t* shades, Vec3Pos* view, ScreenVertex* screen, uint8_t* outside) {
+  const PlainRotation rotate(r, origin);
+  transform_loop<kAllInside, kView, kShades, kSub>(in, count, rotate, camera, shades, view, screen,
+                                                   outside);
+}
+
+#if defined(__x86_64__)
+// Whether the screen vertex the AVX2 loop below made for position p is project's, x and
+// y and depth (for assert).
+[[maybe_unused]] bool projects_as_plain(const Vec3Pos& p, const Mat3& r, Vec3Pos origin,
+                                        const Camera& camera, const ScreenVertex& made) {
+  int64_t x, y, z;
+  PlainRotation(r, origin)(p, x, y, z);
+  const ScreenVertex s = detail::project(x, y, z, camera);
+  return s.x == made.x && s.y == made.y && s.depth == made.depth;
+}
+
+// transform_loop for an object inside every plane, in AVX2 with the projection's products
+// in the lanes too. The rotation's lanes are x, y, z, z; one more signed product per lane
+// makes focal x, focal y, lift and per_subpixel (project, stages.hpp: lift and per_subpixel
+// are depth times a constant below 2^31, -z times its negative), lift is added to the first
+// two, and only the three divisions are scalar. The depth key is taken as kDepthNear near_z
+// per_subpixel / depth over per_subpixel, the same quotient.
+template <bool kView, bool kShades, int kSub>
+[[gnu::flatten]] __attribute__((target("avx2"))) void transform_inside_avx2(
+    const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
+    const int32_t* shades, Vec3Pos* view, ScreenVertex* screen) {
+  using detail::kGuardScale;
+  if constexpr (kSub != 0) camera.subpixel_bits = kSub;
+  const int sub = camera.subpixel_bits;
+  const int32_t z0 = r.m[2][0].raw(), z1 = r.m[2][1].raw(), z2 = r.m[2][2].raw();
+  const __m256i c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), z0, z0);
+  const __m256i c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), z1, z1);
+  const __m256i c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), z2, z2);
+  const int64_t bias_z = rotation_bias(origin.z);
+  const __m256i bias =
+      _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y), bias_z, bias_z);
+  const int64_t per_subpixel_per_depth = int64_t{1} << (kFocalBits - sub);
+  const int64_t lift_per_depth = 2 * kGuardScale + (per_subpixel_per_depth >> 1);
+  static_assert(2 * kGuardScale + (int64_t{1} << (kFocalBits - 1)) < (int64_t{1} << 31) &&
+                kFocalX < (int64_t{1} << 31) && kFocalY < (int64_t{1} << 31));
+  const __m256i scale =
+      _mm256_setr_epi64x(kFocalX, kFocalY, -lift_per_depth, -per_subpixel_per_depth);
+  const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
+  const int64_t x0 = (int64_t{kFrameWidth / 2} << sub) - lift_subpixels;
+  const int64_t y0 = (int64_t{kFrameHeight / 2} << sub) + lift_subpixels;
+  const int64_t depth_key = (int64_t{kDepthNear} * camera.near_z) << (kFocalBits - sub);  // < 2^55
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3Pos& p = in[i];
+    const __m256i sum = _mm256_add_epi64(
+        _mm256_add_epi64(_mm256_mul_epi32(c0, _mm256_set1_epi32(p.x)),
+                         _mm256_mul_epi32(c1, _mm256_set1_epi32(p.y))),
+        _mm256_add_epi64(_mm256_mul_epi32(c2, _mm256_set1_epi32(p.z)), bias));
+    // The low 32 bits of each lane are the arithmetic shift's (Avx2Rotation).
+    const __m256i rotated = _mm256_srli_epi64(sum, kQ12Bits);
+    if constexpr (kView) {
+      const __m128i low = _mm256_castsi256_si128(rotated);
+      view[i].x = _mm_cvtsi128_si32(low);
+      view[i].y = _mm_extract_epi32(low, 2);
+      view[i].z = _mm_cvtsi128_si32(_mm256_extracti128_si256(rotated, 1));
+    }
+    const __m256i scaled = _mm256_mul_epi32(rotated, scale);
+    const __m256i numerators = _mm256_add_epi64(scaled, _mm256_permute4x64_epi64(scaled, 0xaa));
+    const __m128i low = _mm256_castsi256_si128(numerators);
+    const int64_t per_subpixel = _mm_extract_epi64(_mm256_extracti128_si256(scaled, 1), 1);
+    ScreenVertex& to = screen[i];
+    to.x = static_cast<int32_t>(x0 + _mm_cvtsi128_si64(low) / per_subpixel);
+    to.y = static_cast<int32_t>(y0 - _mm_extract_epi64(low, 1) / per_subpixel);
+    to.shade = kShades ? shades[i] : 0;
+    to.depth = static_cast<int32_t>(depth_key / per_subpixel);
+    assert(projects_as_plain(p, r, origin, camera, to));
+  }
+}
+
+// Compiled for AVX2 as a whole (flatten: the loop and the rotation inlined into it).
+template <bool kAllInside, bool kView, bool kShades, int kSub>
+[[gnu::flatten]] __attribute__((target("avx2"))) void transform_avx2(
+    const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
+    const int32_t* shades, Vec3Pos* view, ScreenVertex* screen, uint8_t* outside) {
+  if constexpr (kAllInside) {
+    transform_inside_avx2<kView, kShades, kSub>(in, count, r, origin, camera, shades, view, screen);
+  } else {
+    const Avx2Rotation rotate(r, origin);
+    transform_loop<kAllInside, kView, kShades, kSub>(in, count, rotate, camera, shades, view,
+                                                     screen, outside);
+  }
+}
+#endif
+
 }  // namespace
 
 void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin, Camera camera,
@@ -130,12 +281,21 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
   auto run = [&](auto all_inside_c, auto view_c, auto shades_c) {
     constexpr bool kAllInside = decltype(all_inside_c)::value, kView = decltype(view_c)::value,
                    kShades = decltype(shades_c)::value;
+    auto with_sub = [&](auto sub_c) {
+      constexpr int kSub = decltype(sub_c)::value;
+#if defined(__x86_64__)
+      if (processor_has_avx2())
+        return transform_avx2<kAllInside, kView, kShades, kSub>(in, count, rotation, origin,
+                                                                camera, shades, view, screen,
+                                                                outside);
+#endif
+      transform_plain<kAllInside, kView, kShades, kSub>(in, count, rotation, origin, camera,
+                                                        shades, view, screen, outside);
+    };
     if (camera.subpixel_bits == kSubpixelBits)
-      transform_loop<kAllInside, kView, kShades, kSubpixelBits>(in, count, rotation, origin, camera,
-                                                                shades, view, screen, outside);
+      with_sub(std::integral_constant<int, kSubpixelBits>{});
     else
-      transform_loop<kAllInside, kView, kShades, 0>(in, count, rotation, origin, camera, shades,
-                                                    view, screen, outside);
+      with_sub(std::integral_constant<int, 0>{});
   };
   auto run_shades = [&](auto all_inside_c, auto view_c) {
     if (shades != nullptr) run(all_inside_c, view_c, std::true_type{});
