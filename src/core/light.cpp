@@ -149,7 +149,7 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
     if (quality.normal_mode == NormalMode::LightInObjectSpace) {
       size_t done = 0;
 #if defined(__x86_64__)
-      if (detail::processor_has_avx2()) done = shade_normals_avx2(normals, count, l, gouraud, out);
+      if (detail::use_avx2()) done = shade_normals_avx2(normals, count, l, gouraud, out);
 #endif
       for (size_t i = done; i < count; ++i) out[i] = gouraud(dot_q24(normals[i], l));
     } else {

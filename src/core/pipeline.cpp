@@ -339,7 +339,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       constexpr bool kLazy = decltype(lazy_c)::value;
       constexpr bool kObjectSpace = decltype(object_space_c)::value;
 #if defined(__x86_64__)
-      if (processor_has_avx2())
+      if (use_avx2())
         return draw_inside_gouraud_avx2<kLazy, kObjectSpace>(
             mesh, screen, shade, shade_position, style, object_base, frame, depth_buffer, stats);
 #endif

@@ -46,10 +46,11 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
   return pos_bits == kPosBits ? v : shift_round(v, kPosBits - pos_bits);
 }
 
-// Whether the processor runs the stages' AVX2 copies (the rotation, the polygon loop's
-// quads): read once, on first use (libgcc's __builtin_cpu_supports also checks that the
-// system saves the AVX registers). False off x86-64.
-bool processor_has_avx2();
+// Whether the stages run their AVX2 copies (the rotation, the polygon loop's quads, the
+// shades): where the fill runs its eight-lane copy (raster.hpp: the processor has AVX2 and
+// neither set_span_lanes(4) nor set_span_plain asked otherwise), so that the settings that
+// hold the fill's copies equal hold these too. False off x86-64.
+bool use_avx2();
 
 // --- transform.cpp
 

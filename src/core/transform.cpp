@@ -49,13 +49,9 @@ int32_t near_plane_z(int pos_bits) {
 
 namespace detail {
 
-bool processor_has_avx2() {
+bool use_avx2() {
 #if defined(__x86_64__)
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-  }();
-  return has;
+  return span_lanes() == 8 && !span_plain();
 #else
   return false;
 #endif
@@ -284,7 +280,7 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
     auto with_sub = [&](auto sub_c) {
       constexpr int kSub = decltype(sub_c)::value;
 #if defined(__x86_64__)
-      if (processor_has_avx2())
+      if (use_avx2())
         return transform_avx2<kAllInside, kView, kShades, kSub>(in, count, rotation, origin,
                                                                 camera, shades, view, screen,
                                                                 outside);
