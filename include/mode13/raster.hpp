@@ -116,7 +116,8 @@ inline constexpr int kMaxFillCorners = 80;
 // The span loop has two copies that compute the same values lane for lane: four lanes
 // (SSE2, or plain code off x86-64) and eight (AVX2, chosen at run time). fill_convex runs
 // the widest the processor has; set_span_lanes(4) or (widest_span_lanes()) picks one, for
-// the tests that hold the two equal and for the bench.
+// the tests that hold the two equal and for the bench. The vertex stage and polygon loop
+// run their AVX2 copies exactly where the fill runs eight lanes.
 int span_lanes();
 int widest_span_lanes();
 void set_span_lanes(int lanes);
