@@ -551,13 +551,6 @@ TEST(Raster, TheSmallPolygonPathCoversExactlyWhatTheWalkerCovers) {
     if (t % 17 == 0 && v.size() == 4) v[3] = v[2];                        // a repeated corner
     if (t % 19 == 0) v[1] = {(v[0].x + v[2].x) / 2, (v[0].y + v[2].y) / 2, v[1].shade, v[1].depth};  // on a line
     if (signed_area2(v.data(), static_cast<int>(v.size())) <= 0) continue;
-    // (Keys are exact on the tiny path only, a box of at most 16 pixel centres; the small
-    // path steps its planes.)
-    auto first_centre = [](int32_t c) { return static_cast<int>(std::ceil((double(c) - kSubpixelOne / 2) / kSubpixelOne)); };
-    int32_t x_low = v[0].x, x_high = v[0].x, y_low = v[0].y, y_high = v[0].y;
-    for (const ScreenVertex& c : v)
-      x_low = std::min(x_low, c.x), x_high = std::max(x_high, c.x), y_low = std::min(y_low, c.y), y_high = std::max(y_high, c.y);
-    const bool tiny = (first_centre(x_high) - first_centre(x_low)) * (first_centre(y_high) - first_centre(y_low)) <= 16;
     const bool depth_test = t % 3 != 0;
     FillStyle walker = style;
     walker.small = false;
