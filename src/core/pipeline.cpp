@@ -245,7 +245,6 @@ template <bool kLazy, bool kObjectSpace>
 }
 #endif
 
-
 // The box of pixel centres any polygon over these positions can cover, as fill_convex finds
 // a polygon's (a centre on the rightmost or bottom corner outside), in the four lanes of a
 // ScreenVertex (x, y, shade, depth): marked once in place of a mark per polygon
