@@ -55,12 +55,15 @@ template <int kLanes>
   const auto bytes = __builtin_convertvector(kept, typename LaneTypes<kLanes>::U8);
   std::memcpy(p, &bytes, sizeof bytes);
 }
+// (load_pixels, store_pixels and negative_lanes are not always_inline: Clang gives that to
+// their AVX2 specialisations, then refuses to inline those into the generic templates; the
+// copies' flatten inlines them.)
 template <int kLanes>
-[[gnu::always_inline]] inline void load_pixels(const uint8_t* p, I32v<kLanes>& out) {
+inline void load_pixels(const uint8_t* p, I32v<kLanes>& out) {
   load_pixels_plain<kLanes>(p, out);
 }
 template <int kLanes>
-[[gnu::always_inline]] inline void store_pixels(uint8_t* p, const I32v<kLanes>& v) {
+inline void store_pixels(uint8_t* p, const I32v<kLanes>& v) {
   store_pixels_plain<kLanes>(p, v);
 }
 #if defined(__SSE2__)
@@ -728,7 +731,7 @@ constexpr TinyLanes kTinyLanes = make_tiny_lanes();
 
 // Bit k set where lane k is negative.
 template <int kLanes, bool kPlain>
-[[gnu::always_inline]] inline uint32_t negative_lanes(const I32v<kLanes>& v) {
+inline uint32_t negative_lanes(const I32v<kLanes>& v) {
   uint32_t bits = 0;
   for (int k = 0; k < kLanes; ++k) bits |= static_cast<uint32_t>(v[k] < 0) << k;
   return bits;
