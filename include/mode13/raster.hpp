@@ -24,6 +24,7 @@
 //                        screen) comes from the polygon's plane at each span's first pixel
 //                        centre. Interpolated values stay within the range of the corners'
 //                        values.
+#include <cstddef>
 #include <cstdint>
 
 #include "mode13/frame.hpp"
@@ -110,6 +111,12 @@ struct FillStyle {
 // (SceneSkips::background).
 bool fill_convex(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
                  DepthBuffer* depth);
+
+// Marks (DepthBuffer::mark) the rectangle of pixel centres that any polygon with corners
+// among v[0..count), of subpixel_bits sub-pixel bits, can cover, as fill_convex would mark
+// it polygon by polygon: what FillStyle::depth_marked asks of a caller. Nothing when no
+// centre is inside (or count is 0).
+void mark_depth_box(const ScreenVertex* v, size_t count, int subpixel_bits, DepthBuffer& depth);
 
 inline constexpr int kMaxFillCorners = 80;
 

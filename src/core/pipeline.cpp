@@ -245,40 +245,6 @@ template <bool kLazy, bool kObjectSpace>
 }
 #endif
 
-// The box of pixel centres any polygon over these positions can cover, as fill_convex finds
-// a polygon's (a centre on the rightmost or bottom corner outside), in the four lanes of a
-// ScreenVertex (x, y, shade, depth): marked once in place of a mark per polygon
-// (FillStyle::depth_marked). Empty: nothing to mark.
-using Lanes4 = int32_t __attribute__((vector_size(16)));
-static_assert(sizeof(ScreenVertex) == sizeof(Lanes4));
-[[gnu::always_inline]] inline void mark_covered_box(const ScreenVertex* screen, size_t count, int sub,
-                                                    DepthBuffer& depth) {
-  Lanes4 low, high;
-  std::memcpy(&low, screen, sizeof low);
-  high = low;
-  for (size_t i = 1; i < count; ++i) {
-    Lanes4 v;
-    std::memcpy(&v, screen + i, sizeof v);
-    low = v < low ? v : low;
-    high = v > high ? v : high;
-  }
-  auto first_centre = [sub](int32_t c) {  // first_centre_at_or_after (raster.cpp), in int32
-    return static_cast<int>(-(((int64_t{1} << (sub - 1)) - c) >> sub));
-  };
-  const int x0 = std::max(first_centre(low[0]), 0), x1 = std::min(first_centre(high[0]), kFrameWidth);
-  const int y0 = std::max(first_centre(low[1]), 0), y1 = std::min(first_centre(high[1]), kFrameHeight);
-  if (x0 < x1 && y0 < y1) depth.mark(x0, x1, y0, y1);
-}
-void mark_covered_box_plain(const ScreenVertex* screen, size_t count, int sub, DepthBuffer& depth) {
-  mark_covered_box(screen, count, sub, depth);
-}
-#if defined(__x86_64__)
-__attribute__((target("avx2"))) void mark_covered_box_avx2(const ScreenVertex* screen, size_t count, int sub,
-                                                          DepthBuffer& depth) {
-  mark_covered_box(screen, count, sub, depth);
-}
-#endif
-
 }  // namespace
 
 bool mesh_is_valid(const Mesh& mesh) {
@@ -368,12 +334,8 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   style.dither = quality.dither;
   style.gouraud_rule = quality.gouraud_rule;
   // With every position projected (all inside), one box over them all holds every polygon's.
-  if (depth_buffer != nullptr && all_inside && !work.screen.empty()) {
-#if defined(__x86_64__)
-    if (use_avx2()) mark_covered_box_avx2(work.screen.data(), work.screen.size(), camera.subpixel_bits, depth);
-    else
-#endif
-      mark_covered_box_plain(work.screen.data(), work.screen.size(), camera.subpixel_bits, depth);
+  if (depth_buffer != nullptr && all_inside) {
+    mark_depth_box(work.screen.data(), work.screen.size(), camera.subpixel_bits, depth);
     style.depth_marked = true;
   }
 

@@ -997,6 +997,57 @@ bool covers_frame(const ScreenVertex* v, int count, int sub, bool depth_test) {
 
 }  // namespace
 
+namespace {
+
+int fill_copy();
+
+// mark_depth_box's loop: the least and greatest of each of a ScreenVertex's four lanes (x,
+// y, shade, depth), compiled for AVX2 too, where it is one min and one max a corner.
+using Corner4 = I32v<4>;
+static_assert(sizeof(ScreenVertex) == sizeof(Corner4));
+[[gnu::always_inline]] inline void corner_bounds(const ScreenVertex* v, size_t count, Corner4& low,
+                                                 Corner4& high) {
+  Corner4 least, most;  // (locals: the outputs could alias the corners)
+  std::memcpy(&least, v, sizeof least);
+  most = least;
+  for (size_t i = 1; i < count; ++i) {
+    Corner4 c;
+    std::memcpy(&c, v + i, sizeof c);
+    least = c < least ? c : least;
+    most = c > most ? c : most;
+  }
+  low = least, high = most;
+}
+void corner_bounds_plain(const ScreenVertex* v, size_t count, Corner4& low, Corner4& high) {
+  corner_bounds(v, count, low, high);
+}
+#if defined(__x86_64__)
+__attribute__((target("avx2"))) void corner_bounds_avx2(const ScreenVertex* v, size_t count,
+                                                        Corner4& low, Corner4& high) {
+  corner_bounds(v, count, low, high);
+}
+#endif
+
+}  // namespace
+
+void mark_depth_box(const ScreenVertex* v, size_t count, int subpixel_bits, DepthBuffer& depth) {
+  if (count == 0) return;
+  Corner4 low, high;
+#if defined(__x86_64__)
+  if (fill_copy() == 8) corner_bounds_avx2(v, count, low, high);
+  else
+#endif
+    corner_bounds_plain(v, count, low, high);
+  // Each polygon's box, [first centre at or after its least corner, ... its greatest) and
+  // kept to the frame, lies within this one.
+  const int sub = subpixel_bits;
+  const int x0 = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(low[0], sub), 0));
+  const int x1 = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(high[0], sub), kFrameWidth));
+  const int y0 = static_cast<int>(std::max<int64_t>(first_centre_at_or_after(low[1], sub), 0));
+  const int y1 = static_cast<int>(std::min<int64_t>(first_centre_at_or_after(high[1], sub), kFrameHeight));
+  if (x0 < x1 && y0 < y1) depth.mark(x0, x1, y0, y1);
+}
+
 int widest_span_lanes() { return processor_has_avx2() ? 8 : 4; }
 int span_lanes() {
   const int chosen = chosen_lanes.load(std::memory_order_relaxed);
