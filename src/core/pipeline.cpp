@@ -162,6 +162,25 @@ struct Avx2Quad {
 };
 #endif
 
+// Whether the polygon at index is a front face (the cull: signed_area2 > 0), and then its
+// corners copied into corners[0..n); a quad's by quad, which reads each corner once.
+template <class Quad>
+inline bool copy_front_face(const Quad& quad, const ScreenVertex* screen, const uint32_t* index,
+                            int n, ScreenVertex* corners) {
+  if (n == 4) return quad(screen, index, corners);
+  if (signed_area2(screen, index, n) <= 0) return false;
+  for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
+  return true;
+}
+
+// Lazy shade i: lit now (kObjectSpace: shader.object_space_shade) unless it already is.
+template <bool kObjectSpace = false>
+inline int32_t lazy_shade(int32_t* shade, uint32_t i, const PositionShader& shader) {
+  int32_t s = shade[i];
+  if (s == kShadeUnknown) shade[i] = s = kObjectSpace ? shader.object_space_shade(i) : shader(i);
+  return s;
+}
+
 // The polygon loop for an object inside every clip plane drawn Gouraud with a shade per
 // position: eager (carried in screen), or kLazy (shade[i], lit as first asked for; inline
 // when kObjectSpace, shade_position.lit_in_object_space()). The
@@ -183,25 +202,13 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
   for (const Polygon* polygon = mesh.polygons.data(); polygon != end; ++polygon) {
     const uint32_t* index = mesh_corners + polygon->first;
     const int n = static_cast<int>(polygon->count);
-    if (n == 4) {  // the common quad, its corners read once for the cull and the copy
-      if (!front_quad(screen, index, corners.data())) {
-        ++culled;
-        continue;
-      }
-    } else {
-      if (signed_area2(screen, index, n) <= 0) {
-        ++culled;
-        continue;
-      }
-      for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
+    if (!copy_front_face(front_quad, screen, index, n, corners.data())) {
+      ++culled;
+      continue;
     }
     if constexpr (kLazy) {
       auto light = [&](int k) {
-        const uint32_t i = index[k];
-        int32_t s = shade[i];
-        if (s == kShadeUnknown)
-          shade[i] = s = kObjectSpace ? shade_position.object_space_shade(i) : shade_position(i);
-        corners[k].shade = s;
+        corners[k].shade = lazy_shade<kObjectSpace>(shade, index[k], shade_position);
       };
       if (n == 4) {  // unrolled for the common quad
         light(0);
@@ -305,11 +312,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   // The shade of position i, lit now if lazy and not yet lit.
   const PositionShader shade_position(mesh, params, r, lighting, light_positions);
   int32_t* const shade = shades.shade;
-  auto lazy_shade = [&](uint32_t i) {
-    if (shade[i] == kShadeUnknown) shade[i] = shade_position(i);
-    return shade[i];
-  };
-  auto vertex_shade = [&](uint32_t i) { return lazy ? lazy_shade(i) : shade[i]; };
+  auto vertex_shade = [&](uint32_t i) { return lazy ? lazy_shade(shade, i, shade_position) : shade[i]; };
   std::array<int32_t, kMaxPolygonCorners> shade_of{};
   auto corner_shades = [&](const uint32_t* index, int n) {
     if (!shade_per_corner) {
@@ -386,32 +389,13 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     }
     int n = n_in;
     if (any_out == 0) {
-      if (n == 4) {  // the common quad, its corners read once for the cull and the copy
-        const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
-                           &d = screen[index[3]];
-        if (signed_area2(screen, index, 4) <= 0) {
-          ++stats.culled;
-          continue;
-        }
-        corners[0] = a;
-        corners[1] = b;
-        corners[2] = c;
-        corners[3] = d;
-      } else {
-        if (signed_area2(screen, index, n) <= 0) {
-          ++stats.culled;
-          continue;
-        }
-        for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
+      if (!copy_front_face(PlainQuad{}, screen, index, n, corners.data())) {
+        ++stats.culled;
+        continue;
       }
       if (shade_corners) {
         if (lazy) {
-          for (int k = 0; k < n; ++k) {  // lazy_shade, written out: the lambda costs more here
-            const uint32_t i = index[k];
-            int32_t s = shade[i];
-            if (s == kShadeUnknown) shade[i] = s = shade_position(i);
-            corners[k].shade = s;
-          }
+          for (int k = 0; k < n; ++k) corners[k].shade = lazy_shade(shade, index[k], shade_position);
         } else {
           corner_shades(index, n);
           for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
