@@ -102,25 +102,30 @@ struct PlainRotation {
 
 #if defined(__x86_64__)
 // The same sums, the three rows at once in the 64-bit lanes of an AVX2 register (x, y, z,
-// unused): one signed 32 x 32 -> 64 product per column. The shift is logical (AVX2 has no
-// 64-bit arithmetic one), which leaves the low 32 bits of each lane as the arithmetic
-// shift's: the rotated components fit int32 (pipeline.cpp's ranges).
+// and z again, which the projection below takes as a fourth row): one signed 32 x 32 -> 64
+// product per column. The shift is logical (AVX2 has no 64-bit arithmetic one), which
+// leaves the low 32 bits of each lane as the arithmetic shift's: the rotated components fit
+// int32 (pipeline.cpp's ranges).
 struct Avx2Rotation {
   // (No lambdas: they would not be compiled for AVX2.)
   __attribute__((target("avx2"))) Avx2Rotation(const Mat3& r, Vec3Pos origin) {
-    c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), r.m[2][0].raw(), 0);
-    c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), r.m[2][1].raw(), 0);
-    c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), r.m[2][2].raw(), 0);
-    bias = _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y),
-                              rotation_bias(origin.z), 0);
+    c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), r.m[2][0].raw(), r.m[2][0].raw());
+    c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), r.m[2][1].raw(), r.m[2][1].raw());
+    c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), r.m[2][2].raw(), r.m[2][2].raw());
+    const int64_t bias_z = rotation_bias(origin.z);
+    bias = _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y), bias_z, bias_z);
   }
-  __attribute__((target("avx2"))) void operator()(const Vec3Pos& p, int64_t& x, int64_t& y,
-                                                  int64_t& z) const {
+  // R p + origin in the lanes (x, y, z, z), each lane's low 32 bits the component.
+  __attribute__((target("avx2"))) __m256i lanes(const Vec3Pos& p) const {
     const __m256i sum = _mm256_add_epi64(
         _mm256_add_epi64(_mm256_mul_epi32(c0, _mm256_set1_epi32(p.x)),
                          _mm256_mul_epi32(c1, _mm256_set1_epi32(p.y))),
         _mm256_add_epi64(_mm256_mul_epi32(c2, _mm256_set1_epi32(p.z)), bias));
-    const __m256i shifted = _mm256_srli_epi64(sum, kQ12Bits);
+    return _mm256_srli_epi64(sum, kQ12Bits);
+  }
+  __attribute__((target("avx2"))) void operator()(const Vec3Pos& p, int64_t& x, int64_t& y,
+                                                  int64_t& z) const {
+    const __m256i shifted = lanes(p);
     const __m128i low = _mm256_castsi256_si128(shifted);
     x = static_cast<int32_t>(_mm_cvtsi128_si32(low));
     y = static_cast<int32_t>(_mm_extract_epi32(low, 2));
@@ -188,8 +193,8 @@ void transform_plain(const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos ori
 }
 
 // transform_loop for an object inside every plane, in AVX2 with the projection's products
-// in the lanes too. The rotation's lanes are x, y, z, z; one more signed product per lane
-// makes focal x, focal y, lift and per_subpixel (project, stages.hpp: lift and per_subpixel
+// in the lanes too. The rotation's lanes are x, y, z, z (Avx2Rotation); one more signed
+// product per lane makes focal x, focal y, lift and per_subpixel (project, stages.hpp: lift and per_subpixel
 // are depth times a constant below 2^31, -z times its negative), lift is added to the first
 // two, and only the three divisions are scalar. The depth key is taken as kDepthNear near_z
 // per_subpixel / depth over per_subpixel, the same quotient.
@@ -200,13 +205,7 @@ template <bool kView, bool kShades, int kSub>
   using detail::kGuardScale;
   if constexpr (kSub != 0) camera.subpixel_bits = kSub;
   const int sub = camera.subpixel_bits;
-  const int32_t z0 = r.m[2][0].raw(), z1 = r.m[2][1].raw(), z2 = r.m[2][2].raw();
-  const __m256i c0 = _mm256_setr_epi64x(r.m[0][0].raw(), r.m[1][0].raw(), z0, z0);
-  const __m256i c1 = _mm256_setr_epi64x(r.m[0][1].raw(), r.m[1][1].raw(), z1, z1);
-  const __m256i c2 = _mm256_setr_epi64x(r.m[0][2].raw(), r.m[1][2].raw(), z2, z2);
-  const int64_t bias_z = rotation_bias(origin.z);
-  const __m256i bias =
-      _mm256_setr_epi64x(rotation_bias(origin.x), rotation_bias(origin.y), bias_z, bias_z);
+  const Avx2Rotation rotate(r, origin);
   const int64_t per_subpixel_per_depth = int64_t{1} << (kFocalBits - sub);
   const int64_t lift_per_depth = 2 * kGuardScale + (per_subpixel_per_depth >> 1);
   static_assert(2 * kGuardScale + (int64_t{1} << (kFocalBits - 1)) < (int64_t{1} << 31) &&
@@ -219,12 +218,7 @@ template <bool kView, bool kShades, int kSub>
   const int64_t depth_key = (int64_t{kDepthNear} * camera.near_z) << (kFocalBits - sub);  // < 2^55
   for (size_t i = 0; i < count; ++i) {
     const Vec3Pos& p = in[i];
-    const __m256i sum = _mm256_add_epi64(
-        _mm256_add_epi64(_mm256_mul_epi32(c0, _mm256_set1_epi32(p.x)),
-                         _mm256_mul_epi32(c1, _mm256_set1_epi32(p.y))),
-        _mm256_add_epi64(_mm256_mul_epi32(c2, _mm256_set1_epi32(p.z)), bias));
-    // The low 32 bits of each lane are the arithmetic shift's (Avx2Rotation).
-    const __m256i rotated = _mm256_srli_epi64(sum, kQ12Bits);
+    const __m256i rotated = rotate.lanes(p);
     if constexpr (kView) {
       const __m128i low = _mm256_castsi256_si128(rotated);
       view[i].x = _mm_cvtsi128_si32(low);
