@@ -678,6 +678,15 @@ TEST(Raster, ADepthMarkedStyleDrawsTheSameAndLeavesTheMarks) {
     EXPECT_EQ(marked_depth->x_end, kFrameWidth);
     EXPECT_EQ(marked_depth->y_begin, 0);
     EXPECT_EQ(marked_depth->y_end, kFrameHeight);
+    // mark_depth_box over the corners marks at least what the fill marked for itself.
+    auto boxed = std::make_unique<DepthBuffer>();
+    mark_depth_box(v.data(), v.size(), style.subpixel_bits, *boxed);
+    if (depth->x_begin < depth->x_end) {
+      EXPECT_LE(boxed->x_begin, depth->x_begin);
+      EXPECT_GE(boxed->x_end, depth->x_end);
+      EXPECT_LE(boxed->y_begin, depth->y_begin);
+      EXPECT_GE(boxed->y_end, depth->y_end);
+    }
     // Without the flag the fill marks its own box, which holds every key it wrote.
     for (int p = 0; p < kFramePixels; ++p) {
       if (depth->depth[p] == 0) continue;
