@@ -7,6 +7,7 @@
 // and every depth key is above 0. The rotation takes the three rows at once in AVX2 where
 // the processor has it (chosen at run time), with the same sums: the frame is the same.
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <type_traits>
 
@@ -192,12 +193,34 @@ void transform_plain(const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos ori
   return s.x == made.x && s.y == made.y && s.depth == made.depth;
 }
 
+// floor(n / d) for the projection's quotients, by one division a position instead of three:
+// m = floor(2^64 / d) (d >= near_z > 1, so m < 2^64) falls short of 2^64 / d by less than
+// 1, so n m / 2^64 falls short of n / d by less than n / 2^64 < 1: its floor is the quotient
+// or one less, and the remainder tells which. The shift of the 128-bit product is by 64,
+// its high word: a shift by any other count cost more than the two divisions it saved.
+struct Reciprocal {
+  explicit Reciprocal(uint64_t divisor) : d(divisor) {
+    assert(divisor > 1);
+    uint64_t high = 1, low = 0;  // 2^64 / d in one divq (the compiler would call a library)
+    asm("divq %2" : "+a"(low), "+d"(high) : "r"(divisor) : "cc");
+    m = low;
+  }
+  uint64_t operator()(uint64_t n) const {
+    __extension__ typedef unsigned __int128 U128;  // (x86-64 only)
+    uint64_t q = static_cast<uint64_t>((static_cast<U128>(n) * m) >> 64);
+    q += n - q * d >= d;
+    return q;
+  }
+  uint64_t d, m;
+};
+
 // transform_loop for an object inside every plane, in AVX2 with the projection's products
 // in the lanes too. The rotation's lanes are x, y, z, z (Avx2Rotation); one more signed
-// product per lane makes focal x, focal y, lift and per_subpixel (project, stages.hpp: lift and per_subpixel
-// are depth times a constant below 2^31, -z times its negative), lift is added to the first
-// two, and only the three divisions are scalar. The depth key is taken as kDepthNear near_z
-// per_subpixel / depth over per_subpixel, the same quotient.
+// product per lane makes focal x, focal y and lift (project, stages.hpp: lift is depth times
+// a constant below 2^31, -z times its negative), lift is added to the first two. project
+// divides by per_subpixel = depth 2^(kFocalBits - sub): here the numerators (positive) are
+// shifted right by kFocalBits - sub, a floor, and divided by depth, the same quotient; the
+// key is kDepthNear near_z / depth. The three quotients share one Reciprocal.
 template <bool kView, bool kShades, int kSub>
 [[gnu::flatten]] __attribute__((target("avx2"))) void transform_inside_avx2(
     const Vec3Pos* in, size_t count, const Mat3& r, Vec3Pos origin, Camera camera,
@@ -211,11 +234,11 @@ template <bool kView, bool kShades, int kSub>
   static_assert(2 * kGuardScale + (int64_t{1} << (kFocalBits - 1)) < (int64_t{1} << 31) &&
                 kFocalX < (int64_t{1} << 31) && kFocalY < (int64_t{1} << 31));
   const __m256i scale =
-      _mm256_setr_epi64x(kFocalX, kFocalY, -lift_per_depth, -per_subpixel_per_depth);
+      _mm256_setr_epi64x(kFocalX, kFocalY, -lift_per_depth, 0);
   const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
   const int64_t x0 = (int64_t{kFrameWidth / 2} << sub) - lift_subpixels;
   const int64_t y0 = (int64_t{kFrameHeight / 2} << sub) + lift_subpixels;
-  const int64_t depth_key = (int64_t{kDepthNear} * camera.near_z) << (kFocalBits - sub);  // < 2^55
+  const uint64_t key_numerator = uint64_t{kDepthNear} * static_cast<uint32_t>(camera.near_z);
   for (size_t i = 0; i < count; ++i) {
     const Vec3Pos& p = in[i];
     const __m256i rotated = rotate.lanes(p);
@@ -226,14 +249,16 @@ template <bool kView, bool kShades, int kSub>
       view[i].z = _mm_cvtsi128_si32(_mm256_extracti128_si256(rotated, 1));
     }
     const __m256i scaled = _mm256_mul_epi32(rotated, scale);
-    const __m256i numerators = _mm256_add_epi64(scaled, _mm256_permute4x64_epi64(scaled, 0xaa));
+    const __m256i numerators = _mm256_srli_epi64(
+        _mm256_add_epi64(scaled, _mm256_permute4x64_epi64(scaled, 0xaa)), kFocalBits - sub);
     const __m128i low = _mm256_castsi256_si128(numerators);
-    const int64_t per_subpixel = _mm_extract_epi64(_mm256_extracti128_si256(scaled, 1), 1);
+    const uint32_t depth = static_cast<uint32_t>(-_mm_cvtsi128_si32(_mm256_extracti128_si256(rotated, 1)));
+    const Reciprocal divide(depth);
     ScreenVertex& to = screen[i];
-    to.x = static_cast<int32_t>(x0 + _mm_cvtsi128_si64(low) / per_subpixel);
-    to.y = static_cast<int32_t>(y0 - _mm_extract_epi64(low, 1) / per_subpixel);
+    to.x = static_cast<int32_t>(x0 + divide(static_cast<uint64_t>(_mm_cvtsi128_si64(low))));
+    to.y = static_cast<int32_t>(y0 - divide(static_cast<uint64_t>(_mm_extract_epi64(low, 1))));
     to.shade = kShades ? shades[i] : 0;
-    to.depth = static_cast<int32_t>(depth_key / per_subpixel);
+    to.depth = static_cast<int32_t>(divide(key_numerator));
     assert(projects_as_plain(p, r, origin, camera, to));
   }
 }
