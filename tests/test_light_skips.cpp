@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -13,6 +14,7 @@
 
 #include "mode13/pipeline.hpp"
 #include "mode13/prepare.hpp"
+#include "mode13/raster.hpp"
 #include "mode13/scene.hpp"
 #include "mode13/scene_file.hpp"
 #include "mode13/shapes.hpp"
@@ -181,6 +183,54 @@ TEST(AutoLight, PerObjectOnlyWithinHalfAShadeOfPerVertex) {
   EXPECT_GT(worst_exact, 0.35);
   RecordProperty("worst_engine", std::to_string(worst_engine));
   RecordProperty("worst_exact", std::to_string(worst_exact));
+}
+
+// A point light per position is taken eight positions at a time in AVX-512 where the
+// processor has it (light.cpp), in the eight-lane copy only: its shades are the scalar
+// code's, set_span_lanes(4) and plain, for meshes from 0.05 to 50 units in three position
+// formats, lights from inside the mesh to far away, every ambient and shade precision.
+TEST(PointLight, ShadesInLanesAreTheScalarOnes) {
+  std::mt19937 rng(7919);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Mesh> meshes;
+  for (const char* shape : {"torus", "sphere"})
+    for (const double scale : {0.05, 1.0, 50.0})
+      for (const int pos_bits : {8, 12, 16})
+        if (scale * 1.4 < 16384.0 / 4 / (1 << (pos_bits - 8)))
+          meshes.push_back(prepare_mesh(scaled(builtin_shape(shape), scale), {.vertex_normals = true, .pos_bits = pos_bits}));
+  size_t lit = 0, shades = 0;
+  for (int n = 0; n < 1500; ++n) {
+    const Mesh& mesh = meshes[rng() % meshes.size()];
+    DrawParams p;
+    p.quality.light_mode = LightMode::PerVertex;
+    p.quality.shade_bits = kMinShadeBits + static_cast<int>(rng() % (kMaxShadeBits - kMinShadeBits + 1));
+    p.shading = Shading::Gouraud;
+    p.ambient = static_cast<int>(rng() % 16);
+    p.yaw = angle_from_degrees(360 * u(rng));
+    p.pitch = angle_from_degrees(360 * u(rng));
+    const double radius = std::ldexp(mesh.radius, -mesh.pos_bits);  // units
+    p.distance = pos_from_units(3 * radius + 0.1);
+    // A light inside the mesh, near it or far from it.
+    const double reach = radius * std::array{0.3, 1.5, 4.0, 40.0}[n % 4];
+    p.light.kind = LightKind::Point;
+    p.light.position = Vec3Pos{pos_from_units(reach * u(rng)), pos_from_units(reach * u(rng)),
+                               pos_from_units(-3 * radius - 0.1 + reach * u(rng))};
+    if (!scene_in_range(mesh, p)) continue;
+    set_span_lanes(widest_span_lanes());
+    const std::vector<int32_t> lanes = gouraud_vertex_shades(mesh, p);
+    set_span_lanes(4);
+    const std::vector<int32_t> four = gouraud_vertex_shades(mesh, p);
+    set_span_plain(true);
+    const std::vector<int32_t> plain = gouraud_vertex_shades(mesh, p);
+    set_span_plain(false);
+    set_span_lanes(widest_span_lanes());
+    ASSERT_EQ(lanes, four) << "case " << n;
+    ASSERT_EQ(lanes, plain) << "case " << n;
+    lit += std::count_if(lanes.begin(), lanes.end(), [&](int32_t s) { return s > (p.ambient << p.quality.shade_bits); });
+    shades += lanes.size();
+  }
+  EXPECT_GT(shades, 500000u);
+  EXPECT_GT(lit, shades / 4);  // lit above the ambient (and below 15) at many of them
 }
 
 // A sun is one vector everywhere, at any distance: always per object. PerObject is per

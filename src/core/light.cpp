@@ -5,6 +5,7 @@
 // position (Quality::shade_bits of fraction), cached across frames where nothing they read
 // has changed. Guarantees: LightMode::Auto's one vector per object is within half a shade of
 // the per-position one (the proof below).
+#include <array>
 #include <vector>
 
 #if defined(__x86_64__)
@@ -133,6 +134,171 @@ __attribute__((target("avx2"))) size_t shade_normals_avx2(const Vec3Q12* normals
   }
   return whole;
 }
+
+// A point light per position in AVX-512 (F, VL, DQ, CD, BW), eight positions at a time in
+// 64-bit lanes: normalize_q12 and the shade, exact, by multiplications where the scalar
+// code divides (a square root and a reciprocal by Newton's iteration, each quotient by the
+// reciprocal and its remainder), with every lane's result checked and a group of eight
+// done by the scalar code should any check fail. Where the processor has it (read once;
+// valgrind's has not), and only in the eight-lane copy (use_avx2), so that set_span_lanes(4)
+// and plain compare it with the scalar code.
+bool processor_has_avx512() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
+           __builtin_cpu_supports("avx512bw");
+  }();
+  return has;
+}
+
+// Whether shade_positions takes a point light in object space eight positions at a time.
+bool points_in_lanes() { return detail::use_avx2() && processor_has_avx512(); }
+
+#define MODE13_AVX512 __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512cd,avx512bw")))
+// (GCC 12 warns of the AVX-512 headers' own _mm512_undefined_epi32.)
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// floor(2^35 / sqrt(t + 1/2)) for t = 256..1023 (entry t - 256): 2^46 / sqrt(m) within
+// 2^-9.9 for m in [t 2^22, (t + 1) 2^22), the seed of the reciprocal square root below.
+constexpr auto kRsqrtSeeds = [] {
+  std::array<uint32_t, 768> seeds{};
+  __extension__ typedef unsigned __int128 U128;  // (x86-64 only)
+  for (uint32_t t = 256; t < 1024; ++t)
+    seeds[t - 256] = isqrt_bitwise(static_cast<uint64_t>((U128{1} << 71) / (2 * t + 1)));
+  return seeds;
+}();
+
+// floor((c 2^12 + floor(root / 2)) / root), normalize_q12's unit component, from recip ~
+// 2^49 / root: the product's floor is within one of the quotient, the remainder settles it,
+// and `bad` gets the lanes where it did not.
+[[gnu::always_inline]] MODE13_AVX512 inline __m512i unit_lanes(__m512i c, __m512i root,
+                                                              __m512i recip, __mmask8& bad) {
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
+  const __m512i half_root = _mm512_srli_epi64(root, 1), last = _mm512_sub_epi64(root, one);
+  const __m512i a = _mm512_add_epi64(_mm512_slli_epi64(c, kQ12Bits), half_root);
+  // a recip < 2^62: |c| < 2^29, recip <= 2^21
+  const __m512i product = _mm512_add_epi64(_mm512_slli_epi64(_mm512_mul_epi32(c, recip), kQ12Bits),
+                                           _mm512_mul_epu32(half_root, recip));
+  __m512i q = _mm512_srai_epi64(product, 49);
+  __m512i r = _mm512_sub_epi64(a, _mm512_mul_epi32(q, root));
+  const __mmask8 low = _mm512_cmplt_epi64_mask(r, zero);
+  q = _mm512_mask_sub_epi64(q, low, q, one);
+  r = _mm512_mask_add_epi64(r, low, r, root);
+  const __mmask8 high = _mm512_cmpgt_epi64_mask(r, last);
+  q = _mm512_mask_add_epi64(q, high, q, one);
+  r = _mm512_mask_sub_epi64(r, high, r, root);
+  bad |= _mm512_cmplt_epi64_mask(r, zero) | _mm512_cmpgt_epi64_mask(r, last);
+  return q;
+}
+
+// The normalize_q12 scale of one component: truncated by 2^k, or times 2^up.
+[[gnu::always_inline]] MODE13_AVX512 inline __m512i scale_lanes(__m512i c, __m512i k, __m512i low,
+                                                               __m512i up) {
+  c = _mm512_srav_epi64(_mm512_add_epi64(c, _mm512_and_si512(_mm512_srai_epi64(c, 63), low)), k);
+  return _mm512_sllv_epi64(c, up);
+}
+
+// x, y and z of eight int32 triples, from three loads (shade_normals_avx2's sort).
+[[gnu::always_inline]] MODE13_AVX512 inline void load_triples(const void* from, __m256i& x,
+                                                             __m256i& y, __m256i& z) {
+  const auto* in = static_cast<const __m256i*>(from);
+  const __m256i a = _mm256_loadu_si256(in), b = _mm256_loadu_si256(in + 1),
+                c = _mm256_loadu_si256(in + 2);
+  x = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x92), c, 0x24),
+                                  _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5));
+  y = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x24), c, 0x49),
+                                  _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6));
+  z = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
+                                  _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
+}
+
+// out[i] = shade(i) (a PositionShader's object_space_shade) for every position, eight at a
+// time where the lanes' checks hold.
+MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* normals,
+                                       size_t count, const detail::PositionShader& shade,
+                                       int32_t* out) {
+  const int64_t* point = shade.lighting.point;
+  const __m512i lx = _mm512_set1_epi64(point[0]), ly = _mm512_set1_epi64(point[1]),
+                lz = _mm512_set1_epi64(point[2]);
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
+  const detail::GouraudRule& rule = shade.gouraud;
+  const __m512i half = _mm512_set1_epi64(rule.half), base = _mm512_set1_epi64(rule.base),
+                top = _mm512_set1_epi64(rule.top);
+  const __m128i shift = _mm_cvtsi32_si128(rule.shift);
+  const __m512i three = _mm512_set1_epi64(int64_t{3} << 61);
+  const size_t whole = count - count % 8;
+  for (size_t i = 0; i < whole; i += 8) {
+    __m256i px, py, pz, nx, ny, nz;
+    load_triples(positions + i, px, py, pz);
+    load_triples(normals + i, nx, ny, nz);
+    const __m512i dx = _mm512_sub_epi64(lx, _mm512_cvtepi32_epi64(px));
+    const __m512i dy = _mm512_sub_epi64(ly, _mm512_cvtepi32_epi64(py));
+    const __m512i dz = _mm512_sub_epi64(lz, _mm512_cvtepi32_epi64(pz));
+    // normalize_q12's scale: the largest component brought to 29 bits.
+    const __m512i largest = _mm512_max_epu64(
+        _mm512_max_epu64(_mm512_abs_epi64(dx), _mm512_abs_epi64(dy)), _mm512_abs_epi64(dz));
+    __mmask8 bad = _mm512_cmpeq_epi64_mask(largest, zero);  // at the light: light_from's case
+    const __m512i width = _mm512_sub_epi64(_mm512_set1_epi64(64), _mm512_lzcnt_epi64(largest));
+    const __m512i k = _mm512_max_epi64(_mm512_sub_epi64(width, _mm512_set1_epi64(29)), zero);
+    const __m512i up = _mm512_max_epi64(_mm512_sub_epi64(_mm512_set1_epi64(29), width), zero);
+    const __m512i low = _mm512_sub_epi64(_mm512_sllv_epi64(one, k), one);
+    const __m512i cx = scale_lanes(dx, k, low, up), cy = scale_lanes(dy, k, low, up),
+                  cz = scale_lanes(dz, k, low, up);
+    // s = |c|^2 in [2^56, 3 2^58); m = s / 2^26 or, where s >= 2^58 (odd), s / 2^28: [2^30, 2^32).
+    const __m512i s = _mm512_add_epi64(
+        _mm512_add_epi64(_mm512_mul_epi32(cx, cx), _mm512_mul_epi32(cy, cy)), _mm512_mul_epi32(cz, cz));
+    const __mmask8 odd = _mm512_cmpgt_epu64_mask(s, _mm512_set1_epi64((int64_t{1} << 58) - 1));
+    const __m512i m = _mm512_mask_srli_epi64(_mm512_srli_epi64(s, 26), odd, s, 28);
+    // y ~ 2^46 / sqrt(m) in (2^30, 2^31]: the seed, then two Newton steps y (3 - m y^2 / 2^92)
+    // / 2, each product of two 32-bit numbers (2^-10 -> 2^-19 -> 2^-30 or so).
+    __m512i y = _mm512_cvtepu32_epi64(_mm512_i64gather_epi32(
+        _mm512_sub_epi64(_mm512_srli_epi64(m, 22), _mm512_set1_epi64(256)),
+        reinterpret_cast<const int*>(kRsqrtSeeds.data()), 4));
+    for (int step = 0; step < 2; ++step) {
+      const __m512i t = _mm512_mul_epu32(m, _mm512_srli_epi64(_mm512_mul_epu32(y, y), 31));  // ~2^61
+      y = _mm512_srli_epi64(_mm512_mul_epu32(y, _mm512_srli_epi64(_mm512_sub_epi64(three, t), 31)), 31);
+    }
+    // The length floor(sqrt(s)): m y / 2^33 (2^32 where odd), rounded, is within one of it;
+    // e = s - root^2 in [0, 2 root] says it is, else which way to move.
+    const __m512i my = _mm512_mul_epu32(m, y);
+    __m512i root = _mm512_mask_srli_epi64(
+        _mm512_srli_epi64(_mm512_add_epi64(my, _mm512_set1_epi64(int64_t{1} << 32)), 33), odd,
+        _mm512_add_epi64(my, _mm512_set1_epi64(int64_t{1} << 31)), 32);
+    __m512i e = _mm512_sub_epi64(s, _mm512_mul_epu32(root, root));
+    const __m512i twice = _mm512_add_epi64(root, root);
+    const __mmask8 over = _mm512_cmplt_epi64_mask(e, zero), under = _mm512_cmpgt_epi64_mask(e, twice);
+    e = _mm512_mask_add_epi64(e, over, e, _mm512_sub_epi64(twice, one));
+    e = _mm512_mask_sub_epi64(e, under, e, _mm512_add_epi64(twice, one));
+    root = _mm512_mask_sub_epi64(root, over, root, one);
+    root = _mm512_mask_add_epi64(root, under, root, one);
+    bad |= _mm512_cmplt_epi64_mask(e, zero) | _mm512_cmpgt_epi64_mask(e, _mm512_add_epi64(root, root));
+    // 2^49 / root ~ y / 2^10 (2^11 where odd), to within a few units of 2^20.
+    const __m512i recip = _mm512_mask_srli_epi64(_mm512_srli_epi64(y, 10), odd, y, 11);
+    const __m512i ux = unit_lanes(cx, root, recip, bad), uy = unit_lanes(cy, root, recip, bad),
+                  uz = unit_lanes(cz, root, recip, bad);
+    // dot_q24 and GouraudRule: max(0, .) 15, plus half, shifted, plus base, at most top.
+    const __m512i dot = _mm512_add_epi64(
+        _mm512_add_epi64(_mm512_mul_epi32(_mm512_cvtepi32_epi64(nx), ux),
+                         _mm512_mul_epi32(_mm512_cvtepi32_epi64(ny), uy)),
+        _mm512_mul_epi32(_mm512_cvtepi32_epi64(nz), uz));
+    const __m512i lit = _mm512_max_epi64(dot, zero);
+    static_assert(kMaxShade == 15);
+    const __m512i scaled = _mm512_add_epi64(_mm512_sub_epi64(_mm512_slli_epi64(lit, 4), lit), half);
+    const __m512i shades = _mm512_min_epi64(_mm512_add_epi64(base, _mm512_srl_epi64(scaled, shift)), top);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm512_cvtepi64_epi32(shades));
+    if (bad != 0)
+      for (size_t j = i; j < i + 8; ++j) out[j] = shade.object_space_shade(j);
+  }
+  for (size_t j = whole; j < count; ++j) out[j] = shade.object_space_shade(j);
+}
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#undef MODE13_AVX512
 #endif
 
 // The Gouraud shade of every position into out[] (PositionShader); positions are read only
@@ -161,6 +327,12 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
     return;
   }
   const detail::PositionShader shade(mesh, params, r, lighting, positions);
+#if defined(__x86_64__)
+  if (shade.lit_in_object_space() && points_in_lanes()) {
+    shade_points_avx512(positions, mesh.vertex_normals.data(), count, shade, out);
+    return;
+  }
+#endif
   for (size_t i = 0; i < count; ++i) out[i] = shade(i);
 }
 
@@ -278,7 +450,13 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
                            bool& reused) {
   reused = false;
   const size_t count = mesh.positions.size();
-  const bool lazy = lighting.per_vertex;
+  // A light per position is lit lazily, as front faces ask for it, but in lanes all at once:
+  // in AVX-512 the whole mesh costs less than half of it one position at a time.
+  bool lazy = lighting.per_vertex;
+#if defined(__x86_64__)
+  if (lazy && params.quality.normal_mode == NormalMode::LightInObjectSpace && points_in_lanes())
+    lazy = false;
+#endif
   std::vector<int32_t>* shades = &work.vertex_shade;
   bool fresh = true;
   if (cache != nullptr && params.quality.normal_mode == NormalMode::LightInObjectSpace) {
@@ -293,7 +471,7 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
       shades->assign(count, kShadeUnknown);
     } else {
       shades->resize(count);
-      shade_positions(mesh, params, r, lighting, nullptr, shades->data());
+      shade_positions(mesh, params, r, lighting, mesh.positions.data(), shades->data());
     }
   }
   return {shades->data(), lazy};
