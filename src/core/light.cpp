@@ -255,9 +255,12 @@ MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* 
     const __m512i m = _mm512_mask_srli_epi64(_mm512_srli_epi64(s, 26), odd, s, 28);
     // y ~ 2^46 / sqrt(m) in (2^30, 2^31]: the seed, then two Newton steps y (3 - m y^2 / 2^92)
     // / 2, each product of two 32-bit numbers (2^-10 -> 2^-19 -> 2^-30 or so).
-    __m512i y = _mm512_cvtepu32_epi64(_mm512_i64gather_epi32(
-        _mm512_sub_epi64(_mm512_srli_epi64(m, 22), _mm512_set1_epi64(256)),
-        reinterpret_cast<const int*>(kRsqrtSeeds.data()), 4));
+    // (The index is kept inside the table for a lane at the light, whose s is 0.)
+    const __m512i seed = _mm512_min_epi64(
+        _mm512_max_epi64(_mm512_sub_epi64(_mm512_srli_epi64(m, 22), _mm512_set1_epi64(256)), zero),
+        _mm512_set1_epi64(kRsqrtSeeds.size() - 1));
+    __m512i y = _mm512_cvtepu32_epi64(
+        _mm512_i64gather_epi32(seed, reinterpret_cast<const int*>(kRsqrtSeeds.data()), 4));
     for (int step = 0; step < 2; ++step) {
       const __m512i t = _mm512_mul_epu32(m, _mm512_srli_epi64(_mm512_mul_epu32(y, y), 31));  // ~2^61
       y = _mm512_srli_epi64(_mm512_mul_epu32(y, _mm512_srli_epi64(_mm512_sub_epi64(three, t), 31)), 31);
