@@ -139,22 +139,8 @@ __attribute__((target("avx2"))) size_t shade_normals_avx2(const Vec3Q12* normals
 // 64-bit lanes: normalize_q12 and the shade, exact, by multiplications where the scalar
 // code divides (a square root and a reciprocal by Newton's iteration, each quotient by the
 // reciprocal and its remainder), with every lane's result checked and a group of eight
-// done by the scalar code should any check fail. Where the processor has it (read once;
-// valgrind's has not), and only in the eight-lane copy (use_avx2), so that set_span_lanes(4)
-// and plain compare it with the scalar code.
-bool processor_has_avx512() {
-  static const bool has = [] {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
-           __builtin_cpu_supports("avx512bw");
-  }();
-  return has;
-}
-
-// Whether shade_positions takes a point light in object space eight positions at a time.
-bool points_in_lanes() { return detail::use_avx2() && processor_has_avx512(); }
-
+// done by the scalar code should any check fail (use_avx512, stages.hpp: so that
+// set_span_lanes(4) and plain compare it with the scalar code).
 #define MODE13_AVX512 __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512cd,avx512bw")))
 // (GCC 12 warns of the AVX-512 headers' own _mm512_undefined_epi32.)
 #if !defined(__clang__)
@@ -331,7 +317,7 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
   }
   const detail::PositionShader shade(mesh, params, r, lighting, positions);
 #if defined(__x86_64__)
-  if (shade.lit_in_object_space() && points_in_lanes()) {
+  if (shade.lit_in_object_space() && detail::use_avx512()) {
     shade_points_avx512(positions, mesh.vertex_normals.data(), count, shade, out);
     return;
   }
@@ -457,7 +443,7 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
   // in AVX-512 the whole mesh costs less than half of it one position at a time.
   bool lazy = lighting.per_vertex;
 #if defined(__x86_64__)
-  if (lazy && params.quality.normal_mode == NormalMode::LightInObjectSpace && points_in_lanes())
+  if (lazy && params.quality.normal_mode == NormalMode::LightInObjectSpace && use_avx512())
     lazy = false;
 #endif
   std::vector<int32_t>* shades = &work.vertex_shade;

@@ -51,6 +51,9 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
 // neither set_span_lanes(4) nor set_span_plain asked otherwise), so that the settings that
 // hold the fill's copies equal hold these too. False off x86-64.
 bool use_avx2();
+// And the AVX-512 copies (F, VL, DQ, CD, BW: the vertex stage, the point lights' shades):
+// where use_avx2() holds and the processor has it (valgrind's has not).
+bool use_avx512();
 
 // --- transform.cpp
 

@@ -7,6 +7,7 @@
 // and every depth key is above 0. The rotation takes the three rows at once in AVX2 where
 // the processor has it (chosen at run time), with the same sums: the frame is the same.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <type_traits>
@@ -53,6 +54,20 @@ namespace detail {
 bool use_avx2() {
 #if defined(__x86_64__)
   return span_lanes() == 8 && !span_plain();
+#else
+  return false;
+#endif
+}
+
+bool use_avx512() {
+#if defined(__x86_64__)
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
+           __builtin_cpu_supports("avx512bw");
+  }();
+  return use_avx2() && has;
 #else
   return false;
 #endif
@@ -263,6 +278,147 @@ template <bool kView, bool kShades, int kSub>
   }
 }
 
+#define MODE13_AVX512 __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512cd,avx512bw")))
+// (GCC 12 warns of the AVX-512 headers' own _mm512_undefined_epi32.)
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+// floor(2^40 / (t + 1/2)) for t = 512..1023 (entry t - 512): 2^61 / D within 2^-10 for D in
+// [t 2^21, (t + 1) 2^21), the seed of the reciprocal below.
+constexpr auto kReciprocalSeeds = [] {
+  std::array<uint32_t, 512> seeds{};
+  for (uint32_t t = 512; t < 1024; ++t)
+    seeds[t - 512] = static_cast<uint32_t>((uint64_t{1} << 41) / (2 * t + 1));
+  return seeds;
+}();
+
+// floor(n / d) in eight 64-bit lanes, for quotients below 2^29 (Reciprocal's) and d in [4,
+// 2^31), where `bad` gets the lanes that were not settled. With b = bit_width(d) and r ~
+// 2^61 / (d 2^(31 - b)) to 2^-30 or so, n / d = n r / 2^(30 + b); n >> (b - 3) is below
+// 2^32 and loses less than a quarter of the quotient, so (n >> (b - 3)) r / 2^33 is within
+// one of it, and the remainder settles which.
+[[gnu::always_inline]] MODE13_AVX512 inline __m512i quotient_lanes(__m512i n, __m512i d, __m512i b,
+                                                                  __m512i r, __mmask8& bad) {
+  const __m512i top = _mm512_srlv_epi64(n, _mm512_sub_epi64(b, _mm512_set1_epi64(3)));
+  __m512i q = _mm512_srli_epi64(_mm512_mul_epu32(top, r), 33);
+  __m512i rem = _mm512_sub_epi64(n, _mm512_mul_epu32(q, d));
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
+  const __mmask8 low = _mm512_cmplt_epi64_mask(rem, zero);
+  q = _mm512_mask_sub_epi64(q, low, q, one);
+  rem = _mm512_mask_add_epi64(rem, low, rem, d);
+  const __mmask8 high = _mm512_cmpge_epi64_mask(rem, d);
+  q = _mm512_mask_add_epi64(q, high, q, one);
+  rem = _mm512_mask_sub_epi64(rem, high, rem, d);
+  bad |= _mm512_cmplt_epi64_mask(rem, zero) | _mm512_cmpge_epi64_mask(rem, d);
+  return q;
+}
+
+// transform_inside_avx2 (without the view-space positions) in AVX-512, eight positions at a
+// time: the rotation's sums in 64-bit lanes, the same numerators, and the three quotients by
+// one reciprocal of the depth by Newton's iteration (no division); a group whose check fails,
+// and the last count % 8, by project. Returns nothing: every screen[i] is written.
+// (Not inlined: Clang's flatten would take it into transform_avx2, compiled for AVX2 only.)
+template <bool kShades, int kSub>
+[[gnu::noinline]] MODE13_AVX512 void transform_inside_avx512(const Vec3Pos* in, size_t count, const Mat3& r,
+                                           Vec3Pos origin, Camera camera, const int32_t* shades,
+                                           ScreenVertex* screen) {
+  using detail::kGuardScale;
+  if constexpr (kSub != 0) camera.subpixel_bits = kSub;
+  const int sub = camera.subpixel_bits;
+  const PlainRotation plain(r, origin);
+  auto one_by_one = [&](size_t from, size_t to) {
+    for (size_t i = from; i < to; ++i) {
+      int64_t x, y, z;
+      plain(in[i], x, y, z);
+      ScreenVertex s = detail::project(x, y, z, camera);
+      s.shade = kShades ? shades[i] : 0;
+      screen[i] = s;
+    }
+  };
+  __m512i m[3][3], bias[3];
+  for (int row = 0; row < 3; ++row) {
+    for (int c = 0; c < 3; ++c) m[row][c] = _mm512_set1_epi64(r.m[row][c].raw());
+    bias[row] = _mm512_set1_epi64(plain.bias[row]);
+  }
+  const int64_t lift_per_depth = 2 * kGuardScale + ((int64_t{1} << (kFocalBits - sub)) >> 1);
+  const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
+  const __m512i x0 = _mm512_set1_epi64((int64_t{kFrameWidth / 2} << sub) - lift_subpixels);
+  const __m512i y0 = _mm512_set1_epi64((int64_t{kFrameHeight / 2} << sub) + lift_subpixels);
+  const __m512i focal_x = _mm512_set1_epi64(kFocalX), focal_y = _mm512_set1_epi64(kFocalY);
+  const __m512i lift = _mm512_set1_epi64(lift_per_depth);
+  const __m512i key_numerator = _mm512_set1_epi64(int64_t{kDepthNear} * camera.near_z);
+  const __m128i down = _mm_cvtsi32_si128(kFocalBits - sub);
+  const __m512i two = _mm512_set1_epi64(int64_t{1} << 62);
+  const size_t whole = count - count % 8;
+  for (size_t i = 0; i < whole; i += 8) {
+    // x, y and z of eight positions (light.cpp's sort of three loads), sign-extended.
+    const auto* from = reinterpret_cast<const __m256i*>(in + i);
+    const __m256i a = _mm256_loadu_si256(from), b3 = _mm256_loadu_si256(from + 1),
+                  c3 = _mm256_loadu_si256(from + 2);
+    const __m512i px = _mm512_cvtepi32_epi64(_mm256_permutevar8x32_epi32(
+        _mm256_blend_epi32(_mm256_blend_epi32(a, b3, 0x92), c3, 0x24), _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5)));
+    const __m512i py = _mm512_cvtepi32_epi64(_mm256_permutevar8x32_epi32(
+        _mm256_blend_epi32(_mm256_blend_epi32(a, b3, 0x24), c3, 0x49), _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6)));
+    const __m512i pz = _mm512_cvtepi32_epi64(_mm256_permutevar8x32_epi32(
+        _mm256_blend_epi32(_mm256_blend_epi32(a, b3, 0x49), c3, 0x92), _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7)));
+    __m512i v[3];
+    for (int row = 0; row < 3; ++row)
+      v[row] = _mm512_srai_epi64(
+          _mm512_add_epi64(_mm512_add_epi64(_mm512_mul_epi32(m[row][0], px), _mm512_mul_epi32(m[row][1], py)),
+                           _mm512_add_epi64(_mm512_mul_epi32(m[row][2], pz), bias[row])),
+          kQ12Bits);
+    const __m512i depth = _mm512_sub_epi64(_mm512_setzero_si512(), v[2]);
+    // project's numerators, lifted positive, shifted down by kFocalBits - sub (a floor).
+    const __m512i lifted = _mm512_mul_epi32(depth, lift);
+    const __m512i nx = _mm512_srl_epi64(_mm512_add_epi64(_mm512_mul_epi32(v[0], focal_x), lifted), down);
+    const __m512i ny = _mm512_srl_epi64(_mm512_add_epi64(_mm512_mul_epi32(v[1], focal_y), lifted), down);
+    // r ~ 2^61 / D, D = depth 2^(31 - b) in [2^30, 2^31): a seed and two Newton steps r (2 -
+    // D r / 2^61), each product of two 32-bit numbers.
+    const __m512i bits = _mm512_sub_epi64(_mm512_set1_epi64(64), _mm512_lzcnt_epi64(depth));
+    __mmask8 bad = _mm512_cmplt_epi64_mask(bits, _mm512_set1_epi64(4)) |
+                   _mm512_cmpgt_epi64_mask(bits, _mm512_set1_epi64(31));
+    const __m512i normal = _mm512_sllv_epi64(depth, _mm512_sub_epi64(_mm512_set1_epi64(31), bits));
+    const __m512i seed = _mm512_min_epi64(
+        _mm512_max_epi64(_mm512_sub_epi64(_mm512_srli_epi64(normal, 21), _mm512_set1_epi64(512)),
+                         _mm512_setzero_si512()),
+        _mm512_set1_epi64(kReciprocalSeeds.size() - 1));
+    __m512i recip = _mm512_cvtepu32_epi64(
+        _mm512_i64gather_epi32(seed, reinterpret_cast<const int*>(kReciprocalSeeds.data()), 4));
+    for (int step = 0; step < 2; ++step) {
+      const __m512i e = _mm512_sub_epi64(two, _mm512_mul_epu32(normal, recip));  // ~2^61
+      recip = _mm512_srli_epi64(_mm512_mul_epu32(recip, _mm512_srli_epi64(e, 30)), 31);
+    }
+    const __m512i qx = quotient_lanes(nx, depth, bits, recip, bad);
+    const __m512i qy = quotient_lanes(ny, depth, bits, recip, bad);
+    const __m512i qk = quotient_lanes(key_numerator, depth, bits, recip, bad);
+    const __m256i sx = _mm512_cvtepi64_epi32(_mm512_add_epi64(x0, qx));
+    const __m256i sy = _mm512_cvtepi64_epi32(_mm512_sub_epi64(y0, qy));
+    const __m256i sk = _mm512_cvtepi64_epi32(qk);
+    const __m256i ss = kShades ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(shades + i))
+                               : _mm256_setzero_si256();
+    // Eight ScreenVertex (x, y, shade, depth): a 4 x 8 transpose.
+    const __m256i xy_low = _mm256_unpacklo_epi32(sx, sy), xy_high = _mm256_unpackhi_epi32(sx, sy);
+    const __m256i sk_low = _mm256_unpacklo_epi32(ss, sk), sk_high = _mm256_unpackhi_epi32(ss, sk);
+    const __m256i v0 = _mm256_unpacklo_epi64(xy_low, sk_low), v1 = _mm256_unpackhi_epi64(xy_low, sk_low);
+    const __m256i v2 = _mm256_unpacklo_epi64(xy_high, sk_high), v3 = _mm256_unpackhi_epi64(xy_high, sk_high);
+    auto* to = reinterpret_cast<__m256i*>(screen + i);
+    _mm256_storeu_si256(to, _mm256_permute2x128_si256(v0, v1, 0x20));
+    _mm256_storeu_si256(to + 1, _mm256_permute2x128_si256(v2, v3, 0x20));
+    _mm256_storeu_si256(to + 2, _mm256_permute2x128_si256(v0, v1, 0x31));
+    _mm256_storeu_si256(to + 3, _mm256_permute2x128_si256(v2, v3, 0x31));
+    if (bad != 0) one_by_one(i, i + 8);
+    for (size_t k = i; k < i + 8; ++k) assert(projects_as_plain(in[k], r, origin, camera, screen[k]));
+  }
+  one_by_one(whole, count);
+}
+
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#undef MODE13_AVX512
+
 // Compiled for AVX2 as a whole (flatten: the loop and the rotation inlined into it).
 template <bool kAllInside, bool kView, bool kShades, int kSub>
 [[gnu::flatten]] __attribute__((target("avx2"))) void transform_avx2(
@@ -299,6 +455,11 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
     auto with_sub = [&](auto sub_c) {
       constexpr int kSub = decltype(sub_c)::value;
 #if defined(__x86_64__)
+      if constexpr (kAllInside && !kView) {
+        if (use_avx512())
+          return transform_inside_avx512<kShades, kSub>(in, count, rotation, origin, camera,
+                                                        shades, screen);
+      }
       if (use_avx2())
         return transform_avx2<kAllInside, kView, kShades, kSub>(in, count, rotation, origin,
                                                                 camera, shades, view, screen,
