@@ -782,9 +782,16 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
   const int32_t* lane_row = kTinyLanes.row[columns];
   const int32_t* lane_offset = kTinyLanes.offset[columns];
   const int centres = columns * rows;
-  uint32_t outside = 0;
-  // E_01, E_30 and E_20 unbiased at each centre: the barycentric weights of the pixels drawn.
-  int32_t weight_01[kTinyCentres], weight_30[kTinyCentres], weight_20[kTinyCentres];
+  uint32_t outside = 0, second = 0;  // second: the centres whose values come from (0, 2, 3)
+  // Which fan triangle a centre's values come from: (0, 2, 3) where E_20 < 0, (0, 1, 2)
+  // elsewhere, unless one of them has no area (then the other everywhere); in lanes, all
+  // ones for (0, 2, 3).
+  const U32 to_second = U32{} - static_cast<uint32_t>(c.area1 == 0);
+  const U32 to_first = U32{} - static_cast<uint32_t>(c.area2 != 0);
+  // The barycentric weights of each centre's corners b and c in its triangle (0, b, c):
+  // E_20 and E_01 in (0, 1, 2), E_30 and -E_20 in (0, 2, 3), unbiased. (Picked in lanes,
+  // not a branch a pixel, which half the pixels of a quad would mispredict.)
+  int32_t weight_b[kTinyCentres], weight_c[kTinyCentres];
   for (int j = 0; j * kLanes < centres; ++j) {
     U32 col, row;
     std::memcpy(&col, lane_column + j * kLanes, sizeof col);
@@ -796,17 +803,16 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
     const U32 any = (e01 + static_cast<uint32_t>(b0)) | (MODE13_EDGE(dx1, dy1) + static_cast<uint32_t>(k1)) |
                     (MODE13_EDGE(dx2, dy2) + static_cast<uint32_t>(k2)) | (e30 + static_cast<uint32_t>(b3));
 #undef MODE13_EDGE
-    std::memcpy(weight_01 + j * kLanes, &e01, sizeof e01);
-    std::memcpy(weight_30 + j * kLanes, &e30, sizeof e30);
-    std::memcpy(weight_20 + j * kLanes, &e20, sizeof e20);
+    const U32 in_second = (reinterpret_cast<U32>(reinterpret_cast<I32>(e20) < 0) | to_second) & to_first;
+    const U32 wb = (e30 & in_second) | (e20 & ~in_second), wc = ((U32{} - e20) & in_second) | (e01 & ~in_second);
+    std::memcpy(weight_b + j * kLanes, &wb, sizeof wb);
+    std::memcpy(weight_c + j * kLanes, &wc, sizeof wc);
     outside |= negative_lanes<kLanes, kPlain>(reinterpret_cast<I32>(any)) << (j * kLanes);
+    second |= negative_lanes<kLanes, kPlain>(reinterpret_cast<I32>(in_second)) << (j * kLanes);
   }
   uint32_t inside = ~outside & ((uint32_t{1} << centres) - 1);
   if (inside == 0) return;
 
-  // Which fan triangle a centre's values come from: (0, 1, 2) where E_20 >= 0, unless one
-  // of them has no area.
-  const int32_t a_from = c.area1 == 0 ? INT32_MAX : c.area2 == 0 ? INT32_MIN : 0;  // (|E| < 2^30)
   const ScreenVertex& v3 = v[count == 4 ? 3 : 0];
   // Each fan triangle's area and its corners' values from corner 0's (in locals: a pixel
   // store may alias the corners); the shade's rounding half added to corner 0's.
@@ -826,11 +832,8 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain = false>
     inside &= inside - 1;
     const int offset = lane_offset[k];
     // The centre's fan triangle (0, b, c) and its weights for b and c.
-    const int32_t d = weight_20[k];
-    const bool in_a = d >= a_from;
-    const Triangle& t = triangles[in_a ? 0 : 1];
-    const int64_t wb = in_a ? d : weight_30[k];
-    const int64_t wc = in_a ? weight_01[k] : -d;
+    const Triangle& t = triangles[(second >> k) & 1];
+    const int64_t wb = weight_b[k], wc = weight_c[k];
     if constexpr (kDepthTest) {
       const int64_t z = z0 + (t.dz_b * wb + t.dz_c * wc) / t.area;
       const int32_t key = static_cast<int32_t>(std::clamp<int64_t>(z, z_low, z_high));
