@@ -654,6 +654,56 @@ TEST(Raster, TinyPolygonsShadeAndKeyEachPixelByTheExactPlane) {
   EXPECT_GT(checked, 3000);
 }
 
+// A tiny quad one of whose fan triangles has no area (a corner on the diagonal's line) is
+// the other triangle: it draws the same pixels, shades and keys as that triangle alone, in
+// every copy (the tiny path takes every centre's values from the triangle with area).
+TEST(Raster, ATinyQuadWithAFanTriangleWithoutAreaDrawsAsItsOtherTriangle) {
+  std::mt19937 rng(5150);
+  std::uniform_int_distribution<int32_t> at(0, 318 * kSubpixelOne), step(-kSubpixelOne, kSubpixelOne);
+  std::uniform_int_distribution<int32_t> shade(0, kMaxShade << kShadeBits), key(1, kDepthNear);
+  int compared = 0, drawn = 0;
+  auto frame_q = std::make_unique<Frame>(), frame_t = std::make_unique<Frame>();
+  auto depth_q = std::make_unique<DepthBuffer>(), depth_t = std::make_unique<DepthBuffer>();
+  depth_q->clear_all(), depth_t->clear_all();
+  for (int t = 0; t < 1000; ++t) {
+    // A triangle (a, b, c), clockwise, b - a even, and m halfway from a to b.
+    // Every other one on the lattice of pixel centres and corners, where centres fall on
+    // the diagonal (and so on the edges along it).
+    const int32_t snap = t % 4 < 2 ? kSubpixelOne / 2 : 1;
+    const int32_t ax = at(rng) / snap * snap, ay = at(rng) % (198 * kSubpixelOne) / snap * snap;
+    const int32_t dx = step(rng) / snap * snap, dy = step(rng) / snap * snap;
+    ScreenVertex a{ax, ay, shade(rng), key(rng)}, b{ax + 2 * dx, ay + 2 * dy, shade(rng), key(rng)};
+    ScreenVertex c{ax + 2 * (step(rng) / snap * snap), ay + 2 * (step(rng) / snap * snap), shade(rng), key(rng)};
+    ScreenVertex m{ax + dx, ay + dy, shade(rng), key(rng)};
+    std::vector<ScreenVertex> triangle{a, b, c};
+    if (signed_area2(triangle.data(), 3) <= 0) continue;
+    // (a, m, b, c): (0, 1, 2) has no area; (a, b, c, m'), m' halfway from c to a: (0, 2, 3).
+    const ScreenVertex m2{(a.x + c.x) / 2, (a.y + c.y) / 2, shade(rng), key(rng)};
+    const bool second = t % 2 == 1 && (a.x + c.x) % 2 == 0 && (a.y + c.y) % 2 == 0;
+    std::vector<ScreenVertex> quad = second ? std::vector<ScreenVertex>{a, b, c, m2} : std::vector<ScreenVertex>{a, m, b, c};
+    for (int copy = 0; copy < 3; ++copy) {
+      if (copy == 2 && widest_span_lanes() == 4) continue;
+      set_span_plain(copy == 0);
+      set_span_lanes(copy == 2 ? widest_span_lanes() : 4);
+      FillStyle style{t % 3 == 0 ? Shading::Flat : Shading::Gouraud, 16, 3};
+      frame_q->clear(0), frame_t->clear(0);
+      depth_q->clear(), depth_t->clear();  // (the rectangles the last fills marked)
+      fill_convex(quad.data(), 4, style, *frame_q, depth_q.get());
+      fill_convex(triangle.data(), 3, style, *frame_t, depth_t.get());
+      for (int p = 0; p < kFramePixels; ++p) {
+        drawn += frame_t->pixels[p] != 0;
+        ASSERT_EQ(frame_q->pixels[p], frame_t->pixels[p]) << "polygon " << t << " copy " << copy << " pixel " << p;
+        ASSERT_EQ(depth_q->depth[p], depth_t->depth[p]) << "polygon " << t << " copy " << copy << " pixel " << p;
+      }
+      ++compared;
+    }
+  }
+  set_span_plain(false);
+  set_span_lanes(widest_span_lanes());
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(drawn, 500);
+}
+
 // A caller that marked the rectangle itself (FillStyle::depth_marked) gets the same pixels
 // and keys, and its rectangle is left as it was.
 TEST(Raster, ADepthMarkedStyleDrawsTheSameAndLeavesTheMarks) {
