@@ -906,23 +906,21 @@ template <Shading kShading, bool kDepthTest, int kLanes, bool kPlain>
 }
 
 // One function for each copy, shading and depth test (fill_convex picks it), so that each
-// holds one pixel loop and its registers; none inlined into fill_convex, whose way to them
-// then needs no stack frame (inlined, their frames were fill_convex's, set up and taken
-// down on every call).
+// holds one pixel loop and its registers.
 #define MODE13_SMALL_ARGS const ScreenVertex *v, int count, const FillStyle &style, Frame &frame, DepthBuffer *depth
 template <Shading kShading, bool kDepthTest>
-[[gnu::flatten, gnu::noinline]] bool fill_small_polygon_4(MODE13_SMALL_ARGS) {
+[[gnu::flatten]] bool fill_small_polygon_4(MODE13_SMALL_ARGS) {
   return fill_small_polygon<kShading, kDepthTest, 4, false>(v, count, style, frame, depth);
 }
 #if defined(__SSE2__)
 template <Shading kShading, bool kDepthTest>
-[[gnu::flatten, gnu::noinline]] bool fill_small_polygon_plain(MODE13_SMALL_ARGS) {
+[[gnu::flatten]] bool fill_small_polygon_plain(MODE13_SMALL_ARGS) {
   return fill_small_polygon<kShading, kDepthTest, 4, true>(v, count, style, frame, depth);
 }
 #endif
 #if defined(__x86_64__)
 template <Shading kShading, bool kDepthTest>
-[[gnu::flatten, gnu::noinline]] __attribute__((target("avx2"))) bool fill_small_polygon_8(MODE13_SMALL_ARGS) {
+[[gnu::flatten]] __attribute__((target("avx2"))) bool fill_small_polygon_8(MODE13_SMALL_ARGS) {
   return fill_small_polygon<kShading, kDepthTest, 8, false>(v, count, style, frame, depth);
 }
 #endif
@@ -1073,15 +1071,11 @@ namespace {
 
 // One load a polygon; the first fill before any setter stores the default (unless a setter
 // got there first).
-// (The first store out of line: fill_convex's way to a copy then saves no registers.)
-[[gnu::noinline, gnu::cold]] int first_fill_copy() {
-  int copy = 0;
+int fill_copy() {
+  int copy = chosen_copy.load(std::memory_order_relaxed);
+  if (copy != 0) return copy;
   chosen_copy.compare_exchange_strong(copy, widest_span_lanes(), std::memory_order_relaxed);
   return chosen_copy.load(std::memory_order_relaxed);
-}
-int fill_copy() {
-  const int copy = chosen_copy.load(std::memory_order_relaxed);
-  return copy != 0 ? copy : first_fill_copy();
 }
 
 }  // namespace
