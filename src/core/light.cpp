@@ -104,21 +104,10 @@ __attribute__((target("avx2"))) size_t shade_normals_avx2(const Vec3Q12* normals
   const __m128i shift = _mm_cvtsi32_si128(gouraud.shift);
   const __m256i half = _mm256_set1_epi64x(gouraud.half), base = _mm256_set1_epi64x(gouraud.base),
                 top = _mm256_set1_epi64x(gouraud.top);
-  const __m256i x_order = _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5);
-  const __m256i y_order = _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6);
-  const __m256i z_order = _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7);
   const size_t whole = count - count % 8;
-  const auto* in = reinterpret_cast<const __m256i*>(normals);
-  for (size_t i = 0; i < whole; i += 8, in += 3) {
-    // x0 y0 z0 x1 y1 z1 x2 y2 | z2 x3 y3 z3 x4 y4 z4 x5 | y5 z5 x6 y6 z6 x7 y7 z7
-    const __m256i a = _mm256_loadu_si256(in), b = _mm256_loadu_si256(in + 1),
-                  c = _mm256_loadu_si256(in + 2);
-    const __m256i x = _mm256_permutevar8x32_epi32(
-        _mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x92), c, 0x24), x_order);
-    const __m256i y = _mm256_permutevar8x32_epi32(
-        _mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x24), c, 0x49), y_order);
-    const __m256i z = _mm256_permutevar8x32_epi32(
-        _mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92), z_order);
+  for (size_t i = 0; i < whole; i += 8) {
+    __m256i x, y, z;
+    detail::load_triples(normals + i, x, y, z);
     const __m256i even =
         _mm256_add_epi64(_mm256_add_epi64(_mm256_mul_epi32(x, lx), _mm256_mul_epi32(y, ly)),
                          _mm256_mul_epi32(z, lz));
@@ -141,12 +130,7 @@ __attribute__((target("avx2"))) size_t shade_normals_avx2(const Vec3Q12* normals
 // reciprocal and its remainder), with every lane's result checked and a group of eight
 // done by the scalar code should any check fail (use_avx512, stages.hpp: so that
 // set_span_lanes(4) and plain compare it with the scalar code).
-#define MODE13_AVX512 __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512cd,avx512bw")))
-// (GCC 12 warns of the AVX-512 headers' own _mm512_undefined_epi32.)
-#if !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+MODE13_AVX512_BEGIN
 
 // floor(2^35 / sqrt(t + 1/2)) for t = 256..1023 (entry t - 256): 2^46 / sqrt(m) within
 // 2^-9.9 for m in [t 2^22, (t + 1) 2^22), the seed of the reciprocal square root below.
@@ -163,22 +147,13 @@ constexpr auto kRsqrtSeeds = [] {
 // and `bad` gets the lanes where it did not.
 [[gnu::always_inline]] MODE13_AVX512 inline __m512i unit_lanes(__m512i c, __m512i root,
                                                               __m512i recip, __mmask8& bad) {
-  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
-  const __m512i half_root = _mm512_srli_epi64(root, 1), last = _mm512_sub_epi64(root, one);
+  const __m512i half_root = _mm512_srli_epi64(root, 1);
   const __m512i a = _mm512_add_epi64(_mm512_slli_epi64(c, kQ12Bits), half_root);
   // a recip < 2^62: |c| < 2^29, recip <= 2^21
   const __m512i product = _mm512_add_epi64(_mm512_slli_epi64(_mm512_mul_epi32(c, recip), kQ12Bits),
                                            _mm512_mul_epu32(half_root, recip));
-  __m512i q = _mm512_srai_epi64(product, 49);
-  __m512i r = _mm512_sub_epi64(a, _mm512_mul_epi32(q, root));
-  const __mmask8 low = _mm512_cmplt_epi64_mask(r, zero);
-  q = _mm512_mask_sub_epi64(q, low, q, one);
-  r = _mm512_mask_add_epi64(r, low, r, root);
-  const __mmask8 high = _mm512_cmpgt_epi64_mask(r, last);
-  q = _mm512_mask_add_epi64(q, high, q, one);
-  r = _mm512_mask_sub_epi64(r, high, r, root);
-  bad |= _mm512_cmplt_epi64_mask(r, zero) | _mm512_cmpgt_epi64_mask(r, last);
-  return q;
+  const __m512i q = _mm512_srai_epi64(product, 49);
+  return detail::settle_quotient(q, _mm512_sub_epi64(a, _mm512_mul_epi32(q, root)), root, bad);
 }
 
 // The normalize_q12 scale of one component: truncated by 2^k, or times 2^up.
@@ -186,20 +161,6 @@ constexpr auto kRsqrtSeeds = [] {
                                                                __m512i up) {
   c = _mm512_srav_epi64(_mm512_add_epi64(c, _mm512_and_si512(_mm512_srai_epi64(c, 63), low)), k);
   return _mm512_sllv_epi64(c, up);
-}
-
-// x, y and z of eight int32 triples, from three loads (shade_normals_avx2's sort).
-[[gnu::always_inline]] MODE13_AVX512 inline void load_triples(const void* from, __m256i& x,
-                                                             __m256i& y, __m256i& z) {
-  const auto* in = static_cast<const __m256i*>(from);
-  const __m256i a = _mm256_loadu_si256(in), b = _mm256_loadu_si256(in + 1),
-                c = _mm256_loadu_si256(in + 2);
-  x = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x92), c, 0x24),
-                                  _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5));
-  y = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x24), c, 0x49),
-                                  _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6));
-  z = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
-                                  _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
 }
 
 // out[i] = shade(i) (a PositionShader's object_space_shade) for every position, eight at a
@@ -219,8 +180,8 @@ MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* 
   const size_t whole = count - count % 8;
   for (size_t i = 0; i < whole; i += 8) {
     __m256i px, py, pz, nx, ny, nz;
-    load_triples(positions + i, px, py, pz);
-    load_triples(normals + i, nx, ny, nz);
+    detail::load_triples(positions + i, px, py, pz);
+    detail::load_triples(normals + i, nx, ny, nz);
     const __m512i dx = _mm512_sub_epi64(lx, _mm512_cvtepi32_epi64(px));
     const __m512i dy = _mm512_sub_epi64(ly, _mm512_cvtepi32_epi64(py));
     const __m512i dz = _mm512_sub_epi64(lz, _mm512_cvtepi32_epi64(pz));
@@ -284,10 +245,7 @@ MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* 
   }
   for (size_t j = whole; j < count; ++j) out[j] = shade.object_space_shade(j);
 }
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-#undef MODE13_AVX512
+MODE13_AVX512_END
 #endif
 
 // The Gouraud shade of every position into out[] (PositionShader); positions are read only

@@ -16,7 +16,60 @@
 
 #include "mode13/pipeline.hpp"
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+// The target of the AVX-512 copies (use_avx512, below), and what brackets their code: GCC 12
+// warns of its AVX-512 headers' own _mm512_undefined_epi32 (-Wmaybe-uninitialized).
+#define MODE13_AVX512 __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512cd,avx512bw")))
+#if defined(__clang__)
+#define MODE13_AVX512_BEGIN
+#define MODE13_AVX512_END
+#else
+#define MODE13_AVX512_BEGIN \
+  _Pragma("GCC diagnostic push") _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
+#define MODE13_AVX512_END _Pragma("GCC diagnostic pop")
+#endif
+
 namespace mode13::detail {
+
+#if defined(__x86_64__)
+// x, y and z of eight int32 triples (Vec3Pos, Vec3Q12) in lanes, from three loads: two blends
+// and a permutation each.
+static_assert(sizeof(Vec3Pos) == 3 * sizeof(int32_t) && sizeof(Vec3Q12) == 3 * sizeof(int32_t));
+[[gnu::always_inline]] __attribute__((target("avx2"))) inline void load_triples(
+    const void* from, __m256i& x, __m256i& y, __m256i& z) {
+  // x0 y0 z0 x1 y1 z1 x2 y2 | z2 x3 y3 z3 x4 y4 z4 x5 | y5 z5 x6 y6 z6 x7 y7 z7
+  const auto* in = static_cast<const __m256i*>(from);
+  const __m256i a = _mm256_loadu_si256(in), b = _mm256_loadu_si256(in + 1),
+                c = _mm256_loadu_si256(in + 2);
+  x = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x92), c, 0x24),
+                                  _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5));
+  y = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x24), c, 0x49),
+                                  _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6));
+  z = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
+                                  _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
+}
+
+MODE13_AVX512_BEGIN
+// floor(n / d) in eight 64-bit lanes (d > 0) from an estimate q within one of it either way
+// and its remainder rem = n - q d: moved by one where rem is below 0 or at least d; `bad`
+// gets the lanes whose remainder is still outside [0, d), where q was further off.
+[[gnu::always_inline]] MODE13_AVX512 inline __m512i settle_quotient(__m512i q, __m512i rem, __m512i d,
+                                                                   __mmask8& bad) {
+  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
+  const __mmask8 low = _mm512_cmplt_epi64_mask(rem, zero);
+  q = _mm512_mask_sub_epi64(q, low, q, one);
+  rem = _mm512_mask_add_epi64(rem, low, rem, d);
+  const __mmask8 high = _mm512_cmpge_epi64_mask(rem, d);
+  q = _mm512_mask_add_epi64(q, high, q, one);
+  rem = _mm512_mask_sub_epi64(rem, high, rem, d);
+  bad |= _mm512_cmplt_epi64_mask(rem, zero) | _mm512_cmpge_epi64_mask(rem, d);
+  return q;
+}
+MODE13_AVX512_END
+#endif
 
 // The view-space clip planes, one bit each; a distance >= 0 is inside.
 enum ClipPlane : uint8_t {

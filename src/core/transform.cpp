@@ -278,12 +278,7 @@ template <bool kView, bool kShades, int kSub>
   }
 }
 
-#define MODE13_AVX512 __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512cd,avx512bw")))
-// (GCC 12 warns of the AVX-512 headers' own _mm512_undefined_epi32.)
-#if !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+MODE13_AVX512_BEGIN
 
 // floor(2^40 / (t + 1/2)) for t = 512..1023 (entry t - 512): 2^61 / D within 2^-10 for D in
 // [t 2^21, (t + 1) 2^21), the seed of the reciprocal below.
@@ -302,17 +297,8 @@ constexpr auto kReciprocalSeeds = [] {
 [[gnu::always_inline]] MODE13_AVX512 inline __m512i quotient_lanes(__m512i n, __m512i d, __m512i b,
                                                                   __m512i r, __mmask8& bad) {
   const __m512i top = _mm512_srlv_epi64(n, _mm512_sub_epi64(b, _mm512_set1_epi64(3)));
-  __m512i q = _mm512_srli_epi64(_mm512_mul_epu32(top, r), 33);
-  __m512i rem = _mm512_sub_epi64(n, _mm512_mul_epu32(q, d));
-  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
-  const __mmask8 low = _mm512_cmplt_epi64_mask(rem, zero);
-  q = _mm512_mask_sub_epi64(q, low, q, one);
-  rem = _mm512_mask_add_epi64(rem, low, rem, d);
-  const __mmask8 high = _mm512_cmpge_epi64_mask(rem, d);
-  q = _mm512_mask_add_epi64(q, high, q, one);
-  rem = _mm512_mask_sub_epi64(rem, high, rem, d);
-  bad |= _mm512_cmplt_epi64_mask(rem, zero) | _mm512_cmpge_epi64_mask(rem, d);
-  return q;
+  const __m512i q = _mm512_srli_epi64(_mm512_mul_epu32(top, r), 33);
+  return detail::settle_quotient(q, _mm512_sub_epi64(n, _mm512_mul_epu32(q, d)), d, bad);
 }
 
 // transform_inside_avx2 (without the view-space positions) in AVX-512, eight positions at a
@@ -353,16 +339,11 @@ template <bool kShades, int kSub>
   const __m512i two = _mm512_set1_epi64(int64_t{1} << 62);
   const size_t whole = count - count % 8;
   for (size_t i = 0; i < whole; i += 8) {
-    // x, y and z of eight positions (light.cpp's sort of three loads), sign-extended.
-    const auto* from = reinterpret_cast<const __m256i*>(in + i);
-    const __m256i a = _mm256_loadu_si256(from), b3 = _mm256_loadu_si256(from + 1),
-                  c3 = _mm256_loadu_si256(from + 2);
-    const __m512i px = _mm512_cvtepi32_epi64(_mm256_permutevar8x32_epi32(
-        _mm256_blend_epi32(_mm256_blend_epi32(a, b3, 0x92), c3, 0x24), _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5)));
-    const __m512i py = _mm512_cvtepi32_epi64(_mm256_permutevar8x32_epi32(
-        _mm256_blend_epi32(_mm256_blend_epi32(a, b3, 0x24), c3, 0x49), _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6)));
-    const __m512i pz = _mm512_cvtepi32_epi64(_mm256_permutevar8x32_epi32(
-        _mm256_blend_epi32(_mm256_blend_epi32(a, b3, 0x49), c3, 0x92), _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7)));
+    // x, y and z of eight positions, sign-extended.
+    __m256i x32, y32, z32;
+    detail::load_triples(in + i, x32, y32, z32);
+    const __m512i px = _mm512_cvtepi32_epi64(x32), py = _mm512_cvtepi32_epi64(y32),
+                  pz = _mm512_cvtepi32_epi64(z32);
     __m512i v[3];
     for (int row = 0; row < 3; ++row)
       v[row] = _mm512_srai_epi64(
@@ -414,10 +395,7 @@ template <bool kShades, int kSub>
   one_by_one(whole, count);
 }
 
-#if !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
-#undef MODE13_AVX512
+MODE13_AVX512_END
 
 // Compiled for AVX2 as a whole (flatten: the loop and the rotation inlined into it).
 template <bool kAllInside, bool kView, bool kShades, int kSub>
