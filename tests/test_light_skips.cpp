@@ -199,6 +199,7 @@ TEST(PointLight, ShadesInLanesAreTheScalarOnes) {
         if (scale * 1.4 < 16384.0 / 4 / (1 << (pos_bits - 8)))
           meshes.push_back(prepare_mesh(scaled(builtin_shape(shape), scale), {.vertex_normals = true, .pos_bits = pos_bits}));
   size_t lit = 0, shades = 0;
+  int far = 0, on_position = 0;
   for (int n = 0; n < 1500; ++n) {
     const Mesh& mesh = meshes[rng() % meshes.size()];
     DrawParams p;
@@ -210,12 +211,24 @@ TEST(PointLight, ShadesInLanesAreTheScalarOnes) {
     p.pitch = angle_from_degrees(360 * u(rng));
     const double radius = std::ldexp(mesh.radius, -mesh.pos_bits);  // units
     p.distance = pos_from_units(3 * radius + 0.1);
-    // A light inside the mesh, near it or far from it.
+    // A light inside the mesh, near it or far from it, or thousands of units away (where
+    // normalize_q12 scales the vector down), or on one of the mesh's positions (light_from's
+    // case, unrotated in the default format so that it lands there exactly).
     const double reach = radius * std::array{0.3, 1.5, 4.0, 40.0}[n % 4];
     p.light.kind = LightKind::Point;
     p.light.position = Vec3Pos{pos_from_units(reach * u(rng)), pos_from_units(reach * u(rng)),
                                pos_from_units(-3 * radius - 0.1 + reach * u(rng))};
+    if (n % 10 == 5)
+      p.light.position = Vec3Pos{pos_from_units(16000 * u(rng)), pos_from_units(16000 * u(rng)),
+                                 pos_from_units(16000 * u(rng))};
+    if (n % 10 == 7 && mesh.pos_bits == kPosBits) {
+      p.yaw = p.pitch = Angle{};
+      const Vec3Pos on = mesh.positions[rng() % mesh.positions.size()];
+      p.light.position = Vec3Pos{on.x, on.y, on.z - p.distance};
+    }
     if (!scene_in_range(mesh, p)) continue;
+    far += n % 10 == 5;
+    on_position += n % 10 == 7 && mesh.pos_bits == kPosBits;
     set_span_lanes(widest_span_lanes());
     const std::vector<int32_t> lanes = gouraud_vertex_shades(mesh, p);
     set_span_lanes(4);
@@ -230,6 +243,8 @@ TEST(PointLight, ShadesInLanesAreTheScalarOnes) {
     shades += lanes.size();
   }
   EXPECT_GT(shades, 500000u);
+  EXPECT_GT(far, 20);
+  EXPECT_GT(on_position, 10);
   EXPECT_GT(lit, shades / 4);  // lit above the ambient (and below 15) at many of them
 }
 
@@ -376,6 +391,46 @@ TEST(Relight, StillObjectReusesChangesRelight) {
   std::swap(items[0], items[1]);  // the slots are by index: each now holds the other mesh
   EXPECT_EQ(render_items(items, 0, work, skips, &stats), fresh());
   EXPECT_EQ(stats.shades_reused, 0);
+}
+
+// Shades lit lazily (in the four-lane copy, or for an object crossing a clip plane) hold -1
+// where no drawn polygon asked: a frame that takes them all at once (AVX-512, an object
+// inside every plane) must light them again, not reuse them, though the light in object
+// space is the same. The object moves with its point light, so the key's light stays.
+TEST(Relight, LazyShadesAreNotReusedAsWhole) {
+  const Mesh torus = prepare_mesh(builtin_shape("torus"));
+  SceneItem item{&torus, {}};
+  item.params.quality.light_mode = LightMode::PerVertex;
+  item.params.light.kind = LightKind::Point;
+  item.params.yaw = angle_from_degrees(30);
+  item.params.pitch = angle_from_degrees(20);
+  auto place = [&](double x, double z) {
+    item.params.position = Vec3Pos{pos_from_units(x), 0, pos_from_units(z)};
+    item.params.light.position = Vec3Pos{pos_from_units(x + 1), pos_from_units(1), pos_from_units(z + 1)};
+  };
+  const SceneSkips skips{.bounds = true, .relight = true};
+  auto fresh = [&] {
+    Workspace work;
+    return render_items(std::span(&item, 1), 0, work, skips);
+  };
+  for (const bool switch_copies : {true, false}) {
+    Workspace work;
+    // First lazily: in the four-lane copy, seen from the side (other faces to the front),
+    // or crossing the near plane.
+    if (switch_copies) {
+      set_span_lanes(4);
+      place(4, -3);
+    } else {
+      place(0, -1);
+    }
+    const std::string first = render_items(std::span(&item, 1), 0, work, skips);
+    EXPECT_EQ(first, fresh());
+    set_span_lanes(widest_span_lanes());
+    place(0, -3);
+    const std::string second = render_items(std::span(&item, 1), 0, work, skips);
+    ASSERT_EQ(second, fresh()) << (switch_copies ? "four lanes, then eight" : "crossing, then inside");
+    EXPECT_GT(std::count_if(second.begin(), second.end(), [](char c) { return c != 0; }), 3000);
+  }
 }
 
 // A mesh moved (not turned) under a sun keeps its light in object space: reused, and the

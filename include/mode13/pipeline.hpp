@@ -107,11 +107,12 @@ struct ShadeCache {
     int64_t point[3] = {};       //   its position in object space, the mesh's pos_bits
     int ambient = 0;
     int shade_bits = 0;
+    bool lazy = false;           // lit lazily: -1 where no drawn polygon asked yet
     friend bool operator==(const Key&, const Key&) = default;
   };
   Key key;
-  std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction; with a light
-                                // per position, -1 where not lit yet (they are lit lazily)
+  std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction; lit lazily
+                                // (key.lazy), -1 where not lit yet
 };
 
 // Per-frame scratch space, kept between frames so that a frame allocates nothing.

@@ -286,7 +286,8 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
 // Everything shade_positions reads, for the light carried into object space (the normals
 // and positions then do not move with the object): the mesh, the light vector (and the
 // point light's position when taken per position), the ambient and the shade bits.
-ShadeCache::Key shade_key(const Mesh& mesh, const DrawParams& params, const Lighting& lighting) {
+ShadeCache::Key shade_key(const Mesh& mesh, const DrawParams& params, const Lighting& lighting,
+                          bool lazy) {
   ShadeCache::Key key;
   key.mesh = &mesh;
   key.positions = mesh.positions.data();
@@ -298,6 +299,7 @@ ShadeCache::Key shade_key(const Mesh& mesh, const DrawParams& params, const Ligh
     for (int c = 0; c < 3; ++c) key.point[c] = lighting.point[c];
   key.ambient = params.ambient;
   key.shade_bits = params.quality.shade_bits;
+  key.lazy = lazy;  // (shades lit lazily are not all there for a frame that reads them all)
   return key;
 }
 
@@ -393,21 +395,25 @@ int32_t PositionShader::operator()(size_t i) const {
 }
 
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                           const Lighting& lighting, Workspace& work, ShadeCache* cache,
-                           bool& reused) {
+                           const Lighting& lighting, bool all_inside, Workspace& work,
+                           ShadeCache* cache, bool& reused) {
   reused = false;
   const size_t count = mesh.positions.size();
-  // A light per position is lit lazily, as front faces ask for it, but in lanes all at once:
-  // in AVX-512 the whole mesh costs less than half of it one position at a time.
+  // A light per position is lit lazily, as front faces ask for it; but in AVX-512 lanes the
+  // whole mesh costs less than half of it one position at a time, so an object inside
+  // every plane (whose front faces are about half its polygons) is lit all at once.
   bool lazy = lighting.per_vertex;
 #if defined(__x86_64__)
-  if (lazy && params.quality.normal_mode == NormalMode::LightInObjectSpace && use_avx512())
+  if (lazy && all_inside && params.quality.normal_mode == NormalMode::LightInObjectSpace &&
+      use_avx512())
     lazy = false;
+#else
+  (void)all_inside;
 #endif
   std::vector<int32_t>* shades = &work.vertex_shade;
   bool fresh = true;
   if (cache != nullptr && params.quality.normal_mode == NormalMode::LightInObjectSpace) {
-    const ShadeCache::Key key = shade_key(mesh, params, lighting);
+    const ShadeCache::Key key = shade_key(mesh, params, lighting, lazy);
     reused = cache->key == key;
     fresh = !reused;
     cache->key = key;

@@ -289,7 +289,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   VertexShades shades;
   bool reused = false;
   if (gouraud && !shade_per_corner)
-    shades = vertex_shades(mesh, params, r, lighting, work, cache, reused);
+    shades = vertex_shades(mesh, params, r, lighting, all_inside, work, cache, reused);
   const bool lazy = shades.lazy;
   const bool eager = gouraud && !shade_per_corner && !lazy;
   // The view-space positions are read by the clips and by a light in view space only.

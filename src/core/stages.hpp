@@ -254,8 +254,8 @@ struct VertexShades {
   bool lazy = false;
 };
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                           const Lighting& lighting, Workspace& work, ShadeCache* cache,
-                           bool& reused);
+                           const Lighting& lighting, bool all_inside, Workspace& work,
+                           ShadeCache* cache, bool& reused);
 
 // --- clip.cpp
 

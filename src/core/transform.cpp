@@ -217,7 +217,7 @@ struct Reciprocal {
   explicit Reciprocal(uint64_t divisor) : d(divisor) {
     assert(divisor > 1);
     uint64_t high = 1, low = 0;  // 2^64 / d in one divq (the compiler would call a library)
-    asm("divq %2" : "+a"(low), "+d"(high) : "r"(divisor) : "cc");
+    asm("{divq %2|div %2}" : "+a"(low), "+d"(high) : "r"(divisor) : "cc");
     m = low;
   }
   uint64_t operator()(uint64_t n) const {
@@ -289,8 +289,9 @@ constexpr auto kReciprocalSeeds = [] {
   return seeds;
 }();
 
-// floor(n / d) in eight 64-bit lanes, for quotients below 2^29 (Reciprocal's) and d in [4,
-// 2^31), where `bad` gets the lanes that were not settled. With b = bit_width(d) and r ~
+// floor(n / d) in eight 64-bit lanes, for the projection's quotients (a lifted x or y below
+// 2^(15 + sub), a key at most kDepthNear = 2^29, so n < 2^(29 + b)) and d in [4, 2^31), where
+// `bad` gets the lanes that were not settled. With b = bit_width(d) and r ~
 // 2^61 / (d 2^(31 - b)) to 2^-30 or so, n / d = n r / 2^(30 + b); n >> (b - 3) is below
 // 2^32 and loses less than a quarter of the quotient, so (n >> (b - 3)) r / 2^33 is within
 // one of it, and the remainder settles which.
