@@ -229,6 +229,22 @@ struct Reciprocal {
   uint64_t d, m;
 };
 
+// project's constants for an object inside every plane, for the copies below: the lift per
+// unit of depth (twice the guard band, plus half a sub-pixel, in per_subpixel units), the
+// screen origin less the lift, and the depth key's numerator (kDepthNear near_z).
+struct InsideProjection {
+  explicit InsideProjection(const Camera& camera) {
+    const int sub = camera.subpixel_bits;
+    lift_per_depth = 2 * detail::kGuardScale + ((int64_t{1} << (kFocalBits - sub)) >> 1);
+    const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
+    x0 = (int64_t{kFrameWidth / 2} << sub) - lift_subpixels;
+    y0 = (int64_t{kFrameHeight / 2} << sub) + lift_subpixels;
+    key_numerator = uint64_t{kDepthNear} * static_cast<uint32_t>(camera.near_z);
+  }
+  int64_t lift_per_depth, x0, y0;
+  uint64_t key_numerator;
+};
+
 // transform_loop for an object inside every plane, in AVX2 with the projection's products
 // in the lanes too. The rotation's lanes are x, y, z, z (Avx2Rotation); one more signed
 // product per lane makes focal x, focal y and lift (project, stages.hpp: lift is depth times
@@ -244,16 +260,13 @@ template <bool kView, bool kShades, int kSub>
   if constexpr (kSub != 0) camera.subpixel_bits = kSub;
   const int sub = camera.subpixel_bits;
   const Avx2Rotation rotate(r, origin);
-  const int64_t per_subpixel_per_depth = int64_t{1} << (kFocalBits - sub);
-  const int64_t lift_per_depth = 2 * kGuardScale + (per_subpixel_per_depth >> 1);
+  const InsideProjection projection(camera);
   static_assert(2 * kGuardScale + (int64_t{1} << (kFocalBits - 1)) < (int64_t{1} << 31) &&
                 kFocalX < (int64_t{1} << 31) && kFocalY < (int64_t{1} << 31));
   const __m256i scale =
-      _mm256_setr_epi64x(kFocalX, kFocalY, -lift_per_depth, 0);
-  const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
-  const int64_t x0 = (int64_t{kFrameWidth / 2} << sub) - lift_subpixels;
-  const int64_t y0 = (int64_t{kFrameHeight / 2} << sub) + lift_subpixels;
-  const uint64_t key_numerator = uint64_t{kDepthNear} * static_cast<uint32_t>(camera.near_z);
+      _mm256_setr_epi64x(kFocalX, kFocalY, -projection.lift_per_depth, 0);
+  const int64_t x0 = projection.x0, y0 = projection.y0;
+  const uint64_t key_numerator = projection.key_numerator;
   for (size_t i = 0; i < count; ++i) {
     const Vec3Pos& p = in[i];
     const __m256i rotated = rotate.lanes(p);
@@ -311,7 +324,6 @@ template <bool kShades, int kSub>
 [[gnu::noinline]] MODE13_AVX512 void transform_inside_avx512(const Vec3Pos* in, size_t count, const Mat3& r,
                                            Vec3Pos origin, Camera camera, const int32_t* shades,
                                            ScreenVertex* screen) {
-  using detail::kGuardScale;
   if constexpr (kSub != 0) camera.subpixel_bits = kSub;
   const int sub = camera.subpixel_bits;
   const PlainRotation plain(r, origin);
@@ -329,13 +341,11 @@ template <bool kShades, int kSub>
     for (int c = 0; c < 3; ++c) m[row][c] = _mm512_set1_epi64(r.m[row][c].raw());
     bias[row] = _mm512_set1_epi64(plain.bias[row]);
   }
-  const int64_t lift_per_depth = 2 * kGuardScale + ((int64_t{1} << (kFocalBits - sub)) >> 1);
-  const int64_t lift_subpixels = (2 * kGuardPixels) << sub;
-  const __m512i x0 = _mm512_set1_epi64((int64_t{kFrameWidth / 2} << sub) - lift_subpixels);
-  const __m512i y0 = _mm512_set1_epi64((int64_t{kFrameHeight / 2} << sub) + lift_subpixels);
+  const InsideProjection projection(camera);
+  const __m512i x0 = _mm512_set1_epi64(projection.x0), y0 = _mm512_set1_epi64(projection.y0);
   const __m512i focal_x = _mm512_set1_epi64(kFocalX), focal_y = _mm512_set1_epi64(kFocalY);
-  const __m512i lift = _mm512_set1_epi64(lift_per_depth);
-  const __m512i key_numerator = _mm512_set1_epi64(int64_t{kDepthNear} * camera.near_z);
+  const __m512i lift = _mm512_set1_epi64(projection.lift_per_depth);
+  const __m512i key_numerator = _mm512_set1_epi64(static_cast<int64_t>(projection.key_numerator));
   const __m128i down = _mm_cvtsi32_si128(kFocalBits - sub);
   const __m512i two = _mm512_set1_epi64(int64_t{1} << 62);
   const size_t whole = count - count % 8;
