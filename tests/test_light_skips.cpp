@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <memory>
 #include <random>
 #include <span>
@@ -79,6 +80,19 @@ MeshData scaled(MeshData data, double s) {
   return data;
 }
 
+// The shapes scaled by 0.05, 1 and 50, each in three position formats (8, 12 and 16 bits),
+// with vertex normals: those keep(scale, pos_bits) holds.
+template <class Keep>
+std::vector<Mesh> scaled_meshes(std::initializer_list<const char*> shapes, Keep keep) {
+  std::vector<Mesh> meshes;
+  for (const char* shape : shapes)
+    for (const double scale : {0.05, 1.0, 50.0})
+      for (const int pos_bits : {8, 12, 16})
+        if (keep(scale, pos_bits))
+          meshes.push_back(prepare_mesh(scaled(builtin_shape(shape), scale), {.vertex_normals = true, .pos_bits = pos_bits}));
+  return meshes;
+}
+
 std::string render_items(std::span<const SceneItem> items, uint8_t background, Workspace& work,
                          const SceneSkips& skips, DrawStats* stats = nullptr) {
   auto frame = std::make_unique<Frame>();
@@ -119,17 +133,9 @@ SceneFile example_scene(const std::string& name) {
 TEST(AutoLight, PerObjectOnlyWithinHalfAShadeOfPerVertex) {
   std::mt19937 rng(7001);
   std::uniform_real_distribution<double> u(-1, 1);
-  struct Case {
-    MeshData data;
-    int pos_bits;
-  };
-  std::vector<Mesh> meshes;
-  for (const char* shape : {"torus", "sphere", "cube"})
-    for (const double scale : {0.05, 1.0, 50.0})
-      for (const int pos_bits : {8, 12, 16}) {
-        if (scale * 1.4 * 8 > 16384.0 / 32 && pos_bits == 16) continue;  // keep the light in range
-        meshes.push_back(prepare_mesh(scaled(builtin_shape(shape), scale), {.vertex_normals = true, .pos_bits = pos_bits}));
-      }
+  const std::vector<Mesh> meshes = scaled_meshes({"torus", "sphere", "cube"}, [](double scale, int pos_bits) {
+    return !(scale * 1.4 * 8 > 16384.0 / 32 && pos_bits == 16);  // keep the light in range
+  });
   int per_object = 0, per_vertex = 0;
   double worst_engine = 0, worst_exact = 0;
   for (int n = 0; n < 3000; ++n) {
@@ -192,12 +198,9 @@ TEST(AutoLight, PerObjectOnlyWithinHalfAShadeOfPerVertex) {
 TEST(PointLight, ShadesInLanesAreTheScalarOnes) {
   std::mt19937 rng(7919);
   std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Mesh> meshes;
-  for (const char* shape : {"torus", "sphere"})
-    for (const double scale : {0.05, 1.0, 50.0})
-      for (const int pos_bits : {8, 12, 16})
-        if (scale * 1.4 < 16384.0 / 4 / (1 << (pos_bits - 8)))
-          meshes.push_back(prepare_mesh(scaled(builtin_shape(shape), scale), {.vertex_normals = true, .pos_bits = pos_bits}));
+  const std::vector<Mesh> meshes = scaled_meshes({"torus", "sphere"}, [](double scale, int pos_bits) {
+    return scale * 1.4 < 16384.0 / 4 / (1 << (pos_bits - 8));
+  });
   size_t lit = 0, shades = 0;
   int far = 0, on_position = 0;
   for (int n = 0; n < 1500; ++n) {
