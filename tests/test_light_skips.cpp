@@ -436,6 +436,40 @@ TEST(Relight, LazyShadesAreNotReusedAsWhole) {
   }
 }
 
+// A point light that moves with the mesh keeps its key, but not the eye's place in object
+// space: the shades lit for the first frame leave unknown the positions facing away from that
+// eye (all at once in AVX-512 lanes) or never asked for (lazily), and the frames after it,
+// seen from elsewhere, light those their front faces have, drawing what a fresh Workspace
+// draws.
+TEST(Relight, ShadesLeftUnknownAreLitWhenSeenFromElsewhere) {
+  const Mesh torus = prepare_mesh(builtin_shape("torus"));
+  SceneItem item{&torus, {}};
+  item.params.quality.light_mode = LightMode::PerVertex;
+  item.params.light.kind = LightKind::Point;
+  item.params.yaw = angle_from_degrees(30);
+  item.params.pitch = angle_from_degrees(20);
+  const SceneSkips skips{.bounds = true, .relight = true};
+  Workspace work;
+  size_t unknown_before = 0;
+  const double places[][2] = {{0, -3}, {1.6, -3}, {-1.6, -3}, {0, -6}};
+  for (size_t i = 0; i < std::size(places); ++i) {
+    const double x = places[i][0], z = places[i][1];
+    item.params.position = Vec3Pos{pos_from_units(x), 0, pos_from_units(z)};
+    // (Behind the mesh: the positions facing away from the eye are lit, not in the dark.)
+    item.params.light.position = Vec3Pos{pos_from_units(x + 1), pos_from_units(1), pos_from_units(z - 1.5)};
+    DrawStats stats;
+    const std::string frame = render_items(std::span(&item, 1), 0, work, skips, &stats);
+    Workspace fresh;
+    ASSERT_EQ(frame, render_items(std::span(&item, 1), 0, fresh, {})) << i;
+    EXPECT_EQ(stats.shades_reused, i > 0 ? 1 : 0) << i;
+    const std::vector<int32_t>& shades = work.shade_cache.at(0).shades;
+    const size_t unknown = static_cast<size_t>(std::count(shades.begin(), shades.end(), -1));
+    if (i == 0) EXPECT_GT(unknown, shades.size() / 10);  // on the far side
+    if (i == 1) EXPECT_LT(unknown, unknown_before);     // some of them lit for this frame
+    unknown_before = unknown;
+  }
+}
+
 // A mesh moved (not turned) under a sun keeps its light in object space: reused, and the
 // frame is a fresh Workspace's.
 TEST(Relight, MovingUnderASunReuses) {

@@ -163,11 +163,19 @@ constexpr auto kRsqrtSeeds = [] {
   return _mm512_sllv_epi64(c, up);
 }
 
+// n c, n sign-extended from int32 lanes.
+[[gnu::always_inline]] MODE13_AVX512 inline __m512i times_lanes(__m256i n, __m512i c) {
+  return _mm512_mullo_epi64(_mm512_cvtepi32_epi64(n), c);
+}
+
 // out[i] = shade(i) (a PositionShader's object_space_shade) for every position, eight at a
-// time where the lanes' checks hold.
+// time where the lanes' checks hold; a group of eight in the dark is the ambient's shade
+// without its square roots. With the eye's position in object space, a lane whose normal
+// faces away from it (n . (eye - p) <= 0) is left at kShadeUnknown where its group has none
+// to light (on a smooth mesh, about two groups in five, which only back faces use).
 MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* normals,
                                        size_t count, const detail::PositionShader& shade,
-                                       int32_t* out) {
+                                       const int64_t* eye, int32_t* out) {
   const int64_t* point = shade.lighting.point;
   const __m512i lx = _mm512_set1_epi64(point[0]), ly = _mm512_set1_epi64(point[1]),
                 lz = _mm512_set1_epi64(point[2]);
@@ -177,6 +185,9 @@ MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* 
                 top = _mm512_set1_epi64(rule.top);
   const __m128i shift = _mm_cvtsi32_si128(rule.shift);
   const __m512i three = _mm512_set1_epi64(int64_t{3} << 61);
+  const __m512i ex = _mm512_set1_epi64(eye ? eye[0] : 0), ey = _mm512_set1_epi64(eye ? eye[1] : 0),
+                ez = _mm512_set1_epi64(eye ? eye[2] : 0);
+  const __m256i unknown = _mm256_set1_epi32(detail::kShadeUnknown), ambient = _mm256_set1_epi32(rule(0));
   const size_t whole = count - count % 8;
   for (size_t i = 0; i < whole; i += 8) {
     __m256i px, py, pz, nx, ny, nz;
@@ -185,6 +196,32 @@ MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* 
     const __m512i dx = _mm512_sub_epi64(lx, _mm512_cvtepi32_epi64(px));
     const __m512i dy = _mm512_sub_epi64(ly, _mm512_cvtepi32_epi64(py));
     const __m512i dz = _mm512_sub_epi64(lz, _mm512_cvtepi32_epi64(pz));
+    // The lanes in the dark: for a normal within the unit's range (|n| <= 4097 a component),
+    // n . d + 6 |d|_1 < 0 (d = l - p, |d| < 2^35, so within 2^49) makes the dot below
+    // negative, and the shade the ambient's. (normalize_q12's unit vector is 4096 d / |d|
+    // to within one a component, so the dot is within 3 4097 of 4096 n . d / |d|, which is
+    // at most 4096 n . d / |d|_1 < -24576.)
+    const __m512i dark_sum = _mm512_add_epi64(
+        _mm512_add_epi64(_mm512_add_epi64(times_lanes(nx, dx), times_lanes(ny, dy)), times_lanes(nz, dz)),
+        _mm512_mullo_epi64(_mm512_set1_epi64(6),
+                           _mm512_add_epi64(_mm512_add_epi64(_mm512_abs_epi64(dx), _mm512_abs_epi64(dy)),
+                                            _mm512_abs_epi64(dz))));
+    const __m256i n_max = _mm256_max_epu32(_mm256_max_epu32(_mm256_abs_epi32(nx), _mm256_abs_epi32(ny)),
+                                           _mm256_abs_epi32(nz));
+    const __mmask8 dark = _mm512_cmplt_epi64_mask(dark_sum, zero) &
+                          _mm256_cmple_epu32_mask(n_max, _mm256_set1_epi32(kQ12One + 1));
+    __mmask8 to_light = static_cast<__mmask8>(~dark);
+    if (eye != nullptr) {  // and those facing away from the eye (|eye - p| < 2^34: within 2^48)
+      const __m512i facing = _mm512_add_epi64(
+          _mm512_add_epi64(times_lanes(nx, _mm512_sub_epi64(ex, _mm512_cvtepi32_epi64(px))),
+                           times_lanes(ny, _mm512_sub_epi64(ey, _mm512_cvtepi32_epi64(py)))),
+          times_lanes(nz, _mm512_sub_epi64(ez, _mm512_cvtepi32_epi64(pz))));
+      to_light &= _mm512_cmpgt_epi64_mask(facing, zero);
+    }
+    if (to_light == 0) {  // none to light: each lane the ambient's shade or unknown
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_mask_blend_epi32(dark, unknown, ambient));
+      continue;
+    }
     // normalize_q12's scale: the largest component brought to 29 bits.
     const __m512i largest = _mm512_max_epu64(
         _mm512_max_epu64(_mm512_abs_epi64(dx), _mm512_abs_epi64(dy)), _mm512_abs_epi64(dz));
@@ -251,7 +288,8 @@ MODE13_AVX512_END
 // The Gouraud shade of every position into out[] (PositionShader); positions are read only
 // for a light per position, and may be null otherwise.
 void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                     const Lighting& lighting, const Vec3Pos* positions, int32_t* out) {
+                     const Lighting& lighting, const Vec3Pos* positions, int32_t* out,
+                     const int64_t* eye = nullptr) {
   const Quality& quality = params.quality;
   const size_t count = mesh.positions.size();
   if (!lighting.per_vertex) {  // one light vector: the normals alone, no position read
@@ -276,7 +314,7 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
   const detail::PositionShader shade(mesh, params, r, lighting, positions);
 #if defined(__x86_64__)
   if (shade.lit_in_object_space() && detail::use_avx512()) {
-    shade_points_avx512(positions, mesh.vertex_normals.data(), count, shade, out);
+    shade_points_avx512(positions, mesh.vertex_normals.data(), count, shade, eye, out);
     return;
   }
 #endif
@@ -424,7 +462,14 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
       shades->assign(count, kShadeUnknown);
     } else {
       shades->resize(count);
-      shade_positions(mesh, params, r, lighting, mesh.positions.data(), shades->data());
+      // The eye in object space, R^T (0 - origin) as make_lighting turns the light, for the
+      // kernel to leave the groups facing away from it.
+      const Vec3Pos origin = mesh_origin(mesh, params);
+      int64_t eye[3];
+      for (int c = 0; c < 3; ++c)
+        eye[c] = -shift_round(r.m[0][c].raw() * origin.x + r.m[1][c].raw() * origin.y +
+                                  r.m[2][c].raw() * origin.z, kQ12Bits);
+      shade_positions(mesh, params, r, lighting, mesh.positions.data(), shades->data(), eye);
     }
   }
   return {shades->data(), lazy};

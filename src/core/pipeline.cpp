@@ -206,6 +206,16 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
       ++culled;
       continue;
     }
+    if constexpr (!kLazy) {
+      // The shades the kernel left for positions facing away from the eye (vertex_shades),
+      // lit now for the few front faces that have one.
+      int32_t any = corners[0].shade | corners[1].shade | corners[2].shade;
+      for (int k = 3; k < n; ++k) any |= corners[k].shade;
+      if (any < 0) [[unlikely]] {
+        for (int k = 0; k < n; ++k)
+          if (corners[k].shade == kShadeUnknown) corners[k].shade = lazy_shade(shade, index[k], shade_position);
+      }
+    }
     if constexpr (kLazy) {
       auto light = [&](int k) {
         corners[k].shade = lazy_shade<kObjectSpace>(shade, index[k], shade_position);

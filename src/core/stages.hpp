@@ -247,7 +247,10 @@ struct PositionShader {
 // light in object space, kept in the cache and recomputed only when its key changes
 // (reused tells which). With a light per position (a square root each) they are computed
 // lazily, position by position as drawn polygons ask for them (shade[i] is kShadeUnknown
-// until then), so that the positions only culled faces use are never lit; else all at once.
+// until then), so that the positions only culled faces use are never lit; else all at once,
+// where the AVX-512 kernel still leaves kShadeUnknown for each group of eight positions whose
+// normals all face away from the eye (light.cpp), and the polygon loop lights the few of
+// them a front face has.
 inline constexpr int32_t kShadeUnknown = -1;  // below every shade (ambient and light >= 0)
 struct VertexShades {
   int32_t* shade = nullptr;
