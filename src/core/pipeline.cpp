@@ -122,9 +122,11 @@ namespace detail {
 namespace {
 
 // The cull and copy of a quad in the loop below: whether signed_area2 > 0 (a front face),
-// and then its corners copied into corners[0..4).
+// and then its corners copied into corners[0..4), and `unknown` whether one of their shades
+// is kShadeUnknown (negative).
 struct PlainQuad {
-  bool operator()(const ScreenVertex* screen, const uint32_t* index, ScreenVertex* corners) const {
+  bool operator()(const ScreenVertex* screen, const uint32_t* index, ScreenVertex* corners,
+                  bool& unknown) const {
     const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
                        &d = screen[index[3]];
     if (signed_area2(screen, index, 4) <= 0) return false;
@@ -132,6 +134,7 @@ struct PlainQuad {
     corners[1] = b;
     corners[2] = c;
     corners[3] = d;
+    unknown = (a.shade | b.shade | c.shade | d.shade) < 0;
     return true;
   }
 };
@@ -142,8 +145,8 @@ struct PlainQuad {
 // 2^22 sub-pixels) and the two products in 64 bits, as in raster.hpp.
 struct Avx2Quad {
   __attribute__((target("avx2"))) bool operator()(const ScreenVertex* screen,
-                                                  const uint32_t* index,
-                                                  ScreenVertex* corners) const {
+                                                  const uint32_t* index, ScreenVertex* corners,
+                                                  bool& unknown) const {
     auto* to = reinterpret_cast<__m128i*>(corners);
     const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[0]));
     const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[1]));
@@ -157,19 +160,27 @@ struct Avx2Quad {
     _mm_storeu_si128(to + 1, b);
     _mm_storeu_si128(to + 2, c);
     _mm_storeu_si128(to + 3, d);
+    const __m128i any = _mm_or_si128(_mm_or_si128(a, b), _mm_or_si128(c, d));
+    unknown = (_mm_movemask_ps(_mm_castsi128_ps(any)) & 4) != 0;  // the shade lane's sign
     return true;
   }
 };
 #endif
 
 // Whether the polygon at index is a front face (the cull: signed_area2 > 0), and then its
-// corners copied into corners[0..n); a quad's by quad, which reads each corner once.
+// corners copied into corners[0..n) and `unknown` whether one of their shades is
+// kShadeUnknown; a quad's by quad, which reads each corner once.
 template <class Quad>
 inline bool copy_front_face(const Quad& quad, const ScreenVertex* screen, const uint32_t* index,
-                            int n, ScreenVertex* corners) {
-  if (n == 4) return quad(screen, index, corners);
+                            int n, ScreenVertex* corners, bool& unknown) {
+  if (n == 4) return quad(screen, index, corners, unknown);
   if (signed_area2(screen, index, n) <= 0) return false;
-  for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
+  int32_t shades = 0;
+  for (int k = 0; k < n; ++k) {
+    corners[k] = screen[index[k]];
+    shades |= corners[k].shade;
+  }
+  unknown = shades < 0;
   return true;
 }
 
@@ -202,16 +213,15 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
   for (const Polygon* polygon = mesh.polygons.data(); polygon != end; ++polygon) {
     const uint32_t* index = mesh_corners + polygon->first;
     const int n = static_cast<int>(polygon->count);
-    if (!copy_front_face(front_quad, screen, index, n, corners.data())) {
+    bool unknown = false;
+    if (!copy_front_face(front_quad, screen, index, n, corners.data(), unknown)) {
       ++culled;
       continue;
     }
     if constexpr (!kLazy) {
       // The shades the kernel left for positions facing away from the eye (vertex_shades),
       // lit now for the few front faces that have one.
-      int32_t any = corners[0].shade | corners[1].shade | corners[2].shade;
-      for (int k = 3; k < n; ++k) any |= corners[k].shade;
-      if (any < 0) [[unlikely]] {
+      if (unknown) [[unlikely]] {
         for (int k = 0; k < n; ++k)
           if (corners[k].shade == kShadeUnknown) corners[k].shade = lazy_shade(shade, index[k], shade_position);
       }
@@ -399,7 +409,8 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     }
     int n = n_in;
     if (any_out == 0) {
-      if (!copy_front_face(PlainQuad{}, screen, index, n, corners.data())) {
+      bool unknown = false;  // (the kernel leaves shades unknown for the loop above only)
+      if (!copy_front_face(PlainQuad{}, screen, index, n, corners.data(), unknown)) {
         ++stats.culled;
         continue;
       }
