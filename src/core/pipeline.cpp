@@ -193,8 +193,9 @@ inline int32_t lazy_shade(int32_t* shade, uint32_t i, const PositionShader& shad
 }
 
 // The polygon loop for an object inside every clip plane drawn Gouraud with a shade per
-// position: eager (carried in screen), or kLazy (shade[i], lit as first asked for; inline
-// when kObjectSpace, shade_position.lit_in_object_space()). The
+// position: eager (carried in screen), or kLazy (shade[i], lit as first asked for). With
+// kObjectSpace, shade_position.lit_in_object_space(): a shade is lit inline, and eager
+// shades may be kShadeUnknown (vertex_shades' AVX-512 kernel), lit as asked for. The
 // general loop's per-object choices made once, its counts kept in registers; the same
 // polygons reach the fill in the same order, with the same corners.
 template <bool kLazy, bool kObjectSpace, class Quad>
@@ -218,12 +219,13 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
       ++culled;
       continue;
     }
-    if constexpr (!kLazy) {
+    if constexpr (!kLazy && kObjectSpace) {
       // The shades the kernel left for positions facing away from the eye (vertex_shades),
       // lit now for the few front faces that have one.
       if (unknown) [[unlikely]] {
         for (int k = 0; k < n; ++k)
-          if (corners[k].shade == kShadeUnknown) corners[k].shade = lazy_shade(shade, index[k], shade_position);
+          if (corners[k].shade == kShadeUnknown)
+            corners[k].shade = lazy_shade<kObjectSpace>(shade, index[k], shade_position);
       }
     }
     if constexpr (kLazy) {
@@ -376,7 +378,8 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
       draw_inside_gouraud<kLazy, kObjectSpace>(mesh, screen, shade, shade_position, style,
                                                object_base, frame, depth_buffer, stats);
     };
-    if (!lazy) draw(std::false_type{}, std::false_type{});
+    if (!lazy && shade_position.lit_in_object_space()) draw(std::false_type{}, std::true_type{});
+    else if (!lazy) draw(std::false_type{}, std::false_type{});
     else if (shade_position.lit_in_object_space()) draw(std::true_type{}, std::true_type{});
     else draw(std::true_type{}, std::false_type{});
     stats.shades_reused = reused ? 1 : 0;
