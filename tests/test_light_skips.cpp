@@ -396,17 +396,28 @@ TEST(Relight, StillObjectReusesChangesRelight) {
   EXPECT_EQ(stats.shades_reused, 0);
 }
 
+namespace {
+
+// A mesh turned (30°, 20°) under a point light taken at each position: the relight tests
+// that move the two together, placing both themselves.
+SceneItem torus_lit_per_position(const Mesh& torus) {
+  SceneItem item{&torus, {}};
+  item.params.quality.light_mode = LightMode::PerVertex;
+  item.params.light.kind = LightKind::Point;
+  item.params.yaw = angle_from_degrees(30);
+  item.params.pitch = angle_from_degrees(20);
+  return item;
+}
+
+}  // namespace
+
 // Shades lit lazily (in the four-lane copy, or for an object crossing a clip plane) hold -1
 // where no drawn polygon asked: a frame that takes them all at once (AVX-512, an object
 // inside every plane) must light them again, not reuse them, though the light in object
 // space is the same. The object moves with its point light, so the key's light stays.
 TEST(Relight, LazyShadesAreNotReusedAsWhole) {
   const Mesh torus = prepare_mesh(builtin_shape("torus"));
-  SceneItem item{&torus, {}};
-  item.params.quality.light_mode = LightMode::PerVertex;
-  item.params.light.kind = LightKind::Point;
-  item.params.yaw = angle_from_degrees(30);
-  item.params.pitch = angle_from_degrees(20);
+  SceneItem item = torus_lit_per_position(torus);
   auto place = [&](double x, double z) {
     item.params.position = Vec3Pos{pos_from_units(x), 0, pos_from_units(z)};
     item.params.light.position = Vec3Pos{pos_from_units(x + 1), pos_from_units(1), pos_from_units(z + 1)};
@@ -443,11 +454,7 @@ TEST(Relight, LazyShadesAreNotReusedAsWhole) {
 // draws.
 TEST(Relight, ShadesLeftUnknownAreLitWhenSeenFromElsewhere) {
   const Mesh torus = prepare_mesh(builtin_shape("torus"));
-  SceneItem item{&torus, {}};
-  item.params.quality.light_mode = LightMode::PerVertex;
-  item.params.light.kind = LightKind::Point;
-  item.params.yaw = angle_from_degrees(30);
-  item.params.pitch = angle_from_degrees(20);
+  SceneItem item = torus_lit_per_position(torus);
   const SceneSkips skips{.bounds = true, .relight = true};
   Workspace work;
   size_t unknown_before = 0;
