@@ -477,6 +477,45 @@ TEST(Relight, ShadesLeftUnknownAreLitWhenSeenFromElsewhere) {
   }
 }
 
+// Lit all at once, the shades left unknown are those of normals facing away from the eye, at
+// any distance (the eye in object space, R^T (0 - origin), is taken in 64 bits: at 10 units
+// its products pass 2^31), and the frame is a fresh Workspace's.
+TEST(Relight, ShadesLeftUnknownFaceAwayFromTheEyeAtAnyDistance) {
+  const Mesh torus = prepare_mesh(builtin_shape("torus"));
+  const double unit = std::ldexp(1.0, torus.pos_bits);  // mesh units a unit
+  for (const double distance : {3.0, 10.0, 20.0, 40.0}) {
+    SceneItem item = torus_lit_per_position(torus);
+    item.params.position = Vec3Pos{0, 0, pos_from_units(-distance)};
+    // (Behind the mesh, so that the far side is lit, not dark.)
+    item.params.light.position = Vec3Pos{pos_from_units(1), pos_from_units(1), pos_from_units(-distance - 1.5)};
+    Workspace work;
+    const std::string frame = render_items(std::span(&item, 1), 0, work, {.bounds = true, .relight = true});
+    Workspace fresh;
+    ASSERT_EQ(frame, render_items(std::span(&item, 1), 0, fresh, {})) << distance;
+    const ShadeCache& cache = work.shade_cache.at(0);
+    if (cache.key.lazy) continue;  // lit as asked (no AVX-512 here): nothing to check
+    const Mat3 r = rotation(item.params.pitch, item.params.yaw, item.params.roll);
+    const double eye_view[3] = {0, 0, distance * unit};  // the eye from the object, view space
+    double eye[3];  // in object space: R^T, R in Q12
+    for (int c = 0; c < 3; ++c) {
+      eye[c] = 0;
+      for (int row = 0; row < 3; ++row) eye[c] += r.m[row][c].raw() / 4096.0 * eye_view[row];
+    }
+    size_t unknown = 0;
+    for (size_t i = 0; i < cache.shades.size(); ++i) {
+      if (cache.shades[i] != -1) continue;
+      ++unknown;
+      const Vec3Pos p = torus.positions[i];
+      const Vec3Q12 n = torus.vertex_normals[i];
+      const double to_eye[3] = {eye[0] - p.x, eye[1] - p.y, eye[2] - p.z};
+      const double facing = (n.x.raw() * to_eye[0] + n.y.raw() * to_eye[1] + n.z.raw() * to_eye[2]) /
+                            (4096.0 * std::hypot(to_eye[0], to_eye[1], to_eye[2]));
+      EXPECT_LT(facing, 0.01) << "position " << i << " at " << distance << " units";
+    }
+    EXPECT_GT(unknown, cache.shades.size() / 10) << distance;
+  }
+}
+
 // A mesh moved (not turned) under a sun keeps its light in object space: reused, and the
 // frame is a fresh Workspace's.
 TEST(Relight, MovingUnderASunReuses) {

@@ -107,12 +107,13 @@ struct ShadeCache {
     int64_t point[3] = {};       //   its position in object space, the mesh's pos_bits
     int ambient = 0;
     int shade_bits = 0;
-    bool lazy = false;           // lit lazily: -1 where no drawn polygon asked yet
+    bool lazy = false;           // lit lazily, as drawn polygons ask (else all at once)
     friend bool operator==(const Key&, const Key&) = default;
   };
   Key key;
-  std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction; lit lazily
-                                // (key.lazy), -1 where not lit yet
+  std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction; -1 where
+                                // not lit yet (lazily: no drawn polygon asked; all at once:
+                                // the normal faces away from the eye, lit if one asks)
 };
 
 // Per-frame scratch space, kept between frames so that a frame allocates nothing.
@@ -120,7 +121,7 @@ struct Workspace {
   std::vector<Vec3Pos> view;            // view-space positions, when the frame needs them
                                         // (clips, or a light in view space)
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
-  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits; -1: not lit yet (lazy: light.cpp)
+  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits; -1: not lit yet (light.cpp)
   std::vector<uint8_t> outside;         // clip planes each position is outside of
   std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
   bool last_frame_covered = false;      // render_scene's last frame (SceneSkips::background)

@@ -467,8 +467,8 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
       const Vec3Pos origin = mesh_origin(mesh, params);
       int64_t eye[3];
       for (int c = 0; c < 3; ++c)
-        eye[c] = -shift_round(r.m[0][c].raw() * origin.x + r.m[1][c].raw() * origin.y +
-                                  r.m[2][c].raw() * origin.z, kQ12Bits);
+        eye[c] = -shift_round(int64_t{r.m[0][c].raw()} * origin.x + int64_t{r.m[1][c].raw()} * origin.y +
+                                  int64_t{r.m[2][c].raw()} * origin.z, kQ12Bits);
       shade_positions(mesh, params, r, lighting, mesh.positions.data(), shades->data(), eye);
     }
   }
