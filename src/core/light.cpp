@@ -18,6 +18,12 @@
 namespace mode13 {
 namespace {
 
+// R^T d, rounded: a vector of view space (the mesh's pos_bits) turned into object space.
+void to_object_space(const Mat3& r, const int64_t d[3], int64_t out[3]) {
+  for (int c = 0; c < 3; ++c)
+    out[c] = shift_round(r.m[0][c].raw() * d[0] + r.m[1][c].raw() * d[1] + r.m[2][c].raw() * d[2], kQ12Bits);
+}
+
 using detail::Lighting;
 
 // The light vector in object space, unit length: the seed's "move the light source into
@@ -193,9 +199,9 @@ MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* 
     __m256i px, py, pz, nx, ny, nz;
     detail::load_triples(positions + i, px, py, pz);
     detail::load_triples(normals + i, nx, ny, nz);
-    const __m512i dx = _mm512_sub_epi64(lx, _mm512_cvtepi32_epi64(px));
-    const __m512i dy = _mm512_sub_epi64(ly, _mm512_cvtepi32_epi64(py));
-    const __m512i dz = _mm512_sub_epi64(lz, _mm512_cvtepi32_epi64(pz));
+    const __m512i qx = _mm512_cvtepi32_epi64(px), qy = _mm512_cvtepi32_epi64(py),
+                  qz = _mm512_cvtepi32_epi64(pz);
+    const __m512i dx = _mm512_sub_epi64(lx, qx), dy = _mm512_sub_epi64(ly, qy), dz = _mm512_sub_epi64(lz, qz);
     // The lanes in the dark: for a normal within the unit's range (|n| <= 4097 a component),
     // n . d + 6 |d|_1 < 0 (d = l - p, |d| < 2^35, so within 2^49) makes the dot below
     // negative, and the shade the ambient's. (normalize_q12's unit vector is 4096 d / |d|
@@ -213,9 +219,8 @@ MODE13_AVX512 void shade_points_avx512(const Vec3Pos* positions, const Vec3Q12* 
     __mmask8 to_light = static_cast<__mmask8>(~dark);
     if (eye != nullptr) {  // and those facing away from the eye (|eye - p| < 2^34: within 2^48)
       const __m512i facing = _mm512_add_epi64(
-          _mm512_add_epi64(times_lanes(nx, _mm512_sub_epi64(ex, _mm512_cvtepi32_epi64(px))),
-                           times_lanes(ny, _mm512_sub_epi64(ey, _mm512_cvtepi32_epi64(py)))),
-          times_lanes(nz, _mm512_sub_epi64(ez, _mm512_cvtepi32_epi64(pz))));
+          _mm512_add_epi64(times_lanes(nx, _mm512_sub_epi64(ex, qx)), times_lanes(ny, _mm512_sub_epi64(ey, qy))),
+          times_lanes(nz, _mm512_sub_epi64(ez, qz)));
       to_light &= _mm512_cmpgt_epi64_mask(facing, zero);
     }
     if (to_light == 0) {  // none to light: each lane the ambient's shade or unknown
@@ -403,9 +408,7 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
                         to_pos_bits(int64_t{light.position.y} - object_position.y, pos_bits),
                         to_pos_bits(int64_t{light.position.z} - object_position.z, pos_bits)};
   if (object_space) {
-    for (int c = 0; c < 3; ++c)
-      out.point[c] = shift_round(r.m[0][c].raw() * d[0] + r.m[1][c].raw() * d[1] +
-                                     r.m[2][c].raw() * d[2], kQ12Bits);
+    to_object_space(r, d, out.point);
   } else {
     out.point[0] = d[0] - to_pos_bits(-int64_t{object_position.x}, pos_bits);
     out.point[1] = d[1] - to_pos_bits(-int64_t{object_position.y}, pos_bits);
@@ -465,10 +468,9 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
       // The eye in object space, R^T (0 - origin) as make_lighting turns the light, for the
       // kernel to leave the groups facing away from it.
       const Vec3Pos origin = mesh_origin(mesh, params);
+      const int64_t to_eye[3] = {-int64_t{origin.x}, -int64_t{origin.y}, -int64_t{origin.z}};
       int64_t eye[3];
-      for (int c = 0; c < 3; ++c)
-        eye[c] = -shift_round(int64_t{r.m[0][c].raw()} * origin.x + int64_t{r.m[1][c].raw()} * origin.y +
-                                  int64_t{r.m[2][c].raw()} * origin.z, kQ12Bits);
+      to_object_space(r, to_eye, eye);
       shade_positions(mesh, params, r, lighting, mesh.positions.data(), shades->data(), eye);
     }
   }
