@@ -37,8 +37,26 @@ inline int count_lines(std::string_view text) {
   return text.empty() || text.back() == '\n' ? lines : lines + 1;
 }
 
+// How deeply mode13's TOML files may nest tables and arrays: its own nest at most three
+// deep. toml++ recurses once a level, dotted keys and headers included (which its own limit
+// on nested values does not count), and a 100 KB file of 50 000 levels overflows the stack.
+inline constexpr int kMaxTomlDepth = 64;
+
+struct TomlDepth {
+  int depth = 0;  // the root table's values are 1 deep
+  int line = 1;   // where that depth is first reached
+};
+
+// The deepest nesting of `text` (toml_support.cpp), read without recursion.
+TomlDepth toml_depth(std::string_view text);
+
 // The parsed document; a syntax error is a LoadError naming its line and `what` is expected.
+// A document nested deeper than kMaxTomlDepth is refused before toml++ sees it.
 inline toml::table parse(std::string_view text, const std::string& name, std::string_view what) {
+  if (const TomlDepth d = toml_depth(text); d.depth > kMaxTomlDepth) {
+    fail(name, d.line, "tables and arrays nested " + std::to_string(d.depth) + " deep (expected " +
+                           std::string(what) + " nested at most " + std::to_string(kMaxTomlDepth) + " deep)");
+  }
   try {
     return toml::parse(text, name);
   } catch (const toml::parse_error& e) {

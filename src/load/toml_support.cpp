@@ -1,0 +1,151 @@
+// toml_support.cpp — toml_depth (toml_support.hpp): a TOML document's nesting, measured by
+// one pass over its characters, without recursion, before toml++ parses it.
+//
+// What nests: a key's dotted parts (`a.b.c = 1` puts the value 3 deep), a header's parts
+// (`[a.b]` puts its keys 2 deep; `[[a.b]]`, an element of an array of tables, 3), and every
+// array or inline table a value opens. The reader knows just enough TOML to find these: where
+// a key or a header begins, strings of all four kinds (whose dots and brackets are text),
+// comments and line ends. Valid TOML is measured exactly; anything else is measured as far as
+// it reads like TOML, and toml++ refuses it at or before the point where the two part.
+#include "toml_support.hpp"
+
+#include <vector>
+
+namespace mode13::toml_support {
+namespace {
+
+class DepthReader {
+ public:
+  explicit DepthReader(std::string_view text) : text_(text) {}
+
+  TomlDepth read() {
+    while (i_ < text_.size()) {
+      const char c = text_[i_];
+      if (c == '\n') {
+        ++line_;
+        ++i_;
+        if (open_.empty()) mode_ = Mode::LineStart;
+      } else if (c == ' ' || c == '\t' || c == '\r') {
+        ++i_;
+      } else if (c == '#') {
+        while (i_ < text_.size() && text_[i_] != '\n') ++i_;
+      } else if (c == '"' || c == '\'') {
+        skip_string(c);
+      } else {
+        step(c);
+      }
+    }
+    return deepest_;
+  }
+
+ private:
+  enum class Mode { LineStart, Key, Header, Value };
+
+  struct Open {
+    char bracket;  // '[' an array, '{' an inline table
+    int depth;     // its own: its keys' values lie deeper by their parts, its elements by 1
+  };
+
+  void reach(int depth) {
+    if (depth > deepest_.depth) deepest_ = {depth, line_};
+  }
+
+  // One character outside strings and comments.
+  void step(char c) {
+    switch (mode_) {
+      case Mode::LineStart:
+        if (c == '[') {  // a header: [table] or [[array of tables]]
+          const bool array = i_ + 1 < text_.size() && text_[i_ + 1] == '[';
+          i_ += array ? 2 : 1;
+          parts_ = array ? 2 : 1;
+          mode_ = Mode::Header;
+        } else {
+          parts_ = 1;
+          mode_ = Mode::Key;  // and c is read again, as the key's first
+        }
+        return;
+      case Mode::Key:
+        if (c == '.') ++parts_;
+        if (c == '}' && !open_.empty()) {  // an empty inline table, {}
+          open_.pop_back();
+          mode_ = Mode::Value;
+        }
+        if (c == '=') {
+          value_depth_ = (open_.empty() ? header_ : open_.back().depth) + parts_;
+          reach(value_depth_);
+          mode_ = Mode::Value;
+        }
+        ++i_;
+        return;
+      case Mode::Header:
+        if (c == '.') ++parts_;
+        if (c == ']') {
+          header_ = parts_;
+          reach(header_);
+          mode_ = Mode::Value;  // what follows on the line is toml++'s to judge
+        }
+        ++i_;
+        return;
+      case Mode::Value:
+        if (c == '[' || c == '{') {
+          // A key's value lies as deep as its key, an array's elements one deeper than it.
+          const bool element = !open_.empty() && open_.back().bracket == '[';
+          const int depth = element ? open_.back().depth + 1 : value_depth_;
+          open_.push_back({c, depth});
+          reach(depth);
+          if (c == '{') start_key();
+        } else if ((c == ']' || c == '}') && !open_.empty()) {
+          open_.pop_back();
+        } else if (c == ',' && !open_.empty() && open_.back().bracket == '{') {
+          start_key();
+        }
+        ++i_;
+        return;
+    }
+  }
+
+  void start_key() {
+    parts_ = 1;
+    mode_ = Mode::Key;
+  }
+
+  // A basic ("…", escapes) or literal ('…') string, or its multi-line form of three quotes;
+  // i_ is at the opening quote and ends past the closing one. A one-line string that meets
+  // the end of its line stops there: toml++ says what is wrong with it.
+  void skip_string(char quote) {
+    if (mode_ == Mode::LineStart) start_key();  // a quoted key
+    const std::string_view triple = quote == '"' ? "\"\"\"" : "'''";
+    const bool multi = mode_ == Mode::Value && text_.substr(i_, 3) == triple;
+    i_ += multi ? 3 : 1;
+    while (i_ < text_.size()) {
+      const char c = text_[i_];
+      if (c == '\n') {
+        if (!multi) return;
+        ++line_;
+      } else if (c == '\\' && quote == '"') {
+        if (i_ + 1 < text_.size() && text_[i_ + 1] == '\n') ++line_;
+        ++i_;
+      } else if (c == quote && (!multi || text_.substr(i_, 3) == triple)) {
+        i_ += multi ? 3 : 1;
+        return;
+      }
+      ++i_;
+    }
+  }
+
+  std::string_view text_;
+  size_t i_ = 0;
+  int line_ = 1;
+  Mode mode_ = Mode::LineStart;
+  int parts_ = 1;        // of the key or header being read
+  int header_ = 0;       // the depth of the current [table]'s keys
+  int value_depth_ = 0;  // the depth of the value after the last '='
+  std::vector<Open> open_;
+  TomlDepth deepest_;
+};
+
+}  // namespace
+
+TomlDepth toml_depth(std::string_view text) { return DepthReader(text).read(); }
+
+}  // namespace mode13::toml_support

@@ -1,0 +1,188 @@
+// Hostile input to the loaders (issue 28): inputs built to crash, hang or exhaust memory are
+// refused early with FILE:LINE, or loaded right, within bounds written in docs/limits.md.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "mode13/materials.hpp"
+#include "mode13/obj.hpp"
+#include "mode13/prepare.hpp"
+#include "mode13/ramp_spec.hpp"
+#include "mode13/scene_file.hpp"
+#include "support.hpp"
+#include "toml_support.hpp"
+
+using namespace mode13;
+
+namespace {
+
+// How deep below `node` its deepest value lies, as toml_depth counts: a table's values (of
+// any kind) one deeper than the table, an array's tables and arrays one deeper than it.
+int tree_depth(const toml::node& node) {
+  int deepest = 0;
+  if (const toml::table* t = node.as_table()) {
+    for (auto&& [key, value] : *t) deepest = std::max(deepest, 1 + tree_depth(value));
+  } else if (const toml::array* a = node.as_array()) {
+    for (const toml::node& value : *a)
+      if (value.is_table() || value.is_array()) deepest = std::max(deepest, 1 + tree_depth(value));
+  }
+  return deepest;
+}
+
+std::string repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+std::string load_error(const std::function<void()>& load) {
+  try {
+    load();
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(TomlDepth, MeasuresWhatTomlPlusPlusBuilds) {
+  const char* const documents[] = {
+      "a = 1\n",
+      "a.b.c = 1\n",
+      "[a.b]\nc = 1\n",
+      "[a]\nb.c.d = 'x.y.z'\n",
+      "[[a.b]]\nc = 1\n[[a.b]]\nd = [1, [2, [3]]]\n",
+      "a = { b = { c.d = 1 }, e = [ { f = 1 } ] }\n",
+      "\"a.b\".c = 1  # a quoted part's dot is text: 2 deep\n",
+      "'x.y'.z = '''\n[not.a.header]\n'''\nw = \"\"\"\na.b.c = \\\"\n\"\"\"\n",
+      "a = [\n  [1, 2],  # comment [ with ] brackets\n  [3, [4]],\n]\n",
+      "[ a . b . c ]\nd = 1\n",
+      "a = \"[{\"\nb = '{['\n",
+      "",
+      "# just a comment\n",
+  };
+  for (const char* text : documents) {
+    const toml::table root = toml::parse(text);
+    EXPECT_EQ(toml_support::toml_depth(text).depth, tree_depth(root)) << text;
+  }
+}
+
+// Random valid documents: dotted and quoted keys, headers, arrays of tables, inline tables,
+// nested arrays, and strings of every kind holding brackets, dots, quotes and line ends.
+class RandomToml {
+ public:
+  explicit RandomToml(unsigned seed) : rng_(seed) {}
+
+  std::string document() {
+    std::string text;
+    for (int k = pick(6); k >= 0; --k) text += key() + " = " + value(0) + "\n";
+    for (int h = pick(4); h >= 0; --h) {
+      text += pick(2) ? "[" + key() + "]\n" : "[[" + key() + "]]\n";
+      for (int k = pick(4); k >= 0; --k) text += key() + " = " + value(0) + "  # [a.b] {c}\n";
+    }
+    return text;
+  }
+
+ private:
+  int pick(int n) { return static_cast<int>(rng_() % static_cast<unsigned>(n)); }
+  std::string name() {
+    const std::string n = "k" + std::to_string(++names_);
+    switch (pick(4)) {
+      case 0: return "\"" + n + ".q[\"";
+      case 1: return "'" + n + ".{'";
+      default: return n;
+    }
+  }
+  std::string key() {
+    std::string k = name();
+    for (int i = pick(4); i > 0; --i) k += (pick(2) ? "." : " . ") + name();
+    return k;
+  }
+  std::string value(int depth) {
+    switch (depth > 6 ? pick(5) : pick(8)) {
+      case 0: return std::to_string(pick(1000)) + ".5";
+      case 1: return R"("a.b[c]{d}\"e")";
+      case 2: return "'x[y.z'";
+      case 3: return "\"\"\"\n[not.a.table]\n\"\\\"\"\\\n  x\"\"\"";
+      case 4: return "'''\n{ ]] '' ['''";
+      case 5: {
+        std::string a = "[";
+        for (int i = pick(4); i > 0; --i) a += value(depth + 1) + (pick(2) ? ",\n  " : ", ");
+        return a + "]";
+      }
+      default: {
+        std::string t = "{";
+        for (int i = pick(3); i > 0; --i) t += (t.size() > 1 ? ", " : " ") + key() + " = " + value(depth + 1);
+        return t + " }";
+      }
+    }
+  }
+  std::mt19937 rng_;
+  int names_ = 0;
+};
+
+TEST(TomlDepth, MeasuresRandomDocumentsAsTheyParse) {
+  RandomToml random(28);
+  for (int i = 0; i < 2000; ++i) {
+    const std::string text = random.document();
+    toml::table root;
+    try {
+      root = toml::parse(text);
+    } catch (const toml::parse_error& e) {
+      FAIL() << "the generator wrote invalid TOML: " << e.description() << "\n" << text;
+    }
+    ASSERT_EQ(toml_support::toml_depth(text).depth, tree_depth(root)) << text;
+  }
+}
+
+TEST(TomlDepth, NamesTheLineWhereTheDepthIsReached) {
+  const std::string text = "a = 1\n[b]\nc = 2\nd.e.f.g = 3\n";
+  const toml_support::TomlDepth d = toml_support::toml_depth(text);
+  EXPECT_EQ(d.depth, 5);
+  EXPECT_EQ(d.line, 4);
+}
+
+// Each of these overflowed toml++'s stack (SIGSEGV) at some 50 000 levels; they are refused
+// before parsing, by scene files and ramp specs alike, naming the line.
+TEST(TomlDepth, DeepDocumentsAreRefusedBeforeParsing) {
+  constexpr int kLevels = 60000;
+  const std::string documents[] = {
+      "a" + repeat(".a", kLevels) + " = 1\n",
+      "[a" + repeat(".a", kLevels) + "]\n",
+      "[[a" + repeat(".a", kLevels) + "]]\n",
+      "\n\nx = " + repeat("[", kLevels) + repeat("]", kLevels) + "\n",
+      "x = " + repeat("{a=", kLevels) + "1" + repeat("}", kLevels) + "\n",
+      "x = " + repeat("{a.b.c.d=", kLevels / 4) + "1" + repeat("}", kLevels / 4) + "\n",
+  };
+  for (const std::string& text : documents) {
+    const std::string scene = load_error([&] { parse_scene_file(text, "deep.toml"); });
+    EXPECT_NE(scene.find("deep.toml:"), std::string::npos) << scene.substr(0, 200);
+    EXPECT_NE(scene.find("nested at most 64 deep"), std::string::npos) << scene.substr(0, 200);
+    EXPECT_LT(scene.size(), 200u);
+    const std::string spec = load_error([&] { parse_ramp_spec(text, "deep.toml"); });
+    EXPECT_NE(spec.find("deep.toml:"), std::string::npos) << spec.substr(0, 200);
+    EXPECT_NE(spec.find("nested at most 64 deep"), std::string::npos) << spec.substr(0, 200);
+  }
+  // The line of the deepest point: the third.
+  EXPECT_NE(load_error([&] { parse_scene_file(documents[3], "deep.toml"); }).find("deep.toml:3:"),
+            std::string::npos);
+}
+
+TEST(TomlDepth, TheLimitItselfStillParses) {
+  const std::string at_limit = "a" + repeat(".a", toml_support::kMaxTomlDepth - 1) + " = 1\n";
+  EXPECT_EQ(toml_support::toml_depth(at_limit).depth, toml_support::kMaxTomlDepth);
+  // Parsed, then refused as a scene for its unknown key, not for its depth.
+  const std::string message = load_error([&] { parse_scene_file(at_limit, "limit.toml"); });
+  EXPECT_NE(message.find("unknown key 'a'"), std::string::npos) << message;
+  const std::string beyond = "a" + repeat(".a", toml_support::kMaxTomlDepth) + " = 1\n";
+  EXPECT_NE(load_error([&] { parse_scene_file(beyond, "limit.toml"); }).find("nested 65 deep"),
+            std::string::npos);
+}
+
