@@ -193,7 +193,7 @@ BENCHMARK(BM_Frame)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}, {0}})->ArgsProduct({{
 // with one Workspace: SceneSkips::background off (0) or on (1), the other skips on.
 void BM_Backdrop(benchmark::State& state) {
   static const SceneFile scene = load_scene_file(std::string(MODE13_ASSETS_DIR) + "/scenes/backdrop.toml");
-  static const std::vector<Mesh> meshes = [] {
+  static const SceneMeshes meshes = [] {
     Warnings warnings;
     return load_scene_file_meshes(scene, warnings);
   }();

@@ -186,3 +186,96 @@ TEST(TomlDepth, TheLimitItselfStillParses) {
             std::string::npos);
 }
 
+// 64 objects of one OBJ, spelled four ways, share one mesh (each once took its own copy:
+// gigabytes for a large file), and draw exactly what 64 meshes loaded apart draw.
+TEST(SceneMeshes, ObjectsOfOneFileShareOneMesh) {
+  mode13::testing::TempDir dir;
+  std::filesystem::create_directory(dir / "sub");
+  std::filesystem::copy_file(std::string(MODE13_SOURCE_DIR) + "/assets/l_prism.obj", dir / "prism.obj");
+  const std::string spellings[] = {"prism.obj", "./prism.obj", "sub/../prism.obj", dir / "prism.obj"};
+  std::string text = "[light]\npoint = [1, 2, 2]\n";
+  for (int k = 0; k < kMaxSceneObjects; ++k) {
+    char object[200];
+    std::snprintf(object, sizeof object, "[[object]]\nmesh = \"%s\"\nposition = [%.2f, %.2f, -9]\nangles = [%d, %d, 0]\n",
+                  spellings[k % 4].c_str(), (k % 8 - 3.5) * 1.1, (k / 8 - 3.5) * 0.8, k * 7, k * 3);
+    text += object;
+  }
+  const SceneFile scene = parse_scene_file(text, dir / "many.toml");
+  Warnings warnings;
+  const SceneMeshes shared = load_scene_file_meshes(scene, warnings);
+  ASSERT_EQ(shared.meshes.size(), 1u);
+  ASSERT_EQ(shared.size(), scene.objects.size());
+
+  SceneMeshes apart;
+  for (const SceneObject& o : scene.objects) {
+    MeshData data = load_obj(o.mesh_path, warnings);
+    fit_unit(data);
+    assign_ramps(data, default_palette(), {}, false);
+    apart.of_object.push_back(static_cast<uint32_t>(apart.meshes.size()));
+    apart.meshes.push_back(prepare_mesh(data));
+  }
+  auto frame_of = [&](const SceneMeshes& meshes) {
+    auto frame = std::make_unique<Frame>();
+    auto depth = std::make_unique<DepthBuffer>();
+    Workspace work;
+    render_scene(scene_items(scene, meshes, 3), 0, *frame, *depth, work);
+    return std::string(frame->pixels.begin(), frame->pixels.end());
+  };
+  const std::string frame = frame_of(shared);
+  EXPECT_EQ(frame, frame_of(apart));
+  EXPECT_GT(std::count_if(frame.begin(), frame.end(), [](char c) { return c != 0; }), 5000);
+}
+
+// Loaded otherwise, the same file is two meshes: flat and Gouraud (vertex normals), fitted
+// and not, whole in one ramp and by its materials.
+TEST(SceneMeshes, ObjectsLoadedOtherwiseHaveTheirOwn) {
+  const std::string obj = std::string(MODE13_SOURCE_DIR) + "/assets/colour_cube.obj";
+  const std::string base = "[[object]]\nmesh = \"" + obj + "\"\nposition = [0, 0, -5]\n";
+  const std::string variants[] = {"", "shading = \"flat\"\n", "fit = false\n", "ramp = 3\n",
+                                  "materials = { Right = 5 }\n", "shading = \"flat\"\n"};
+  std::string text;
+  for (const std::string& v : variants) text += base + v;
+  Warnings warnings;
+  const SceneMeshes meshes = load_scene_file_meshes(parse_scene_file(text, "variants.toml"), warnings);
+  EXPECT_EQ(meshes.meshes.size(), 5u);
+  EXPECT_EQ(meshes.of_object.back(), meshes.of_object[1]);  // the second flat one shares the first's
+}
+
+namespace {
+
+// A flat grid of at least `triangles` triangles, two a cell of 1000 columns, as OBJ text.
+std::string grid_obj(size_t triangles, double z) {
+  const size_t columns = 1000, rows = (triangles + 2 * columns - 1) / (2 * columns);
+  std::string text;
+  char line[96];
+  for (size_t r = 0; r <= rows; ++r) {
+    for (size_t c = 0; c <= columns; ++c) {
+      std::snprintf(line, sizeof line, "v %.3f %.3f %.1f\n", static_cast<double>(c) * 0.001,
+                    static_cast<double>(r) * 0.001, z);
+      text += line;
+    }
+  }
+  for (size_t r = 0; r < rows; ++r) {
+    for (size_t c = 0; c < columns; ++c) {
+      const size_t a = r * (columns + 1) + c + 1, b = a + 1, d = a + columns + 1, e = d + 1;
+      std::snprintf(line, sizeof line, "f %zu %zu %zu\nf %zu %zu %zu\n", a, b, e, a, e, d);
+      text += line;
+    }
+  }
+  return text;
+}
+
+}  // namespace
+
+TEST(SceneMeshes, AScenesDistinctMeshesAreBoundedInAll) {
+  mode13::testing::TempDir dir;
+  const size_t half = kMaxScenePolygons / 2 + 1;  // 502 000: two grids of 251 rows
+  dir.write("a.obj", grid_obj(half, 0));
+  dir.write("b.obj", grid_obj(half, 0.5));
+  const std::string text = "[[object]]\nmesh = \"a.obj\"\n\n[[object]]\nmesh = \"a.obj\"\nposition = [1, 0, -4]\n\n"
+                           "[[object]]\nmesh = \"b.obj\"\n";
+  Warnings warnings;
+  const std::string message = load_error([&] { load_scene_file_meshes(parse_scene_file(text, dir / "big.toml"), warnings); });
+  EXPECT_NE(message.find(dir / "big.toml:8: the scene's meshes hold " + std::to_string(2 * 502000) + " polygons"),
+            std::string::npos) << message;
+}

@@ -304,7 +304,7 @@ TEST(AutoLight, ExampleScenesPointLightsArePerVertex) {
   for (const char* name : {"several", "near_plane"}) {
     const SceneFile scene = example_scene(name);
     Warnings warnings;
-    const std::vector<Mesh> meshes = load_scene_file_meshes(scene, warnings);
+    const SceneMeshes meshes = load_scene_file_meshes(scene, warnings);
     for (SceneItem item : scene_items(scene, meshes, 0)) {
       item.params.quality.light_mode = LightMode::Auto;
       EXPECT_EQ(item.params.light.kind, LightKind::Point);
@@ -321,7 +321,7 @@ TEST(Relight, ExampleScenesDrawTheSameWithTheSkipOnAndOff) {
   for (const std::string name : kExampleScenes) {
     const SceneFile scene = example_scene(name);
     Warnings warnings;
-    const std::vector<Mesh> meshes = load_scene_file_meshes(scene, warnings);
+    const SceneMeshes meshes = load_scene_file_meshes(scene, warnings);
     for (const LightMode mode : {LightMode::PerObject, LightMode::PerVertex, LightMode::Auto}) {
       Workspace on, off;
       int reused = 0;

@@ -46,7 +46,7 @@ std::string render_items(std::span<const SceneItem> items, uint8_t background, b
 
 std::string render_frame_of(const SceneFile& scene, int frame_index, bool skips = false) {
   Warnings warnings;
-  const std::vector<Mesh> meshes = load_scene_file_meshes(scene, warnings);
+  const SceneMeshes meshes = load_scene_file_meshes(scene, warnings);
   return render_items(scene_items(scene, meshes, frame_index), static_cast<uint8_t>(scene.background), skips);
 }
 
@@ -134,7 +134,7 @@ TEST(SceneFile, BadFilesNameTheLineAndWhatWasExpected) {
 TEST(SceneFile, ALightAtAnObjectsCentreIsBadInput) {
   const SceneFile s = parse_scene_file("[light]\npoint = [0, 0, -3]\n[[object]]\nshape = \"cube\"\n", "s.toml");
   Warnings warnings;
-  const std::vector<Mesh> meshes = load_scene_file_meshes(s, warnings);
+  const SceneMeshes meshes = load_scene_file_meshes(s, warnings);
   EXPECT_THROW(scene_items(s, meshes, 0), LoadError);
 }
 
@@ -174,7 +174,7 @@ ramp = 2
 
   const SceneFile one = parse_scene_file("[[object]]\nshape = \"cube\"\n", "c.toml");
   Warnings warnings;
-  const std::vector<Mesh> meshes = load_scene_file_meshes(one, warnings);
+  const SceneMeshes meshes = load_scene_file_meshes(one, warnings);
   ASSERT_TRUE(meshes[0].closed_convex);
   EXPECT_FALSE(scene_uses_depth_test(meshes[0], DrawParams{}, 1));
   EXPECT_TRUE(scene_uses_depth_test(meshes[0], DrawParams{}, 2));
@@ -208,7 +208,7 @@ TEST(SceneRender, EveryExampleSceneDrawsEachOfItsObjects) {
     // Every object in view shows; those the analysis finds outside it (off_screen.toml has
     // two, on ramps of their own) show nothing.
     Warnings warnings;
-    const std::vector<Mesh> meshes = load_scene_file_meshes(scene, warnings);
+    const SceneMeshes meshes = load_scene_file_meshes(scene, warnings);
     const std::vector<SceneItem> items = scene_items(scene, meshes, 4);
     std::set<int> ramps;
     for (const SceneItem& item : items)
@@ -391,7 +391,7 @@ struct BackgroundRun {
 };
 BackgroundRun run_background(const SceneFile& scene, int count, bool skip) {
   Warnings warnings;
-  const std::vector<Mesh> meshes = load_scene_file_meshes(scene, warnings);
+  const SceneMeshes meshes = load_scene_file_meshes(scene, warnings);
   auto frame = std::make_unique<Frame>();
   auto depth = std::make_unique<DepthBuffer>();
   Workspace work;

@@ -52,21 +52,33 @@ struct SceneFile {
 SceneFile parse_scene_file(std::string_view text, const std::string& name);
 SceneFile load_scene_file(const std::string& path);
 
+// The polygons a scene may hold in all, counting each distinct mesh once: as many as one
+// mesh may (kMaxPolygons), so that a scene takes no more memory than its largest mesh could.
+inline constexpr size_t kMaxScenePolygons = kMaxPolygons;
+
+// The prepared meshes of a scene's objects. Objects that load the same file (or shape) the
+// same way — fit, shading's vertex normals, materials — share one mesh.
+struct SceneMeshes {
+  std::vector<Mesh> meshes;           // each distinct mesh once
+  std::vector<uint32_t> of_object;    // per object, its mesh's index in `meshes`
+  const Mesh& operator[](size_t object) const { return meshes[of_object[object]]; }
+  size_t size() const { return of_object.size(); }
+};
+
 // Loads (or builds) and prepares every object's mesh, its materials given ramps of
-// `palette` (assign_ramps); warnings are appended. LoadError (naming the scene file and the
-// object's line) when an object is beyond the pipeline's range (scene_in_range), or its
-// `materials` name a material or ramp that is not there.
-std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, const Palette& palette,
-                                         Warnings& warnings);
+// `palette` (assign_ramps), each file read once; warnings are appended. LoadError (naming
+// the scene file and the object's line) when an object is beyond the pipeline's range
+// (scene_in_range), its `materials` name a material or ramp that is not there, or the
+// scene's meshes hold more than kMaxScenePolygons polygons.
+SceneMeshes load_scene_file_meshes(const SceneFile& scene, const Palette& palette, Warnings& warnings);
 // The same with the scene's own palette (load_scene_file_palette).
-std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warnings);
+SceneMeshes load_scene_file_meshes(const SceneFile& scene, Warnings& warnings);
 
 Palette load_scene_file_palette(const SceneFile& scene);
 
 // The objects of frame `frame_index`, one per object, pointing into `meshes` (as loaded by
-// load_scene_file_meshes). LoadError for a zero sun direction or a point light at an
+// load_scene_file_meshes, for this scene). LoadError for a zero sun direction or a point light at an
 // object's centre.
-std::vector<SceneItem> scene_items(const SceneFile& scene, const std::vector<Mesh>& meshes,
-                                   int frame_index);
+std::vector<SceneItem> scene_items(const SceneFile& scene, const SceneMeshes& meshes, int frame_index);
 
 }  // namespace mode13

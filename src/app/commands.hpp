@@ -85,7 +85,7 @@ class FrameSource {
   const SceneOptions& options_;
   bool from_file_ = false;
   SceneFile file_;
-  std::vector<Mesh> meshes_;
+  SceneMeshes meshes_;  // a scene file's, or the one object's
   std::vector<MaterialRamp> material_ramps_;  // the one object's (not a scene file's)
   Palette palette_;
 };

@@ -145,7 +145,8 @@ FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_p
     scene_items(file_, meshes_, 0);  // a bad light fails here, before anything is drawn
   } else {
     palette_ = load_scene_palette(options);
-    meshes_.push_back(load_scene_mesh(options, palette_, warnings, &material_ramps_));
+    meshes_.meshes.push_back(load_scene_mesh(options, palette_, warnings, &material_ramps_));
+    meshes_.of_object = {0};
   }
 }
 

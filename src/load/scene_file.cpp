@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+
+#include <sys/stat.h>
 
 #include "mode13/files.hpp"
 #include "mode13/obj.hpp"
@@ -223,43 +226,82 @@ SceneFile parse_scene_file(std::string_view text, const std::string& name) {
 
 SceneFile load_scene_file(const std::string& path) { return parse_scene_file(read_file(path), path); }
 
-std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, const Palette& palette,
-                                         Warnings& warnings) {
-  std::vector<Mesh> meshes;
-  meshes.reserve(scene.objects.size());
-  for (const SceneObject& o : scene.objects) {
-    MeshData data;
-    if (o.mesh_path.empty()) {
-      data = builtin_shape(o.shape);
-    } else {
-      data = load_obj(o.mesh_path, warnings);
-      if (o.fit) fit_unit(data);
-    }
-    try {
-      assign_ramps(data, palette, o.materials, o.ramp_given);
-    } catch (const std::invalid_argument& e) {
-      std::string what = e.what();
-      if (what.rfind("--material ", 0) == 0) what = "materials: " + what.substr(what.find(": ") + 2);
-      fail(scene.source, o.materials_line, what);
-    }
-    Mesh mesh = prepare_mesh(data, {.vertex_normals = o.shading == Shading::Gouraud});
-    DrawParams params;
-    params.position = Vec3Pos{pos_from_units(o.position[0]), pos_from_units(o.position[1]),
-                              pos_from_units(o.position[2])};
-    if (!scene_in_range(mesh, params)) {
-      char message[200];
-      std::snprintf(message, sizeof message,
-                    "mesh radius %.6g at this position reaches beyond %.0f units from the camera "
-                    "(expected radius + |coordinate| at most that; scale the mesh down or drop fit = false)",
-                    static_cast<double>(mesh.radius) / kPosOne, static_cast<double>(kMaxCoord) / kPosOne);
-      fail(scene.source, o.line, message);
-    }
-    meshes.push_back(std::move(mesh));
-  }
-  return meshes;
+namespace {
+
+// What makes two objects' meshes the same: the file (by device and inode, however it is
+// spelled) or the shape, and how it is loaded.
+struct MeshKey {
+  std::string source;  // "shape:NAME", "file:DEV:INODE", or the path when it cannot be stat'ed
+  bool fit = true;
+  bool vertex_normals = true;
+  bool ramp_given = false;
+  std::vector<std::pair<std::string, std::string>> materials;
+  friend bool operator==(const MeshKey&, const MeshKey&) = default;
+};
+
+std::string source_of(const SceneObject& o) {
+  if (o.mesh_path.empty()) return "shape:" + o.shape;
+  struct stat st {};
+  if (::stat(o.mesh_path.c_str(), &st) != 0) return "path:" + o.mesh_path;  // load_obj says why
+  return "file:" + std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
 }
 
-std::vector<Mesh> load_scene_file_meshes(const SceneFile& scene, Warnings& warnings) {
+// The object must fit in the pipeline's range at its place, its mesh's radius and all.
+void check_in_range(const SceneFile& scene, const SceneObject& o, const Mesh& mesh) {
+  DrawParams params;
+  params.position = Vec3Pos{pos_from_units(o.position[0]), pos_from_units(o.position[1]),
+                            pos_from_units(o.position[2])};
+  if (scene_in_range(mesh, params)) return;
+  char message[200];
+  std::snprintf(message, sizeof message,
+                "mesh radius %.6g at this position reaches beyond %.0f units from the camera "
+                "(expected radius + |coordinate| at most that; scale the mesh down or drop fit = false)",
+                static_cast<double>(mesh.radius) / kPosOne, static_cast<double>(kMaxCoord) / kPosOne);
+  fail(scene.source, o.line, message);
+}
+
+}  // namespace
+
+SceneMeshes load_scene_file_meshes(const SceneFile& scene, const Palette& palette, Warnings& warnings) {
+  SceneMeshes out;
+  std::vector<MeshKey> keys;               // of out.meshes
+  std::map<std::string, MeshData> loaded;  // each file read once, before fitting
+  size_t polygons = 0;
+  for (const SceneObject& o : scene.objects) {
+    MeshKey key{source_of(o), o.fit, o.shading == Shading::Gouraud, o.ramp_given, {}};
+    for (const MaterialChoice& m : o.materials) key.materials.emplace_back(m.material, m.ramp);
+    size_t index = static_cast<size_t>(std::find(keys.begin(), keys.end(), key) - keys.begin());
+    if (index == keys.size()) {
+      auto file = loaded.find(key.source);
+      if (file == loaded.end()) {
+        MeshData read = o.mesh_path.empty() ? builtin_shape(o.shape) : load_obj(o.mesh_path, warnings);
+        file = loaded.emplace(key.source, std::move(read)).first;
+      }
+      MeshData data = file->second;
+      if (!o.mesh_path.empty() && o.fit) fit_unit(data);
+      try {
+        assign_ramps(data, palette, o.materials, o.ramp_given);
+      } catch (const std::invalid_argument& e) {
+        std::string what = e.what();
+        if (what.rfind("--material ", 0) == 0) what = "materials: " + what.substr(what.find(": ") + 2);
+        fail(scene.source, o.materials_line, what);
+      }
+      out.meshes.push_back(prepare_mesh(data, {.vertex_normals = o.shading == Shading::Gouraud}));
+      keys.push_back(std::move(key));
+      polygons += out.meshes.back().polygons.size();
+      if (polygons > kMaxScenePolygons) {
+        fail(scene.source, o.line,
+             "the scene's meshes hold " + std::to_string(polygons) + " polygons with this object's (expected at most " +
+                 std::to_string(kMaxScenePolygons) + " in all; objects of one mesh count it once)");
+      }
+    }
+    out.of_object.push_back(static_cast<uint32_t>(index));
+    check_in_range(scene, o, out.meshes[index]);
+  }
+  return out;
+}
+
+SceneMeshes load_scene_file_meshes(const SceneFile& scene, Warnings& warnings) {
   return load_scene_file_meshes(scene, load_scene_file_palette(scene), warnings);
 }
 
@@ -267,8 +309,7 @@ Palette load_scene_file_palette(const SceneFile& scene) {
   return scene.palette_path.empty() ? default_palette() : load_palette(scene.palette_path);
 }
 
-std::vector<SceneItem> scene_items(const SceneFile& scene, const std::vector<Mesh>& meshes,
-                                   int frame_index) {
+std::vector<SceneItem> scene_items(const SceneFile& scene, const SceneMeshes& meshes, int frame_index) {
   Light light;
   light.kind = scene.light_kind;
   const auto [x, y, z] = scene.light;
