@@ -14,6 +14,8 @@
 #include "mode13/palette.hpp"
 #include "mode13/pipeline.hpp"
 #include "mode13/prepare.hpp"
+#include "mode13/ramp_spec.hpp"
+#include "mode13/scene_file.hpp"
 #include "mode13/scene.hpp"
 #include "mode13/shapes.hpp"
 
@@ -198,6 +200,56 @@ void vec3(const uint8_t* data, size_t size) {
   } catch (const LoadError& e) {
     expect_named(e, "cube");
   }
+}
+
+void scene(const uint8_t* data, size_t size) {
+  const std::string name = "fuzz.toml";
+  SceneFile file;
+  try {
+    file = parse_scene_file(std::string_view(reinterpret_cast<const char*>(data), size), name);
+  } catch (const LoadError& e) {
+    expect_named(e, name + ":");
+    return;
+  }
+  if (file.objects.empty() || file.objects.size() > static_cast<size_t>(kMaxSceneObjects))
+    broken(std::to_string(file.objects.size()) + " objects accepted");
+  // Files named in the scene are not the fuzzer's to open: only built-in shapes are drawn.
+  if (!file.palette_path.empty()) return;
+  for (const SceneObject& o : file.objects)
+    if (!o.mesh_path.empty()) return;
+  Warnings warnings;
+  try {
+    const SceneMeshes meshes = load_scene_file_meshes(file, default_palette(), warnings);
+    const int frame_index = static_cast<int>(hash(data, size) % 1000);
+    const std::vector<SceneItem> items = scene_items(file, meshes, frame_index);
+    Target& t = target();
+    render_scene(items, static_cast<uint8_t>(file.background), t.frame, t.depth, t.work);
+    for (size_t i = 0; i < kFence; ++i)
+      if (t.before[i] != kCanary || t.after[i] != kCanary) broken("write outside the frame");
+  } catch (const LoadError& e) {
+    expect_named(e, name + ":");
+  }
+}
+
+void ramp_spec(const uint8_t* data, size_t size) {
+  const std::string name = "fuzz.toml";
+  RampSpec spec;
+  try {
+    spec = parse_ramp_spec(std::string_view(reinterpret_cast<const char*>(data), size), name);
+  } catch (const LoadError& e) {
+    expect_named(e, name + ":");
+    return;
+  }
+  if (spec.ramps.size() != static_cast<size_t>(kRamps)) broken("a spec of " + std::to_string(spec.ramps.size()) + " ramps");
+  const Palette built = build_palette(spec);
+  // What is written reads back as the same spec, and builds the same palette.
+  RampSpec again;
+  try {
+    again = parse_ramp_spec(format_ramp_spec(spec), "again.toml");
+  } catch (const LoadError& e) {
+    broken(std::string("a spec read does not read back once written: ") + e.what());
+  }
+  if (build_palette(again).colors != built.colors) broken("a spec written and read back builds another palette");
 }
 
 }  // namespace mode13::fuzz

@@ -27,4 +27,11 @@ void palette(const uint8_t* data, size_t size);
 // distance within the command line's ranges, then a frame of the cube.
 void vec3(const uint8_t* data, size_t size);
 
+// parse_scene_file; a scene of built-in shapes only is loaded and its frame drawn.
+void scene(const uint8_t* data, size_t size);
+
+// parse_ramp_spec and build_palette; a spec read must write, read back and build the same
+// palette.
+void ramp_spec(const uint8_t* data, size_t size);
+
 }  // namespace mode13::fuzz

@@ -35,3 +35,5 @@ TEST(FuzzCorpus, Obj) { EXPECT_GT(replay("obj", mode13::fuzz::obj), 10); }
 TEST(FuzzCorpus, Mtl) { EXPECT_GT(replay("mtl", mode13::fuzz::mtl), 5); }
 TEST(FuzzCorpus, Palette) { EXPECT_GT(replay("palette", mode13::fuzz::palette), 5); }
 TEST(FuzzCorpus, Vec3) { EXPECT_GT(replay("vec3", mode13::fuzz::vec3), 5); }
+TEST(FuzzCorpus, Scene) { EXPECT_GT(replay("scene", mode13::fuzz::scene), 5); }
+TEST(FuzzCorpus, RampSpec) { EXPECT_GT(replay("ramp_spec", mode13::fuzz::ramp_spec), 5); }
