@@ -2,16 +2,20 @@
 // refused early with FILE:LINE, or loaded right, within bounds written in docs/limits.md.
 #include <gtest/gtest.h>
 
+#include <strings.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
 
 #include "mode13/materials.hpp"
 #include "mode13/obj.hpp"
+#include "mode13/palette.hpp"
 #include "mode13/prepare.hpp"
 #include "mode13/ramp_spec.hpp"
 #include "mode13/scene_file.hpp"
@@ -278,4 +282,131 @@ TEST(SceneMeshes, AScenesDistinctMeshesAreBoundedInAll) {
   const std::string message = load_error([&] { load_scene_file_meshes(parse_scene_file(text, dir / "big.toml"), warnings); });
   EXPECT_NE(message.find(dir / "big.toml:8: the scene's meshes hold " + std::to_string(2 * 502000) + " polygons"),
             std::string::npos) << message;
+}
+
+namespace {
+
+// spec_from_materials' merging as it is specified: every pair searched each time (the O(N^3)
+// form it once had), ties to the first pair in order. Returns each group's member names.
+std::vector<std::vector<std::string>> merged_by_search(const std::vector<MaterialData>& materials) {
+  struct Group {
+    std::vector<std::string> names;
+    Vec3d linear;
+  };
+  std::vector<Group> groups;
+  for (const MaterialData& m : materials) groups.push_back({{m.name}, m.kd});
+  const auto d2 = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+  };
+  while (groups.size() > static_cast<size_t>(kRamps)) {
+    size_t a = 0, b = 1;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < groups.size(); ++i)
+      for (size_t j = i + 1; j < groups.size(); ++j) {
+        const double d = d2(oklab_from_linear(groups[i].linear), oklab_from_linear(groups[j].linear));
+        if (d < best) best = d, a = i, b = j;
+      }
+    const double na = static_cast<double>(groups[a].names.size()), nb = static_cast<double>(groups[b].names.size());
+    for (int c = 0; c < 3; ++c) groups[a].linear[c] = (groups[a].linear[c] * na + groups[b].linear[c] * nb) / (na + nb);
+    groups[a].names.insert(groups[a].names.end(), groups[b].names.begin(), groups[b].names.end());
+    groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(b));
+  }
+  std::vector<std::vector<std::string>> out;
+  for (const Group& g : groups) out.push_back(g.names);
+  return out;
+}
+
+MeshData mesh_of_materials(const std::vector<MaterialData>& materials) {
+  MeshData mesh;
+  mesh.source = "many.obj";
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  mesh.materials = materials;
+  for (size_t k = 0; k < materials.size(); ++k)
+    mesh.polygons.push_back({{0, 1, 2}, static_cast<int>(k + 1), static_cast<int32_t>(k)});
+  return mesh;
+}
+
+// The merged groups as spec_from_materials reports them: one line of `merged` per group of
+// more than one ("materials A, B share ramp …"), the rest alone.
+std::vector<std::string> reported_groups(const Warnings& merged) {
+  std::vector<std::string> out;
+  for (const std::string& line : merged) out.push_back(line.substr(0, line.find(" share ramp")));
+  return out;
+}
+
+}  // namespace
+
+TEST(FromObj, MergesTheNearestColoursAsSearchingEveryPairDoes) {
+  std::mt19937 rng(2028);
+  for (int round = 0; round < 40; ++round) {
+    // Colours on a coarse grid (so that many pairs tie) or anywhere.
+    const bool coarse = round % 2 == 0;
+    const int count = 17 + static_cast<int>(rng() % 90);
+    std::vector<MaterialData> materials;
+    for (int k = 0; k < count; ++k) {
+      Vec3d kd;
+      for (double& c : kd) c = coarse ? static_cast<double>(rng() % 4) / 3 : static_cast<double>(rng() % 1000) / 999;
+      materials.push_back({"m" + std::to_string(k), kd, "many.mtl", k + 1});
+    }
+    Warnings merged;
+    spec_from_materials(mesh_of_materials(materials), merged);
+    std::vector<std::string> expected;
+    for (const auto& group : merged_by_search(materials)) {
+      if (group.size() < 2) continue;
+      std::string names;
+      for (const std::string& n : group) names += (names.empty() ? "" : ", ") + n;
+      expected.push_back("materials " + names);
+    }
+    ASSERT_EQ(reported_groups(merged), expected) << "round " << round;
+  }
+}
+
+// 2000 materials took over a minute when every pair was searched at every merge.
+TEST(FromObj, TwoThousandMaterialsMergeIntoSixteenRamps) {
+  std::vector<MaterialData> materials;
+  for (int k = 0; k < 2000; ++k)
+    materials.push_back({"m" + std::to_string(k), {(k % 13) / 12.0, (k % 7) / 6.0, (k % 101) / 100.0}, "many.mtl", k + 1});
+  Warnings merged;
+  const RampSpec spec = spec_from_materials(mesh_of_materials(materials), merged);
+  EXPECT_EQ(spec.ramps.size(), 16u);
+  size_t members = 0;
+  for (const std::string& line : merged) members += std::count(line.begin(), line.begin() + line.find(" share"), ',') + 1;
+  EXPECT_GE(members, 2000u - 15);
+}
+
+TEST(RampNames, MadeFromAnyTextTheyAreValidAndUnique) {
+  EXPECT_EQ(ramp_name_from("red", {}, "x"), "red");
+  EXPECT_EQ(ramp_name_from("caf\xE9", {}, "x"), "caf\xC3\xA9");          // Latin-1 é as UTF-8
+  EXPECT_EQ(ramp_name_from("a\tb\x01" "c", {}, "x"), "a b c");           // control characters
+  EXPECT_EQ(ramp_name_from("", {}, "ramp 3"), "ramp 3");
+  const std::string long_name = std::string(31, 'a') + "\xC3\xA9";  // é would end at byte 33
+  EXPECT_EQ(ramp_name_from(long_name, {}, "x"), std::string(31, 'a'));
+  const std::vector<std::string> taken = {"Red", "red 2"};
+  EXPECT_EQ(ramp_name_from("RED", taken, "x"), "RED 3");
+  const std::vector<std::string> full = {std::string(32, 'Z')};
+  EXPECT_EQ(ramp_name_from(std::string(32, 'z'), full, "x"), std::string(30, 'z') + " 2");
+  // Random bytes, and names that collide: always valid, never one taken.
+  std::mt19937 rng(28);
+  std::vector<std::string> names;
+  for (int i = 0; i < 3000; ++i) {
+    std::string text(rng() % 48, '\0');
+    for (char& c : text) c = static_cast<char>(i % 3 == 0 ? 'a' + rng() % 2 : rng());
+    const std::string name = ramp_name_from(text, names, "ramp");
+    ASSERT_TRUE(is_ramp_name(name)) << name;
+    for (const std::string& t : names) ASSERT_FALSE(strcasecmp(t.c_str(), name.c_str()) == 0) << name;
+    if (names.size() < 200) names.push_back(name);
+  }
+}
+
+// What palette convert writes from a .gpl of awkward colour names, palette check reads.
+TEST(RampNames, ASpecWrittenFromAnyPaletteReadsBack) {
+  std::string gpl = "GIMP Palette\nName: awkward\n#\n";
+  const char* const names[] = {"ramp 5", "", "caf\xE9", "tab\there", "\x01\x02", "ramp 5",
+                               "ramp 1", "\xE2\x82", "", "RAMP 5", "x", "y", "z", "w", "v", "u"};
+  for (int i = 0; i < 256; ++i) gpl += "0 0 " + std::to_string(i) + " " + (i % 16 == 0 ? names[i / 16] : "") + "\n";
+  const Palette palette = parse_palette(gpl, "awkward.gpl");
+  const RampSpec spec = spec_from_palette(palette);
+  const RampSpec again = parse_ramp_spec(format_ramp_spec(spec), "again.toml");
+  EXPECT_EQ(again, spec);
+  EXPECT_EQ(build_palette(again).colors, palette.colors);
 }

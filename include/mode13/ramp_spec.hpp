@@ -21,6 +21,7 @@
 //   Errors are LoadError "file:line: what (expected what)"; unknown keys are errors.
 #include <array>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,6 +74,17 @@ std::string format_ramp_spec(const RampSpec& spec);
 
 // A spec of `shades` ramps that builds exactly `palette`.
 RampSpec spec_from_palette(const Palette& palette);
+
+// A ramp's name: 1 to kMaxRampNameBytes bytes of UTF-8, no control character (so one line).
+inline constexpr size_t kMaxRampNameBytes = 32;
+bool is_ramp_name(std::string_view name);
+
+// A ramp name made from any text (a .gpl colour's name, a material's): bytes that are not
+// UTF-8 read as Latin-1, control characters as spaces, cut to kMaxRampNameBytes at the end of
+// a character; `fallback` (itself made so) when nothing is left; while it equals one of
+// `taken` but for case, " 2", " 3" … in place of its last characters. is_ramp_name holds.
+std::string ramp_name_from(std::string_view text, std::span<const std::string> taken,
+                           std::string_view fallback);
 
 // True for a name ending in ".toml", or text that is not a .gpl or JASC-PAL (by its first
 // line) and declares a [[ramp]] table.

@@ -45,18 +45,68 @@ int ramp_named(const Palette& palette, std::string_view name) {
   return -1;
 }
 
-// A ramp name for a material: its first 32 characters on one line, made unique (a spec's
-// names are) by a number where one before took it.
-std::string unique_name(const std::string& material, const std::vector<std::string>& taken) {
-  std::string base = material.substr(0, 32);
-  std::replace_if(base.begin(), base.end(), [](char c) { return c == '\t' || c == '\r' || c == '\n'; }, ' ');
-  std::string name = base;
-  for (int n = 2;; ++n) {
-    if (std::none_of(taken.begin(), taken.end(), [&](const std::string& t) { return same_name(t, name); }))
-      return name;
-    const std::string suffix = " " + std::to_string(n);
-    name = base.substr(0, 32 - suffix.size()) + suffix;
+// Materials merged into one ramp.
+struct Group {
+  std::vector<const MaterialData*> members;
+  Vec3d linear;  // the mean Kd
+};
+
+// Merges the two groups whose colours are nearest (OKLab), again and again, until `count`
+// are left: the lower-placed group takes the other's members and their mean colour, and ties
+// go to the pair first in order (the lower first index, then the lower second).
+//
+// Each live group keeps its nearest among those after it; a merge changes only the merged
+// group's distances, so only the rows that pointed at either of the two are searched again —
+// the same merges as searching all pairs each time, in about N^2 rather than N^3 (2000
+// materials once took a minute).
+void merge_nearest(std::vector<Group>& groups, size_t count) {
+  const size_t n = groups.size();
+  if (n <= count) return;
+  constexpr size_t kNone = SIZE_MAX;
+  std::vector<std::array<double, 3>> lab(n);
+  for (size_t i = 0; i < n; ++i) lab[i] = oklab_from_linear(groups[i].linear);
+  std::vector<bool> live(n, true);
+  struct Nearest {
+    double d = std::numeric_limits<double>::infinity();
+    size_t j = kNone;
+  };
+  std::vector<Nearest> nearest(n);
+  const auto search = [&](size_t i) {
+    nearest[i] = {};
+    for (size_t j = i + 1; j < n; ++j) {
+      if (!live[j]) continue;
+      const double d = distance2(lab[i], lab[j]);
+      if (d < nearest[i].d) nearest[i] = {d, j};
+    }
+  };
+  for (size_t i = 0; i < n; ++i) search(i);
+  for (size_t left = n; left > count; --left) {
+    size_t a = kNone;
+    for (size_t i = 0; i < n; ++i)
+      if (live[i] && nearest[i].j != kNone && (a == kNone || nearest[i].d < nearest[a].d)) a = i;
+    const size_t b = nearest[a].j;
+    Group& into = groups[a];
+    const double na = static_cast<double>(into.members.size()), nb = static_cast<double>(groups[b].members.size());
+    for (int c = 0; c < 3; ++c) into.linear[c] = (into.linear[c] * na + groups[b].linear[c] * nb) / (na + nb);
+    into.members.insert(into.members.end(), groups[b].members.begin(), groups[b].members.end());
+    live[b] = false;
+    lab[a] = oklab_from_linear(into.linear);
+    search(a);
+    for (size_t i = 0; i < a; ++i) {
+      if (!live[i]) continue;
+      if (nearest[i].j == a || nearest[i].j == b) {
+        search(i);
+      } else if (const double d = distance2(lab[i], lab[a]); d < nearest[i].d || (d == nearest[i].d && a < nearest[i].j)) {
+        nearest[i] = {d, a};
+      }
+    }
+    for (size_t i = a + 1; i < b; ++i)
+      if (live[i] && nearest[i].j == b) search(i);
   }
+  std::vector<Group> kept;
+  for (size_t i = 0; i < n; ++i)
+    if (live[i]) kept.push_back(std::move(groups[i]));
+  groups = std::move(kept);
 }
 
 }  // namespace
@@ -151,35 +201,18 @@ RampSpec spec_from_materials(const MeshData& mesh, Warnings& merged) {
   for (const PolygonData& p : mesh.polygons)
     if (p.material >= 0 && static_cast<size_t>(p.material) < used.size()) used[p.material] = true;
   if (std::find(used.begin(), used.end(), true) == used.end()) used.assign(used.size(), true);
-  struct Group {
-    std::vector<const MaterialData*> members;
-    Vec3d linear;  // the mean Kd
-  };
   std::vector<Group> groups;
   for (size_t k = 0; k < mesh.materials.size(); ++k)
     if (used[k]) groups.push_back({{&mesh.materials[k]}, mesh.materials[k].kd});
   if (groups.empty())
     throw LoadError(mesh.source + ": no materials (expected mtllib and newmtl with Kd to make ramps from)");
-  while (groups.size() > static_cast<size_t>(kRamps)) {
-    size_t a = 0, b = 1;
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t i = 0; i < groups.size(); ++i)
-      for (size_t j = i + 1; j < groups.size(); ++j) {
-        const double d = distance2(oklab_from_linear(groups[i].linear), oklab_from_linear(groups[j].linear));
-        if (d < best) best = d, a = i, b = j;
-      }
-    Group& into = groups[a];
-    const double na = static_cast<double>(into.members.size()), nb = static_cast<double>(groups[b].members.size());
-    for (int c = 0; c < 3; ++c) into.linear[c] = (into.linear[c] * na + groups[b].linear[c] * nb) / (na + nb);
-    into.members.insert(into.members.end(), groups[b].members.begin(), groups[b].members.end());
-    groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(b));
-  }
+  merge_nearest(groups, kRamps);
   RampSpec spec = default_ramp_spec();
   std::vector<std::string> taken;
   for (size_t g = 0; g < groups.size(); ++g) {
     const int slot = static_cast<int>((g + 1) % kRamps);  // 1..15, then 0
     RampDef ramp;
-    ramp.name = unique_name(groups[g].members.front()->name, taken);
+    ramp.name = ramp_name_from(groups[g].members.front()->name, taken, "material");
     ramp.form = RampForm::Base;
     auto byte = [](double linear) {
       return static_cast<uint8_t>(std::lround(255 * linear_to_srgb(std::clamp(linear, 0.0, 1.0))));

@@ -4,6 +4,7 @@
 
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -152,11 +153,8 @@ struct Reader {
     if (!node.is_number()) bad(node, std::string(key) + " is " + type_name(node) + range);
     const double v = node.is_integer() ? static_cast<double>(node.as_integer()->get())
                                        : node.as_floating_point()->get();
-    if (!std::isfinite(v) || v > hi || v < lo || (open_lo && v == lo)) {
-      char text[48];
-      std::snprintf(text, sizeof text, "%g", v);
-      bad(node, std::string(key) + " " + text + " is out of range" + range);
-    }
+    if (!std::isfinite(v) || v > hi || v < lo || (open_lo && v == lo))
+      bad(node, std::string(key) + " " + toml_support::shortest_text(v) + " is out of range" + range);
     return v;
   }
 
@@ -214,8 +212,8 @@ struct Reader {
     if (!name) fail(file, line, "ramp " + std::to_string(index) + " has no name (expected name = \"...\")");
     if (!name->is_string()) bad(*name, "ramp name is " + type_name(*name) + " (expected a string)");
     r.name = name->as_string()->get();
-    if (r.name.empty() || r.name.size() > 32 || r.name.find_first_of("\n\r\t") != std::string::npos)
-      bad(*name, "bad ramp name (expected 1 to 32 characters on one line)");
+    if (!is_ramp_name(r.name))
+      bad(*name, "bad ramp name (expected 1 to 32 bytes on one line, no control characters)");
     const std::string which = "ramp '" + r.name + "'";
     if (shades) {
       if (dark || lit || base || floor) bad(*shades, which + " mixes shades with other colour keys" + forms);
@@ -252,23 +250,34 @@ std::string hex(Rgb c) {
   return s;
 }
 
-// Shortest text that reads back as the same double.
+// A double as TOML text: the shortest that reads back as it, kept a float.
 std::string number_text(double v) {
-  char s[32];
-#if !defined(__cpp_lib_to_chars)
-  // libc++ 14 (the browser build's) has no floating-point to_chars: the fewest %g digits
-  // that read back as v, the same text for the values a spec holds.
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(s, sizeof s, "%.*g", digits, v);
-    if (std::strtod(s, nullptr) == v) break;
-  }
-  std::string t(s);
-#else
-  const auto end = std::to_chars(s, s + sizeof s, v).ptr;
-  std::string t(s, end);
-#endif
-  if (t.find_first_of(".e") == std::string::npos) t += ".0";  // TOML: keep it a float
+  std::string t = toml_support::shortest_text(v);
+  if (t.find_first_of(".e") == std::string::npos) t += ".0";
   return t;
+}
+
+// The length of the UTF-8 character `text` starts with (1..4), or 0 when it does not start
+// with one (a stray continuation byte, an overlong form, a surrogate, beyond U+10FFFF, cut).
+size_t utf8_length(std::string_view text) {
+  const auto byte = [&](size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0u; };
+  const unsigned c = byte(0);
+  if (c < 0x80) return 1;
+  const size_t n = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : c >= 0xC2 ? 2 : 0;
+  if (n == 0 || c > 0xF4) return 0;
+  for (size_t i = 1; i < n; ++i)
+    if ((byte(i) & 0xC0) != 0x80) return 0;
+  const unsigned second = byte(1);
+  if ((c == 0xE0 && second < 0xA0) || (c == 0xED && second >= 0xA0) || (c == 0xF0 && second < 0x90) ||
+      (c == 0xF4 && second >= 0x90))
+    return 0;
+  return n;
+}
+
+bool same_text_but_case(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
 }
 
 std::string quoted(const std::string& s) {
@@ -378,18 +387,67 @@ std::string format_ramp_spec(const RampSpec& spec) {
 
 RampSpec spec_from_palette(const Palette& palette) {
   RampSpec spec;
-  std::set<std::string> names;
+  std::vector<std::string> names;
   for (int r = 0; r < kRamps; ++r) {
     RampDef d;
     d.form = RampForm::Shades;
-    d.name = palette.ramp_names[r].empty() ? "ramp " + std::to_string(r) : palette.ramp_names[r];
-    if (d.name.size() > 32) d.name.resize(32);
-    if (!names.insert(d.name).second) d.name = "ramp " + std::to_string(r);  // keep names unique
-    names.insert(d.name);
+    // Its own name, or where that is taken "ramp R" (made unique too).
+    const std::string fallback = "ramp " + std::to_string(r);
+    d.name = ramp_name_from(palette.ramp_names[r], {}, fallback);
+    if (std::any_of(names.begin(), names.end(), [&](const std::string& t) { return same_text_but_case(t, d.name); }))
+      d.name = ramp_name_from(fallback, names, fallback);
+    names.push_back(d.name);
     for (int s = 0; s < kShadesPerRamp; ++s) d.shades[s] = palette.colors[palette_index(r, s)];
     spec.ramps.push_back(d);
   }
   return spec;
+}
+
+bool is_ramp_name(std::string_view name) {
+  if (name.empty() || name.size() > kMaxRampNameBytes) return false;
+  for (size_t i = 0; i < name.size();) {
+    const size_t n = utf8_length(name.substr(i));
+    if (n == 0 || (n == 1 && (static_cast<unsigned char>(name[i]) < 0x20 || name[i] == 0x7f))) return false;
+    i += n;
+  }
+  return true;
+}
+
+std::string ramp_name_from(std::string_view text, std::span<const std::string> taken,
+                           std::string_view fallback) {
+  // As UTF-8, a character at a time; each character's end, to cut at.
+  std::string name;
+  std::vector<size_t> ends;
+  for (size_t i = 0; i < text.size();) {
+    size_t n = utf8_length(text.substr(i));
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    std::string character;
+    if (n == 0) {  // not UTF-8: the byte as Latin-1
+      character = {static_cast<char>(0xC0 | (c >> 6)), static_cast<char>(0x80 | (c & 0x3F))};
+      n = 1;
+    } else if (n == 1 && (c < 0x20 || c == 0x7f)) {
+      character = " ";
+    } else {
+      character = std::string(text.substr(i, n));
+    }
+    if (name.size() + character.size() > kMaxRampNameBytes) break;
+    name += character;
+    ends.push_back(name.size());
+    i += n;
+  }
+  if (name.empty()) return fallback.empty() ? "ramp" : ramp_name_from(fallback, taken, {});
+  const auto is_taken = [&](const std::string& candidate) {
+    return std::any_of(taken.begin(), taken.end(), [&](const std::string& t) { return same_text_but_case(t, candidate); });
+  };
+  std::string unique = name;
+  for (int number = 2; is_taken(unique); ++number) {
+    const std::string suffix = " " + std::to_string(number);
+    size_t keep = 0;  // the most whole characters that leave room for the suffix
+    for (size_t end : ends)
+      if (end + suffix.size() <= kMaxRampNameBytes) keep = end;
+    unique = name.substr(0, keep) + suffix;
+  }
+  return unique;
 }
 
 bool is_ramp_spec(std::string_view text, const std::string& name) {

@@ -31,11 +31,7 @@ using toml_support::line_of;
 using toml_support::type_name;
 
 
-std::string number_text(double v) {
-  char text[48];
-  std::snprintf(text, sizeof text, "%g", v);
-  return text;
-}
+using toml_support::shortest_text;
 
 struct Reader {
   const std::string& file;
@@ -46,13 +42,13 @@ struct Reader {
   }
 
   double number(const toml::node& node, const std::string& what, double limit) const {
-    const std::string expected = " (expected a number from " + number_text(-limit) + " to " +
-                                 number_text(limit) + ")";
+    const std::string expected = " (expected a number from " + shortest_text(-limit) + " to " +
+                                 shortest_text(limit) + ")";
     if (!node.is_number()) bad(node, what + " is " + type_name(node) + expected);
     const double v = node.is_integer() ? static_cast<double>(node.as_integer()->get())
                                        : node.as_floating_point()->get();
     if (!std::isfinite(v) || std::abs(v) > limit)
-      bad(node, what + " " + number_text(v) + " is out of range" + expected);
+      bad(node, what + " " + shortest_text(v) + " is out of range" + expected);
     return v;
   }
 
@@ -75,9 +71,14 @@ struct Reader {
     return static_cast<int>(v);
   }
 
+  // A string without control characters: a NUL would cut a file name short where it is
+  // opened, and the rest would be silently ignored.
   std::string string(const toml::node& node, const std::string& what, const std::string& expected) const {
     const auto* s = node.as_string();
     if (!s) bad(node, what + " is " + type_name(node) + " (expected " + expected + ")");
+    for (unsigned char c : s->get())
+      if (c < 0x20 || c == 0x7f)
+        bad(node, what + " holds control character " + std::to_string(c) + " (expected " + expected + ")");
     return s->get();
   }
 

@@ -1,5 +1,5 @@
-// toml_support.cpp — toml_depth (toml_support.hpp): a TOML document's nesting, measured by
-// one pass over its characters, without recursion, before toml++ parses it.
+// toml_support.cpp — toml_depth and shortest_text (toml_support.hpp). toml_depth measures a
+// TOML document's nesting in one pass over its characters, without recursion, before toml++.
 //
 // What nests: a key's dotted parts (`a.b.c = 1` puts the value 3 deep), a header's parts
 // (`[a.b]` puts its keys 2 deep; `[[a.b]]`, an element of an array of tables, 3), and every
@@ -9,6 +9,9 @@
 // it reads like TOML, and toml++ refuses it at or before the point where the two part.
 #include "toml_support.hpp"
 
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 namespace mode13::toml_support {
@@ -147,5 +150,20 @@ class DepthReader {
 }  // namespace
 
 TomlDepth toml_depth(std::string_view text) { return DepthReader(text).read(); }
+
+std::string shortest_text(double v) {
+  char s[32];
+#if !defined(__cpp_lib_to_chars)
+  // libc++ 14 (the browser build's) has no floating-point to_chars: the fewest %g digits
+  // that read back as v.
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(s, sizeof s, "%.*g", digits, v);
+    if (std::strtod(s, nullptr) == v) break;
+  }
+  return s;
+#else
+  return std::string(s, std::to_chars(s, s + sizeof s, v).ptr);
+#endif
+}
 
 }  // namespace mode13::toml_support

@@ -31,6 +31,10 @@ inline std::string type_name(const toml::node& node) {
   }
 }
 
+// The shortest text that reads back as `v`, so that a value just out of range never reads
+// as the limit (360.0001, not 360).
+std::string shortest_text(double v);
+
 // The number of lines of the text: where a message about something missing points.
 inline int count_lines(std::string_view text) {
   const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n'));
