@@ -410,3 +410,173 @@ TEST(RampNames, ASpecWrittenFromAnyPaletteReadsBack) {
   EXPECT_EQ(again, spec);
   EXPECT_EQ(build_palette(again).colors, palette.colors);
 }
+
+// A UTF-8 byte order mark before the first record silently dropped the first vertex.
+TEST(ObjLimits, AByteOrderMarkIsSkipped) {
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nmtllib m.mtl\nusemtl A\nf 1 2 3\n";
+  const MtlReader read_mtl = [](const std::string&) {
+    return MtlText{true, "m.mtl", "\xEF\xBB\xBFnewmtl A\nKd 1 0 0\n"};
+  };
+  Warnings warnings;
+  const MeshData plain = parse_obj(obj, "plain.obj", warnings, read_mtl);
+  const MeshData marked = parse_obj("\xEF\xBB\xBF" + obj, "marked.obj", warnings, read_mtl);
+  EXPECT_EQ(marked.positions, plain.positions);
+  ASSERT_EQ(marked.materials.size(), 1u);
+  EXPECT_EQ(marked.materials[0].name, "A");
+  EXPECT_EQ(marked.polygons[0].material, 0);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
+// Files within the size limit but of tens of millions of records were refused only after
+// parsing them whole (3.6 GB before std::bad_alloc): now at the first record too many.
+TEST(ObjLimits, VerticesAndPolygonsAreCountedAsTheyAreRead) {
+  Warnings warnings;
+  std::string vertices;
+  for (size_t i = 0; i <= kMaxPositions; ++i) vertices += "v 0 0 0\n";
+  EXPECT_EQ(load_error([&] { parse_obj(vertices + "f 1 2 3\n", "v.obj", warnings); }),
+            "v.obj:1000001: more than 1000000 vertices (expected at most 1000000)");
+  std::string faces = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (size_t i = 0; i <= kMaxPolygons; ++i) faces += i % 2 ? "f 1 2 3\n" : "f -3 -2 -1 # the general path\n";
+  EXPECT_EQ(load_error([&] { parse_obj(faces, "f.obj", warnings); }),
+            "f.obj:1000004: more than 1000000 polygons (expected at most 1000000)");
+}
+
+TEST(ObjLimits, CornersAreBoundedPerFaceAndInAll) {
+  std::string corners;
+  for (size_t i = 1; i < kMaxFaceCorners; ++i) corners += i % 2 ? " 2" : " 1";
+  // Whole faces of the most corners a face may have, until the corners in all are too many.
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  const size_t faces = kMaxCorners / kMaxFaceCorners + 1;
+  for (size_t i = 0; i < faces; ++i) text += "f 3" + corners + "\n";
+  Warnings warnings;
+  EXPECT_EQ(load_error([&] { parse_obj(text, "c.obj", warnings); }),
+            "c.obj:" + std::to_string(3 + faces) + ": more than 16000000 polygon corners in all (expected at most 16000000)");
+
+  // One face of ten million corners is read to its end and dropped; the rest loads.
+  std::string huge = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf";
+  for (int i = 0; i < 10'000'000; ++i) huge += i % 3 == 0 ? " 1" : i % 3 == 1 ? " 2" : " 3";
+  huge += "\nf 1 2 4\n";
+  warnings.clear();
+  const MeshData mesh = parse_obj(huge, "h.obj", warnings);
+  ASSERT_EQ(mesh.polygons.size(), 1u);
+  EXPECT_EQ(mesh.polygons[0].line, 6);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_EQ(warnings[0], "h.obj:5: face with 10000000 corners dropped (expected at most 4096)");
+  // A bad index anywhere in it is still an error.
+  EXPECT_NE(load_error([&] { parse_obj(huge.substr(0, huge.size() - 12) + " 9\n", "h.obj", warnings); })
+                .find("h.obj:5: vertex index 9 out of range"),
+            std::string::npos);
+}
+
+TEST(MtlLimits, MaterialsAreCountedAsTheyAreRead) {
+  std::string mtl;
+  for (size_t i = 0; i <= kMaxMaterials; ++i) mtl += "newmtl m" + std::to_string(i) + "\nKd 0.5 0.5 0.5\n";
+  Warnings warnings;
+  EXPECT_EQ(load_error([&] { parse_mtl(mtl, "big.mtl", warnings); }),
+            "big.mtl:" + std::to_string(2 * kMaxMaterials + 1) + ": more than 16384 materials (expected at most 16384)");
+  // Libraries of fewer each, but more in all.
+  const std::string half = mtl.substr(0, mtl.find("newmtl m" + std::to_string(kMaxMaterials / 2 + 1) + "\n"));
+  const MtlReader read_mtl = [&](const std::string& library) {
+    std::string text = half;
+    for (size_t at = 0; (at = text.find("newmtl m", at)) != std::string::npos; at += 8) text.insert(at + 7, library);
+    return MtlText{true, library, text};
+  };
+  const std::string obj = "mtllib a b\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_NE(load_error([&] { parse_obj(obj, "two.obj", warnings, read_mtl); }).find("b:"), std::string::npos);
+}
+
+// A library named again under other spellings was read again each time (and each of its
+// materials warned of as defined again).
+TEST(MtlLimits, ALibraryIsReadOnceHoweverItIsNamed) {
+  mode13::testing::TempDir dir;
+  std::filesystem::create_directory(dir / "sub");
+  dir.write("a.mtl", "newmtl A\nKd 1 0 0\nnewmtl B\nKd 0 1 0\n");
+  std::string names;
+  for (const char* name : {"a.mtl", "./a.mtl", "././a.mtl", "sub/../a.mtl"}) names += std::string(" ") + name;
+  dir.write("m.obj", "mtllib" + names + "\nmtllib a.mtl ./a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl B\nf 1 2 3\n");
+  Warnings warnings;
+  const MeshData mesh = load_obj(dir / "m.obj", warnings);
+  EXPECT_EQ(mesh.materials.size(), 2u);
+  EXPECT_EQ(mesh.polygons[0].material, 1);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
+TEST(MtlLimits, LibrariesAreBounded) {
+  std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  for (size_t i = 0; i <= kMaxMaterialLibraries; ++i) obj += "mtllib lib" + std::to_string(i) + ".mtl lib0.mtl\n";
+  const MtlReader none = [](const std::string& library) { return MtlText{false, library + ": not here", {}}; };
+  Warnings warnings;
+  EXPECT_EQ(load_error([&] { parse_obj(obj, "libs.obj", warnings, none); }),
+            "libs.obj:69: more than 64 material libraries (expected at most 64)");
+}
+
+namespace {
+
+// `count` spiral bands of `corners` corners each, side by side: out along one Archimedean
+// spiral of six turns, back along another just inside it — non-convex polygons that took
+// ear clipping O(n^3) (10 s for one of 4096 corners).
+std::string spirals_obj(int count, int corners) {
+  std::string text;
+  char line[96];
+  const int half = corners / 2;
+  for (int s = 0; s < count; ++s) {
+    for (int side = 0; side < 2; ++side) {
+      for (int k = 0; k < half; ++k) {
+        const int at = side == 0 ? k : half - 1 - k;
+        const double t = at * 12 * 3.14159265358979 / (half - 1), r = 0.2 + 0.1 * t - side * 0.05;
+        std::snprintf(line, sizeof line, "v %.6f %.6f 0\n", r * std::cos(t) + s * 20, r * std::sin(t));
+        text += line;
+      }
+    }
+  }
+  for (int s = 0; s < count; ++s) {
+    text += "f";
+    for (int k = 1; k <= 2 * half; ++k) text += " " + std::to_string(s * 2 * half + k);
+    text += "\n";
+  }
+  return text;
+}
+
+double area_xy(const MeshData& m, const std::vector<uint32_t>& c) {
+  double a = 0;
+  for (size_t i = 0; i < c.size(); ++i) {
+    const Vec3d& p = m.positions[c[i]];
+    const Vec3d& q = m.positions[c[(i + 1) % c.size()]];
+    a += (p[0] * q[1] - p[1] * q[0]) / 2;
+  }
+  return a;
+}
+
+}  // namespace
+
+TEST(EarClipping, SpiralsOfFourThousandCornersSplitWhole) {
+  const std::string text = spirals_obj(8, 4096);
+  Warnings warnings;
+  const MeshData read = parse_obj(text, "spirals.obj", warnings);  // cleaned: split
+  ASSERT_EQ(read.polygons.size(), 8u * 4094);
+  double split = 0, expected = 0;
+  for (const PolygonData& p : read.polygons) split += area_xy(read, p.corners);
+  for (int s = 0; s < 8; ++s) {
+    std::vector<uint32_t> c(4096);
+    for (uint32_t k = 0; k < 4096; ++k) c[k] = static_cast<uint32_t>(s * 4096) + k;
+    expected += area_xy(read, c);
+  }
+  EXPECT_NEAR(split, expected, 1e-9 * expected);
+  ASSERT_EQ(warnings.size(), 8u);
+  EXPECT_EQ(warnings[0], "spirals.obj:32769: non-convex polygon split into 4094 triangles");
+}
+
+// The splits of one file are bounded in all (a spiral takes some 8.7 M of the 2^30 tests, a
+// few seconds for them all): beyond, polygons are dropped, and say why. Fifty such spirals
+// took more than two minutes.
+TEST(EarClipping, AFilesSplitsAreBoundedInAll) {
+  Warnings warnings;
+  const MeshData read = parse_obj(spirals_obj(130, 4096), "many.obj", warnings);
+  const auto dropped = std::count_if(warnings.begin(), warnings.end(), [](const std::string& w) {
+    return w.find("non-convex polygon dropped: splitting the file's polygons takes more than 1073741824 corner tests") !=
+           std::string::npos;
+  });
+  EXPECT_GT(dropped, 0);
+  EXPECT_LT(dropped, 20);
+  EXPECT_EQ(read.polygons.size(), static_cast<size_t>(130 - dropped) * 4094);
+}

@@ -36,6 +36,14 @@ inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 // comfortably inside 32 bits and memory. files.hpp derives its file size limits from them.
 inline constexpr size_t kMaxPositions = 1'000'000;
 inline constexpr size_t kMaxPolygons = 1'000'000;
+// What a file may hold besides, checked as it is read so that no file within its size limit
+// takes more memory or time than these allow (docs/limits.md): the corners of all polygons
+// together; the corners of one face (more are dropped with a warning: splitting a non-convex
+// face is quadratic in its corners); the materials of all libraries and the libraries.
+inline constexpr size_t kMaxCorners = 16 * kMaxPolygons;
+inline constexpr size_t kMaxFaceCorners = 4096;
+inline constexpr size_t kMaxMaterials = 16384;
+inline constexpr size_t kMaxMaterialLibraries = 64;
 
 inline constexpr int32_t kNoMaterial = -1;
 

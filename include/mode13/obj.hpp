@@ -28,9 +28,10 @@ struct MtlText {
   bool found = false;
   std::string name;
   std::string text;
+  bool again = false;  // found, and a library read before under another name: nothing to add
 };
-// Given an `mtllib` name as written, returns the library (each is asked for once); throws
-// LoadError for a library that exists but cannot be read.
+// Given an `mtllib` name as written, returns the library (each name is asked for once);
+// throws LoadError for a library that exists but cannot be read.
 using MtlReader = std::function<MtlText(const std::string& library)>;
 
 // How finely a file wrote its coordinates: a coordinate x may be off by

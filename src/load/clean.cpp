@@ -43,9 +43,10 @@ constexpr double kMaxPlaneTolerance = 1e-3; // x s
 constexpr double kTurnTolerance = 1e-12;    // x s^2
 // A double's own rounding, relative: no coordinate is finer than that.
 constexpr double kDoubleRounding = std::numeric_limits<double>::epsilon() / 2;
-// Splitting a non-convex polygon is O(n^2) per ear; beyond this many corners it is refused
-// rather than letting one record of a hostile file take minutes.
-constexpr size_t kMaxSplitCorners = 4096;
+// Splitting non-convex polygons: the corner and edge tests of a whole mesh's splits together
+// (about n^2 for a polygon of n corners wound as a spiral: a 4096-corner spiral takes 2^24),
+// so that no file takes more than a few seconds; a polygon that would go beyond is dropped.
+constexpr size_t kMaxSplitTests = size_t{1} << 30;
 
 
 struct Vec2d {
@@ -62,6 +63,7 @@ std::string where(const MeshData& mesh, int line) {
 struct Scratch {
   std::vector<Vec2d> flat;  // corners projected onto the plane, counter-clockwise about normal
   std::vector<Vec2d> path;
+  size_t split_tests = kMaxSplitTests;  // what is left of the mesh's budget
 };
 
 // What one polygon is, measured in double.
@@ -199,12 +201,31 @@ bool segments_cross(Vec2d a, Vec2d b, Vec2d c, Vec2d d, double eps) {
 }
 
 // True when two edges that are not neighbours cross (the projected polygon is not even
-// weakly simple).
-bool self_intersects(const std::vector<Vec2d>& p, double eps) {
+// weakly simple). Edges whose boxes do not overlap cannot cross (a crossing needs each end
+// strictly beyond eps on either side), so only the pairs a sweep along x finds overlapping
+// are tested: the same answer as testing every pair, in about n log n for a spiral's edges.
+// Each pair tested takes one of `tests`; none left: true, as if crossed.
+bool self_intersects(const std::vector<Vec2d>& p, double eps, size_t& tests) {
   const size_t n = p.size();
+  struct Edge {
+    double lo_x, hi_x, lo_y, hi_y;
+    size_t i;  // from corner i to corner i + 1
+  };
+  std::vector<Edge> edges(n);
   for (size_t i = 0; i < n; ++i) {
-    for (size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours through the wrap
+    const Vec2d a = p[i], b = p[(i + 1) % n];
+    edges[i] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y), i};
+  }
+  std::sort(edges.begin(), edges.end(), [](const Edge& e, const Edge& f) { return e.lo_x < f.lo_x; });
+  for (size_t s = 0; s < n; ++s) {
+    const Edge& e = edges[s];
+    for (size_t t = s + 1; t < n && edges[t].lo_x <= e.hi_x; ++t) {
+      const Edge& f = edges[t];
+      if (f.lo_y > e.hi_y || f.hi_y < e.lo_y) continue;
+      const size_t i = std::min(e.i, f.i), j = std::max(e.i, f.i);
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours, through the wrap too
+      if (tests == 0) return true;
+      --tests;
       if (segments_cross(p[i], p[(i + 1) % n], p[j], p[(j + 1) % n], eps)) return true;
     }
   }
@@ -220,12 +241,19 @@ double area2_of(const std::vector<Vec2d>& flat, const std::vector<size_t>& ring)
 // Ear clipping of a weakly simple polygon, counter-clockwise in `flat`; triangles keep the
 // polygon's winding. An ear is a left turn whose triangle holds no other corner — corners
 // at the position of one of its own (a keyhole's twice-visited ones) excepted. Returns false
-// when no ear is left before the rest is used up, or when the triangles do not cover the
-// polygon's area (it was not weakly simple after all).
+// when no ear is left before the rest is used up, when the triangles do not cover the
+// polygon's area (it was not weakly simple after all), or when `tests` (one a corner tested
+// against a triangle) run out.
+//
+// Speed: a corner found not to be an ear remembers the corner inside its triangle. Until its
+// neighbours change or that corner is clipped, it is still no ear, and is passed over without
+// testing the others again — the same ears in the same order as testing every corner each
+// time, in O(n^2) for the spirals that took that O(n^3).
 bool ear_clip(const std::vector<Vec2d>& flat, const std::vector<uint32_t>& corners, double eps,
-              std::vector<std::vector<uint32_t>>& triangles) {
-  std::vector<size_t> left(flat.size());
-  for (size_t i = 0; i < left.size(); ++i) left[i] = i;
+              std::vector<std::vector<uint32_t>>& triangles, size_t& tests) {
+  const size_t n = flat.size();
+  std::vector<size_t> left(n);
+  for (size_t i = 0; i < n; ++i) left[i] = i;
   const double polygon_area2 = area2_of(flat, left);
   double triangles_area2 = 0;
   auto inside = [eps](Vec2d p, Vec2d a, Vec2d b, Vec2d c) {  // closed triangle
@@ -237,6 +265,17 @@ bool ear_clip(const std::vector<Vec2d>& flat, const std::vector<uint32_t>& corne
     triangles.push_back({corners[ia], corners[ib], corners[ic]});
     triangles_area2 += cross2(sub2(flat[ib], flat[ia]), sub2(flat[ic], flat[ia]));
   };
+  constexpr size_t kNone = SIZE_MAX;
+  struct NotAnEar {
+    size_t before = kNone, after = kNone;  // the neighbours it was tested with
+    size_t inside = kNone;                 // a corner inside that triangle
+  };
+  std::vector<NotAnEar> known(n);
+  std::vector<bool> clipped(n, false);
+  auto clip = [&](size_t at) {
+    clipped[left[at]] = true;
+    left.erase(left.begin() + static_cast<std::ptrdiff_t>(at));
+  };
   size_t i = 0;
   size_t misses = 0;
   while (left.size() > 3) {
@@ -247,22 +286,29 @@ bool ear_clip(const std::vector<Vec2d>& flat, const std::vector<uint32_t>& corne
     if (std::abs(turn) <= eps && (same(a, c) || (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y) <= 0)) {
       // A spike of no area (there and back along one line, as an unused bridge leaves):
       // its tip goes without a triangle.
-      left.erase(left.begin() + static_cast<std::ptrdiff_t>(i % m));
+      clip(i % m);
       misses = 0;
       if (i >= left.size()) i = 0;
       continue;
     }
     bool ear = turn > eps;
-    for (size_t k = 0; ear && k < m; ++k) {
-      const size_t j = left[k];
+    NotAnEar& k = known[ib];
+    if (ear && k.before == ia && k.after == ic && !clipped[k.inside]) ear = false;
+    for (size_t q = 0; ear && q < m; ++q) {
+      const size_t j = left[q];
       if (j == ia || j == ib || j == ic) continue;
       const Vec2d p = flat[j];
       if (same(p, a) || same(p, b) || same(p, c)) continue;
-      if (inside(p, a, b, c)) ear = false;
+      if (tests == 0) return false;
+      --tests;
+      if (inside(p, a, b, c)) {
+        ear = false;
+        k = {ia, ic, j};
+      }
     }
     if (ear) {
       take(ia, ib, ic);
-      left.erase(left.begin() + static_cast<std::ptrdiff_t>(i % m));
+      clip(i % m);
       misses = 0;
       if (i >= left.size()) i = 0;
       continue;
@@ -272,12 +318,12 @@ bool ear_clip(const std::vector<Vec2d>& flat, const std::vector<uint32_t>& corne
       // No ear: either what is left has no area (corners on one line) or the polygon is not
       // simple after all.
       return std::abs(area2_of(flat, left)) <= eps * static_cast<double>(m) &&
-             std::abs(triangles_area2 - polygon_area2) <= eps * static_cast<double>(flat.size());
+             std::abs(triangles_area2 - polygon_area2) <= eps * static_cast<double>(n);
     }
   }
   const Vec2d a = flat[left[0]], b = flat[left[1]], c = flat[left[2]];
   if (cross2(sub2(b, a), sub2(c, b)) > eps) take(left[0], left[1], left[2]);
-  return std::abs(triangles_area2 - polygon_area2) <= eps * static_cast<double>(flat.size());
+  return std::abs(triangles_area2 - polygon_area2) <= eps * static_cast<double>(n);
 }
 
 // A convex polygon of more than kMaxPolygonCorners corners as a fan of convex pieces about
@@ -355,15 +401,19 @@ bool clean_one(const MeshData& mesh, PolygonData& poly, WrittenPrecision written
   }
   const char* what = s.planar ? "non-convex" : "non-planar";
   const double eps = kTurnTolerance * s.size * s.size;
-  if (c.size() > kMaxSplitCorners) {
+  if (c.size() > kMaxFaceCorners) {
     warnings.push_back(at() + what + " polygon with " + std::to_string(c.size()) +
                        " corners dropped (expected at most " +
-                       std::to_string(kMaxSplitCorners) + " corners to split it)");
+                       std::to_string(kMaxFaceCorners) + " corners to split it)");
     return false;
   }
   std::vector<std::vector<uint32_t>> triangles;
-  if (self_intersects(scratch.flat, eps) || !ear_clip(scratch.flat, c, eps, triangles)) {
-    warnings.push_back(at() + what + " polygon is self-intersecting and cannot be split, dropped");
+  if (self_intersects(scratch.flat, eps, scratch.split_tests) ||
+      !ear_clip(scratch.flat, c, eps, triangles, scratch.split_tests)) {
+    warnings.push_back(at() + what + (scratch.split_tests == 0
+                                          ? " polygon dropped: splitting the file's polygons takes more than " +
+                                                std::to_string(kMaxSplitTests) + " corner tests (expected fewer corners)"
+                                          : " polygon is self-intersecting and cannot be split, dropped"));
     return false;
   }
   for (auto& t : triangles) out.push_back(piece_of(poly, std::move(t)));
@@ -405,9 +455,15 @@ void clean_polygons(MeshData& mesh, Warnings& warnings, WrittenPrecision written
   bool moving = false;
   Scratch scratch;
   auto& polygons = mesh.polygons;
+  size_t kept = 0;
   for (size_t k = 0; k < polygons.size(); ++k) {
     pieces.clear();
     const bool whole = clean_one(mesh, polygons[k], written, scratch, warnings, pieces);
+    kept += whole ? 1 : pieces.size();
+    if (kept > kMaxPolygons) {
+      throw LoadError(where(mesh, polygons[k].line) + "more than " + std::to_string(kMaxPolygons) +
+                      " polygons once split (expected at most " + std::to_string(kMaxPolygons) + ")");
+    }
     if (whole && !moving) continue;
     if (!moving) {
       out.reserve(polygons.size() + pieces.size());

@@ -15,6 +15,8 @@
 
 #include "mode13/files.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -23,6 +25,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <system_error>
 #include <unordered_map>
 #include <vector>
@@ -182,11 +185,12 @@ std::string valid_range(size_t n) {
   return std::to_string(1) + ".." + std::to_string(n) + " or -" + std::to_string(n) + "..-1";
 }
 
-// Calls `each(row, line)` for every line of `text` (1-based, \r\n taken as \n).
+// Calls `each(row, line)` for every line of `text` (1-based, \r\n taken as \n), after a
+// UTF-8 byte order mark if the text starts with one (as some Windows editors write).
 template <class Each>
 void for_each_line(std::string_view text, Each each) {
   int line = 0;
-  size_t pos = 0;
+  size_t pos = text.starts_with("\xEF\xBB\xBF") ? 3 : 0;
   while (pos < text.size()) {
     const void* nl = std::memchr(text.data() + pos, '\n', text.size() - pos);
     const size_t eol = nl ? static_cast<size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
@@ -289,8 +293,11 @@ void parse_vertex(Tokens& tok, const std::string& name, int line, MeshData& mesh
   mesh.positions.push_back(p);
 }
 
-void parse_face(Tokens& tok, const std::string& name, int line, int32_t material,
-                MeshData& mesh) {
+// Reads a face into mesh.polygons and returns how many corners it has. Of a face of more than
+// kMaxFaceCorners, every index is checked but only kMaxFaceCorners + 1 corners are kept: the
+// caller drops it.
+size_t parse_face(Tokens& tok, const std::string& name, int line, int32_t material,
+                  MeshData& mesh) {
   const size_t n_vertices = mesh.positions.size();
   if (n_vertices == 0) {
     throw LoadError(where(name, line) + "`f` record before any `v` record (expected vertices first)");
@@ -308,6 +315,7 @@ void parse_face(Tokens& tok, const std::string& name, int line, int32_t material
   poly.line = line;
   poly.material = material;
   poly.corners.reserve(4);
+  size_t read = 0;
   for (std::string_view corner = tok.next(); !corner.empty(); corner = tok.next()) {
     // v, v/vt, v//vn, v/vt/vn: up to three fields; vt and vn must be integers when present
     // (their values are not used).
@@ -344,10 +352,13 @@ void parse_face(Tokens& tok, const std::string& name, int line, int32_t material
                       " out of range (expected " + valid_range(n_vertices) + ", there being " +
                       std::to_string(n) + " vertices so far)");
     }
-    poly.corners.push_back(static_cast<uint32_t>(index > 0 ? index - 1 : n + index));
+    if (poly.corners.size() <= kMaxFaceCorners)
+      poly.corners.push_back(static_cast<uint32_t>(index > 0 ? index - 1 : n + index));
+    ++read;
   }
-  too_few(tok, poly.corners.size());
+  too_few(tok, read);
   mesh.polygons.push_back(std::move(poly));
+  return read;
 }
 
 // FAST PATHS for the lines that make up nearly all of a large file: `v x y z` with plain
@@ -407,7 +418,7 @@ bool fast_face(std::string_view row, int line, int32_t material, MeshData& mesh)
       ++p;
       if (!fast_index(p, end, ignored, true)) return false;
     }
-    if (!at_boundary(p, end)) return false;
+    if (!at_boundary(p, end) || poly.corners.size() == kMaxFaceCorners) return false;
     poly.corners.push_back(index - 1);
   }
   if (p != end || poly.corners.size() < 3) return false;
@@ -415,7 +426,13 @@ bool fast_face(std::string_view row, int line, int32_t material, MeshData& mesh)
   return true;
 }
 
-ObjRecords parse_records(std::string_view text, const std::string& name) {
+// "NAME:LINE: more than LIMIT WHAT (expected at most LIMIT)".
+[[noreturn]] void too_many(const std::string& name, int line, size_t limit, const char* what) {
+  throw LoadError(where(name, line) + "more than " + std::to_string(limit) + " " + what +
+                  " (expected at most " + std::to_string(limit) + ")");
+}
+
+ObjRecords parse_records(std::string_view text, const std::string& name, Warnings& warnings) {
   ObjRecords r;
   r.mesh.source = name;
   // A file of N bytes holds fewer than N / 8 `v` records ("v 0 0 0\n") and N / 8 `f`
@@ -423,23 +440,41 @@ ObjRecords parse_records(std::string_view text, const std::string& name) {
   r.mesh.positions.reserve(text.size() / 64);
   r.mesh.polygons.reserve(text.size() / 64);
   std::unordered_map<std::string, int32_t> used_index;
+  std::unordered_map<std::string, bool> library_names;
   int32_t material = kNoMaterial;
   Digits finest;
   bool any_vertex = false;
+  size_t corners = 0;
+  // Each vertex and face counted as it is read, so that a file of tens of millions of them
+  // is refused at the first one too many, not after taking gigabytes.
+  const auto count_face = [&](int line) {
+    if (r.mesh.polygons.size() > kMaxPolygons) too_many(name, line, kMaxPolygons, "polygons");
+    corners += r.mesh.polygons.back().corners.size();
+    if (corners > kMaxCorners) too_many(name, line, kMaxCorners, "polygon corners in all");
+  };
   for_each_line(text, [&](std::string_view row, int line) {
     if (row.size() > 1 && row[0] == 'v' && fast_vertex(row, r.mesh, finest)) {
+      if (r.mesh.positions.size() > kMaxPositions) too_many(name, line, kMaxPositions, "vertices");
       any_vertex = true;
       return;
     }
-    if (row.size() > 1 && row[0] == 'f' && fast_face(row, line, material, r.mesh)) return;
+    if (row.size() > 1 && row[0] == 'f' && fast_face(row, line, material, r.mesh)) return count_face(line);
     check_text(row, name, line, "OBJ");
     Tokens tok(row);
     const std::string_view key = tok.next();
     if (key == "v") {
       parse_vertex(tok, name, line, r.mesh, finest);
+      if (r.mesh.positions.size() > kMaxPositions) too_many(name, line, kMaxPositions, "vertices");
       any_vertex = true;
     } else if (key == "f") {
-      parse_face(tok, name, line, material, r.mesh);
+      const size_t read = parse_face(tok, name, line, material, r.mesh);
+      if (read > kMaxFaceCorners) {
+        r.mesh.polygons.pop_back();
+        warnings.push_back(where(name, line) + "face with " + std::to_string(read) + " corners dropped (expected at most " +
+                           std::to_string(kMaxFaceCorners) + ")");
+        return;
+      }
+      count_face(line);
     } else if (key == "usemtl") {
       const std::string_view used = tok.rest();
       if (used.empty()) {
@@ -451,6 +486,9 @@ ObjRecords parse_records(std::string_view text, const std::string& name) {
       material = it->second;
     } else if (key == "mtllib") {
       for (std::string_view lib = tok.next(); !lib.empty(); lib = tok.next()) {
+        if (!library_names.emplace(std::string(lib), true).second) continue;  // each name once
+        if (r.libraries.size() == kMaxMaterialLibraries)
+          too_many(name, line, kMaxMaterialLibraries, "material libraries");
         r.libraries.emplace_back(std::string(lib), line);
       }
     }
@@ -467,10 +505,8 @@ ObjRecords parse_records(std::string_view text, const std::string& name) {
 void resolve_materials(ObjRecords& r, const MtlReader& read_mtl, Warnings& warnings) {
   MeshData& mesh = r.mesh;
   const std::string& name = mesh.source;
-  std::vector<std::string> read;  // the libraries already read, each once
+  std::unordered_map<std::string, size_t> index;  // of mesh.materials, by name
   for (const auto& [library, line] : r.libraries) {
-    if (std::find(read.begin(), read.end(), library) != read.end()) continue;
-    read.push_back(library);
     const MtlText mtl = read_mtl(library);
     if (!mtl.found) {
       warnings.push_back(where(name, line) + "material library " + backticked(library) +
@@ -478,24 +514,24 @@ void resolve_materials(ObjRecords& r, const MtlReader& read_mtl, Warnings& warni
                          "object's ramp");
       continue;
     }
+    if (mtl.again) continue;
     for (MaterialData& m : parse_mtl(mtl.text, mtl.name, warnings)) {
-      const auto same = std::find_if(mesh.materials.begin(), mesh.materials.end(),
-                                     [&](const MaterialData& o) { return o.name == m.name; });
-      if (same != mesh.materials.end()) {
+      const auto [same, added] = index.try_emplace(m.name, mesh.materials.size());
+      if (!added) {
+        const MaterialData& first = mesh.materials[same->second];
         warnings.push_back(where(m.file, m.line) + "material " + backticked(m.name) +
-                           " defined again (first at " + same->file + ":" +
-                           std::to_string(same->line) + "), the first kept");
+                           " defined again (first at " + first.file + ":" +
+                           std::to_string(first.line) + "), the first kept");
         continue;
       }
+      if (mesh.materials.size() == kMaxMaterials) too_many(m.file, m.line, kMaxMaterials, "materials");
       mesh.materials.push_back(std::move(m));
     }
   }
   std::vector<int32_t> to_material(r.used.size(), kNoMaterial);
   for (size_t k = 0; k < r.used.size(); ++k) {
-    const auto it = std::find_if(mesh.materials.begin(), mesh.materials.end(),
-                                 [&](const MaterialData& m) { return m.name == r.used[k].name; });
-    if (it != mesh.materials.end()) {
-      to_material[k] = static_cast<int32_t>(it - mesh.materials.begin());
+    if (const auto it = index.find(r.used[k].name); it != index.end()) {
+      to_material[k] = static_cast<int32_t>(it->second);
     } else {
       warnings.push_back(where(name, r.used[k].line) + "usemtl " + backticked(r.used[k].name) +
                          ": no such material in the file's material libraries (" +
@@ -532,6 +568,7 @@ std::vector<MaterialData> parse_mtl(std::string_view text, const std::string& na
                            "), the first kept");
         return;
       }
+      if (materials.size() == kMaxMaterials) too_many(name, line, kMaxMaterials, "materials");
       materials.push_back({std::string(material), {0.8, 0.8, 0.8}, name, line});
     } else if (key == "Kd") {
       constexpr const char* kExpected = "(expected `Kd r g b`, each a number from 0 to 1)";
@@ -573,7 +610,7 @@ std::vector<MaterialData> parse_mtl(std::string_view text, const std::string& na
 
 MeshData parse_obj(std::string_view text, const std::string& name, Warnings& warnings,
                    const MtlReader& read_mtl) {
-  ObjRecords r = parse_records(text, name);
+  ObjRecords r = parse_records(text, name, warnings);
   if (r.mesh.polygons.empty()) {
     throw LoadError(name + ": no polygons (expected at least one `f` record)");
   }
@@ -596,12 +633,14 @@ MeshData parse_obj(std::string_view text, const std::string& name, Warnings& war
 MeshData load_obj(const std::string& path, Warnings& warnings) {
   namespace fs = std::filesystem;
   const fs::path folder = fs::path(path).parent_path();
+  std::set<std::pair<dev_t, ino_t>> read;  // the libraries read, by file however named
   const MtlReader read_mtl = [&](const std::string& library) {
     const std::string mtl_path = (folder / library).string();
-    std::error_code error;
-    if (!fs::exists(mtl_path, error) && !error) {
+    struct stat st {};
+    if (::stat(mtl_path.c_str(), &st) != 0 && errno == ENOENT) {
       return MtlText{false, mtl_path + ": " + std::strerror(ENOENT), {}};
     }
+    if (!read.emplace(st.st_dev, st.st_ino).second) return MtlText{true, mtl_path, {}, true};
     return MtlText{true, mtl_path, read_file(mtl_path, kMaxMtlFileBytes)};
   };
   return parse_obj(read_file(path, kMaxObjFileBytes), path, warnings, read_mtl);

@@ -82,7 +82,8 @@ Vec3d face_normal(const MeshData& data, const PolygonData& poly) {
   }
   if (!(len > 0)) {
     throw LoadError(data.source + ":" + std::to_string(poly.line) +
-                    ": zero-area polygon (expected clean_polygons to have dropped it)");
+                    ": polygon of no area in the mesh as scaled (expected corners farther apart "
+                    "against the mesh's size: a double cannot tell them apart)");
   }
   return {n[0] / len, n[1] / len, n[2] / len};
 }
