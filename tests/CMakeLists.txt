@@ -29,7 +29,7 @@ mode13_test(test_palette_io test_palette.cpp test_image_io.cpp)
 # the fuzzers' corpora and crash regressions replayed through the fuzz targets' bodies.
 mode13_test(test_stress test_stress.cpp test_fuzz_corpus.cpp ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
 target_include_directories(test_stress PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
-mode13_test(test_cli test_cli.cpp test_cli_hostile.cpp test_golden.cpp)
+mode13_test(test_cli test_cli.cpp test_cli_hostile.cpp test_cli_hostile_load.cpp test_golden.cpp)
 add_dependencies(test_cli mode13)
 
 # Accuracy against Mesa's fixed-function renderer through OSMesa. Links OSMesa only, never

@@ -19,6 +19,7 @@
 #include "mode13/prepare.hpp"
 #include "mode13/ramp_spec.hpp"
 #include "mode13/scene_file.hpp"
+#include "shown.hpp"
 #include "support.hpp"
 #include "toml_support.hpp"
 
@@ -351,12 +352,8 @@ TEST(FromObj, MergesTheNearestColoursAsSearchingEveryPairDoes) {
     Warnings merged;
     spec_from_materials(mesh_of_materials(materials), merged);
     std::vector<std::string> expected;
-    for (const auto& group : merged_by_search(materials)) {
-      if (group.size() < 2) continue;
-      std::string names;
-      for (const std::string& n : group) names += (names.empty() ? "" : ", ") + n;
-      expected.push_back("materials " + names);
-    }
+    for (const auto& group : merged_by_search(materials))
+      if (group.size() > 1) expected.push_back("materials " + listed(group));
     ASSERT_EQ(reported_groups(merged), expected) << "round " << round;
   }
 }
@@ -369,9 +366,15 @@ TEST(FromObj, TwoThousandMaterialsMergeIntoSixteenRamps) {
   Warnings merged;
   const RampSpec spec = spec_from_materials(mesh_of_materials(materials), merged);
   EXPECT_EQ(spec.ramps.size(), 16u);
-  size_t members = 0;
-  for (const std::string& line : merged) members += std::count(line.begin(), line.begin() + line.find(" share"), ',') + 1;
-  EXPECT_GE(members, 2000u - 15);
+  // "materials a, b, … h and N more share ramp R (…)": every material in one group or alone.
+  size_t members = 16 - merged.size();
+  for (const std::string& line : merged) {
+    const std::string names = line.substr(0, line.find(" share"));
+    members += std::count(names.begin(), names.end(), ',') + 1;
+    if (const size_t more = names.find(" and "); more != std::string::npos) members += std::stoul(names.substr(more + 5));
+    EXPECT_LT(line.size(), 500u);
+  }
+  EXPECT_EQ(members, 2000u);
 }
 
 TEST(RampNames, MadeFromAnyTextTheyAreValidAndUnique) {

@@ -9,6 +9,7 @@
 
 #include "mode13/frame.hpp"
 #include "mode13/ramp_spec.hpp"  // srgb_to_linear
+#include "shown.hpp"
 
 namespace mode13 {
 namespace {
@@ -177,17 +178,17 @@ std::vector<MaterialRamp> assign_ramps(MeshData& mesh, const Palette& palette,
   }
   for (const MaterialChoice& choice : chosen) {
     const int k = find_material(mesh, choice.material);
+    const std::string given = "--material " + shown(choice.material) + "=" + shown(choice.ramp) + ": ";
     if (k < 0) {
-      std::string known;
-      for (const MaterialData& m : mesh.materials) known += (known.empty() ? "" : ", ") + m.name;
-      throw std::invalid_argument("--material " + choice.material + "=" + choice.ramp + ": " + mesh.source +
-                                  " has no material '" + choice.material + "' (expected one of: " +
-                                  (known.empty() ? "none, it has no materials" : known) + ")");
+      std::vector<std::string> known;
+      for (const MaterialData& m : mesh.materials) known.push_back(m.name);
+      throw std::invalid_argument(given + mesh.source + " has no material '" + shown(choice.material) +
+                                  "' (expected one of: " + (known.empty() ? "none, it has no materials" : listed(known)) + ")");
     }
     const int ramp = find_ramp(palette, choice.ramp);
     if (ramp < 0)
-      throw std::invalid_argument("--material " + choice.material + "=" + choice.ramp + ": no ramp '" +
-                                  choice.ramp + "' (expected 0..15 or a ramp name of the palette)");
+      throw std::invalid_argument(given + "no ramp '" + shown(choice.ramp) +
+                                  "' (expected 0..15 or a ramp name of the palette)");
     out[k].ramp = static_cast<uint8_t>(ramp);
     out[k].reason = RampReason::Chosen;
   }
@@ -221,9 +222,9 @@ RampSpec spec_from_materials(const MeshData& mesh, Warnings& merged) {
     spec.ramps[slot] = ramp;
     taken.push_back(ramp.name);
     if (groups[g].members.size() > 1) {
-      std::string names;
-      for (const MaterialData* m : groups[g].members) names += (names.empty() ? "" : ", ") + m->name;
-      merged.push_back("materials " + names + " share ramp " + std::to_string(slot) + " (" + ramp.name +
+      std::vector<std::string> names;
+      for (const MaterialData* m : groups[g].members) names.push_back(m->name);
+      merged.push_back("materials " + listed(names) + " share ramp " + std::to_string(slot) + " (" + ramp.name +
                        "): more than 16 materials, the nearest colours merged");
     }
   }

@@ -14,6 +14,7 @@
 #include "mode13/obj.hpp"
 
 #include "mode13/files.hpp"
+#include "shown.hpp"
 
 #include <sys/stat.h>
 
@@ -173,12 +174,7 @@ bool parse_int(std::string_view t, long long& value) {
   return ec == std::errc() && ptr == end && !t.empty();
 }
 
-std::string backticked(std::string_view token) {
-  constexpr size_t kMaxShown = 40;
-  std::string s(token.substr(0, kMaxShown));
-  if (token.size() > kMaxShown) s += "...";
-  return "`" + s + "`";
-}
+std::string backticked(std::string_view token) { return "`" + shown(token) + "`"; }
 
 // "1..N or -N..-1": the indices valid after N `v` records.
 std::string valid_range(size_t n) {

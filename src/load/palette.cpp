@@ -19,6 +19,7 @@
 
 #include "mode13/frame.hpp"
 #include "mode13/ramp_spec.hpp"
+#include "shown.hpp"
 
 namespace mode13 {
 namespace {
@@ -77,11 +78,11 @@ Rgb parse_rgb(std::string_view& line, const std::string& name, int line_no) {
     long value = 0;
     const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
     if (ec == std::errc::invalid_argument || end != token.data() + token.size()) {
-      fail(name, line_no, std::string("bad number '") + std::string(token) + "' for " +
+      fail(name, line_no, std::string("bad number '") + shown(token) + "' for " +
                               kChannel[i] + " (expected an integer 0..255)");
     }
     if (ec == std::errc::result_out_of_range || value < 0 || value > 255) {
-      fail(name, line_no, std::string(kChannel[i]) + " value " + std::string(token) +
+      fail(name, line_no, std::string(kChannel[i]) + " value " + shown(token) +
                               " is out of range (expected 0..255)");
     }
     channel[i] = static_cast<uint8_t>(value);
@@ -150,7 +151,7 @@ Palette parse_jasc(const std::vector<std::string_view>& lines, const std::string
     std::string_view line = lines[i];
     palette.colors[c] = parse_rgb(line, name, line_no);
     if (!trim(line).empty()) {
-      fail(name, line_no, "unexpected '" + std::string(trim(line)) +
+      fail(name, line_no, "unexpected '" + shown(trim(line)) +
                               "' after the colour (expected just R G B)");
     }
   }
@@ -187,7 +188,7 @@ Palette parse_palette(std::string_view text, const std::string& name) {
   if (header == "GIMP Palette") return parse_gpl(lines, name);
   if (header == "JASC-PAL") return parse_jasc(lines, name);
   if (is_ramp_spec(text, name)) return build_palette(parse_ramp_spec(text, name));
-  fail(name, 1, "unknown palette header '" + std::string(header.substr(0, 40)) +
+  fail(name, 1, "unknown palette header '" + shown(header) +
                     "' (expected \"GIMP Palette\", \"JASC-PAL\" or a .toml ramp spec)");
 }
 

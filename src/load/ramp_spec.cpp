@@ -14,6 +14,7 @@
 #include "mode13/files.hpp"
 #include "mode13/frame.hpp"
 #include "mode13_generated/default_palette_spec.hpp"  // kDefaultPaletteSpec
+#include "shown.hpp"
 #include "toml_support.hpp"
 
 namespace mode13 {
@@ -127,7 +128,7 @@ struct Reader {
       const std::string& t = s->get();
       bool ok = t.size() == 7 && t[0] == '#';
       for (size_t i = 1; ok && i < 7; ++i) ok = hex_digit(t[i]) >= 0;
-      if (!ok) bad(node, "bad " + what + " \"" + t.substr(0, 40) + "\"" + expected);
+      if (!ok) bad(node, "bad " + what + " \"" + shown(t) + "\"" + expected);
       auto byte = [&](size_t i) { return static_cast<uint8_t>(hex_digit(t[i]) * 16 + hex_digit(t[i + 1])); };
       return Rgb{byte(1), byte(3), byte(5)};
     }

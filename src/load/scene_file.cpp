@@ -15,6 +15,7 @@
 #include "mode13/obj.hpp"
 #include "mode13/prepare.hpp"
 #include "mode13/shapes.hpp"
+#include "shown.hpp"
 #include "toml_support.hpp"
 
 namespace mode13 {
@@ -24,6 +25,7 @@ namespace {
 constexpr double kMaxUnits = 10000;
 constexpr double kMaxDegrees = 1e6;
 constexpr double kMaxSpin = 360;  // degrees per frame
+constexpr size_t kMaxPathBytes = 4096;  // PATH_MAX: no longer name can be opened
 
 using toml_support::count_lines;
 using toml_support::fail;
@@ -85,6 +87,9 @@ struct Reader {
   std::string path(const toml::node& node, const std::string& what) const {
     const std::string text = string(node, what, "a file name");
     if (text.empty()) bad(node, what + " is empty (expected a file name)");
+    if (text.size() > kMaxPathBytes)
+      bad(node, what + " is " + std::to_string(text.size()) + " bytes long (expected a file name of at most " +
+                    std::to_string(kMaxPathBytes) + ")");
     const std::filesystem::path p(text);
     return p.is_absolute() ? text : (folder / p).string();
   }
@@ -101,7 +106,7 @@ struct Reader {
     if (!t) bad(node, "materials is " + type_name(node) + expected);
     std::vector<MaterialChoice> out;
     for (auto&& [key, value] : *t) {
-      const std::string what = "material '" + std::string(key.str()).substr(0, 40) + "'";
+      const std::string what = "material '" + shown(key.str()) + "'";
       if (value.is_integer()) {
         out.push_back({std::string(key.str()), std::to_string(integer(value, what, 0, kRamps - 1))});
       } else if (value.is_string()) {
@@ -126,13 +131,13 @@ struct Reader {
         shape = &node;
         o.shape = string(node, "shape", "\"torus\", \"sphere\" or \"cube\"");
         if (o.shape != "torus" && o.shape != "sphere" && o.shape != "cube")
-          bad(node, "unknown shape \"" + o.shape.substr(0, 40) + "\" (expected \"torus\", \"sphere\" or \"cube\")");
+          bad(node, "unknown shape \"" + shown(o.shape) + "\" (expected \"torus\", \"sphere\" or \"cube\")");
       } else if (k == "fit") {
         o.fit = boolean(node, "fit");
       } else if (k == "shading") {
         const std::string s = string(node, "shading", "\"flat\" or \"gouraud\"");
         if (s != "flat" && s != "gouraud")
-          bad(node, "unknown shading \"" + s.substr(0, 40) + "\" (expected \"flat\" or \"gouraud\")");
+          bad(node, "unknown shading \"" + shown(s) + "\" (expected \"flat\" or \"gouraud\")");
         o.shading = s == "flat" ? Shading::Flat : Shading::Gouraud;
       } else if (k == "position") {
         o.position = vec3(node, "position", kMaxUnits);
@@ -147,7 +152,7 @@ struct Reader {
         o.materials = materials(node);
         o.materials_line = line_of(node);
       } else {
-        bad(node, "unknown key '" + std::string(k).substr(0, 40) +
+        bad(node, "unknown key '" + shown(k) +
                       "' in [[object]] (expected mesh, shape, fit, shading, position, angles, "
                       "spin, ramp or materials)");
       }
@@ -160,7 +165,7 @@ struct Reader {
     for (auto&& [key, node] : table) {
       const std::string_view k = key.str();
       if (k != "sun" && k != "point")
-        bad(node, "unknown key '" + std::string(k).substr(0, 40) + "' in [light] (expected sun or point)");
+        bad(node, "unknown key '" + shown(k) + "' in [light] (expected sun or point)");
     }
     const toml::node *sun = table.get("sun"), *point = table.get("point");
     if (sun && point)
@@ -177,7 +182,7 @@ struct Reader {
   void camera(const toml::table& table, SceneFile& scene) const {
     for (auto&& [key, node] : table) {
       if (key.str() != "background")
-        bad(node, "unknown key '" + std::string(key.str()).substr(0, 40) +
+        bad(node, "unknown key '" + shown(key.str()) +
                       "' in [camera] (expected background; the camera itself is fixed at the "
                       "origin, looking down -z)");
       scene.background = integer(node, "background", 0, 255);
@@ -216,7 +221,7 @@ SceneFile parse_scene_file(std::string_view text, const std::string& name) {
     } else if (k == "palette") {
       scene.palette_path = read.path(node, "palette");
     } else {
-      read.bad(node, "unknown key '" + std::string(k).substr(0, 40) +
+      read.bad(node, "unknown key '" + shown(k) +
                          "' (expected [[object]], [light], [camera], ambient or palette)");
     }
   }
