@@ -23,6 +23,7 @@ set(mode13_load_sources
   src/load/scene.cpp
   src/load/scene_file.cpp
   src/load/toml_support.cpp
+  src/load/warnings.cpp
   src/load/materials.cpp)
 # A frame to PNG and raw indices, over each build's own write_png_rgb.
 set(mode13_frame_file_sources src/io/frame_files.cpp)

@@ -583,3 +583,58 @@ TEST(EarClipping, AFilesSplitsAreBoundedInAll) {
   EXPECT_LT(dropped, 20);
   EXPECT_EQ(read.polygons.size(), static_cast<size_t>(130 - dropped) * 4094);
 }
+
+TEST(Warnings, OfOneKindTheFirstFewThenACount) {
+  const Warnings warnings = {
+      "a.obj:3: zero-area polygon dropped",
+      "a.obj:4: non-convex polygon split into 2 triangles",
+      "a.obj:5: zero-area polygon dropped",
+      "a.obj:6: zero-area polygon dropped",
+      "a.obj:7: non-convex polygon split into 12 triangles",
+      "a.obj:8: zero-area polygon dropped",
+      "b.obj:9: zero-area polygon dropped",
+      "a.obj:10: zero-area polygon dropped",
+      "C:\\odd:name.obj:11: usemtl `x`: no such material",
+      "C:\\odd:name.obj:12: usemtl `y`: no such material",
+      "C:\\odd:name.obj:13: usemtl `z`: no such material",
+      "C:\\odd:name.obj:14: usemtl `w`: no such material",
+      "a scene-wide warning",
+      "a scene-wide warning",
+      "a scene-wide warning",
+      "a scene-wide warning",
+  };
+  const Warnings expected = {
+      "a.obj:3: zero-area polygon dropped",
+      "a.obj:4: non-convex polygon split into 2 triangles",
+      "a.obj:5: zero-area polygon dropped",
+      "a.obj:6: zero-area polygon dropped",
+      "a.obj: 2 more like it, lines 8 to 10",
+      "a.obj:7: non-convex polygon split into 12 triangles",
+      "b.obj:9: zero-area polygon dropped",
+      "C:\\odd:name.obj:11: usemtl `x`: no such material",
+      "C:\\odd:name.obj:12: usemtl `y`: no such material",
+      "C:\\odd:name.obj:13: usemtl `z`: no such material",
+      "C:\\odd:name.obj: 1 more like it, line 14",
+      "a scene-wide warning",
+      "a scene-wide warning",
+      "a scene-wide warning",
+      "a scene-wide warning",
+  };
+  EXPECT_EQ(grouped_warnings(warnings), expected);
+}
+
+// Blender writes an empty material slot as `newmtl ` and uses it with `usemtl `: the mesh
+// loads, its polygons in the object's ramp, with one warning (it was refused).
+TEST(Warnings, AnEmptyMaterialSlotLoadsWithOneWarning) {
+  const MtlReader read_mtl = [](const std::string&) {
+    return MtlText{true, "m.mtl", "newmtl \nKd 0.8 0.8 0.8\nnewmtl A\nKd 1 0 0\n"};
+  };
+  Warnings warnings;
+  const MeshData mesh = parse_obj("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nusemtl \nf 1 2 3\nusemtl A\nf 2 4 3\n",
+                                  "empty_mat.obj", warnings, read_mtl);
+  ASSERT_EQ(mesh.materials.size(), 1u);
+  EXPECT_EQ(mesh.polygons[0].material, kNoMaterial);
+  EXPECT_EQ(mesh.polygons[1].material, 0);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "m.mtl:1: `newmtl` without a name (an empty material slot): its polygons take the object's ramp");
+}

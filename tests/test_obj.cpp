@@ -825,7 +825,6 @@ TEST(Materials, MalformedLibrariesNameFileLineAndWhatWasExpected) {
   EXPECT_EQ(mtl_error_of("newmtl A\nKd 1 0\n"), "m.mtl:2: `Kd` with 2 numbers " + expected);
   EXPECT_EQ(mtl_error_of("newmtl A\nKd\n"), "m.mtl:2: `Kd` with 0 numbers " + expected);
   EXPECT_EQ(mtl_error_of("Kd 1 1 1\n"), "m.mtl:1: `Kd` before any `newmtl` (expected `newmtl NAME` first)");
-  EXPECT_EQ(mtl_error_of("newmtl   \n"), "m.mtl:1: `newmtl` without a name (expected `newmtl NAME`)");
   const char binary[] = "newmtl A\nKd 1 1 1\nNs 1\0\n";  // a NUL on line 3
   EXPECT_EQ(mtl_error_of(std::string(binary, sizeof binary - 1)),
             "m.mtl:3: binary data (a NUL byte) (expected a text MTL file)");

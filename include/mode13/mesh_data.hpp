@@ -76,6 +76,13 @@ struct LoadError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What loading repaired or could not use, one line each ("file:line: what"), in order.
 using Warnings = std::vector<std::string>;
+
+// The warnings as a user is shown them: of each kind in each file (the same text but for
+// its line, numbers and `quoted` names) the first kShownWarnings, then one line saying how
+// many more there are and on which lines. Each warning as it is where its kind has no more.
+inline constexpr size_t kShownWarnings = 3;
+Warnings grouped_warnings(const Warnings& warnings);
 
 }  // namespace mode13

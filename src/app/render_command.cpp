@@ -63,7 +63,7 @@ uint64_t frame_hash(const Frame& frame) {
 }  // namespace
 
 void print_warnings(const Warnings& warnings) {
-  for (const std::string& w : warnings) std::cerr << "mode13: warning: " << w << '\n';
+  for (const std::string& w : grouped_warnings(warnings)) std::cerr << "mode13: warning: " << w << '\n';
 }
 
 void add_scene_options(CLI::App& c, SceneOptions& o) {

@@ -546,15 +546,22 @@ std::vector<MaterialData> parse_mtl(std::string_view text, const std::string& na
                                     Warnings& warnings) {
   std::vector<MaterialData> materials;
   std::unordered_map<std::string, int> first_line;
-  bool skipping = false;  // a repeated `newmtl`: its keys are read and dropped
+  bool skipping = false;  // a repeated or empty `newmtl`: its keys are read and dropped
+  bool any_newmtl = false;
   for_each_line(text, [&](std::string_view row, int line) {
     check_text(row, name, line, "MTL");
     Tokens tok(row);
     const std::string_view key = tok.next();
     if (key == "newmtl") {
+      any_newmtl = true;
       const std::string_view material = tok.rest();
       if (material.empty()) {
-        throw LoadError(where(name, line) + "`newmtl` without a name (expected `newmtl NAME`)");
+        // Blender writes an empty material slot so; `usemtl` without a name, its use, gives
+        // polygons no material, and so the object's ramp.
+        warnings.push_back(where(name, line) + "`newmtl` without a name (an empty material slot): its "
+                           "polygons take the object's ramp");
+        skipping = true;
+        return;
       }
       auto [it, added] = first_line.try_emplace(std::string(material), line);
       skipping = !added;
@@ -568,7 +575,7 @@ std::vector<MaterialData> parse_mtl(std::string_view text, const std::string& na
       materials.push_back({std::string(material), {0.8, 0.8, 0.8}, name, line});
     } else if (key == "Kd") {
       constexpr const char* kExpected = "(expected `Kd r g b`, each a number from 0 to 1)";
-      if (materials.empty()) {
+      if (!any_newmtl) {
         throw LoadError(where(name, line) + "`Kd` before any `newmtl` (expected `newmtl NAME` first)");
       }
       std::string_view t[4];
