@@ -106,7 +106,7 @@ endif()
 # cmake/toolchain-*.cmake).
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(mode13 src/app/main.cpp src/app/render_command.cpp src/app/report.cpp
-  src/app/data_dir.cpp)
+  src/app/data_dir.cpp src/app/demo_file.cpp)
 mode13_target_defaults(mode13)
 if(MODE13_BUILD_PLATFORM)
   target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp

@@ -9,7 +9,8 @@ set(mode13_core_sources
   src/core/cull.cpp
   src/core/raster.cpp
   src/core/pipeline.cpp
-  src/core/scene.cpp)
+  src/core/scene.cpp
+  src/core/track.cpp)
 set(mode13_load_sources
   src/load/files.cpp
   src/load/obj.cpp
@@ -22,6 +23,8 @@ set(mode13_load_sources
   src/load/live_palette.cpp
   src/load/scene.cpp
   src/load/scene_file.cpp
+  src/load/timeline.cpp
+  src/load/rocket.cpp
   src/load/toml_support.cpp
   src/load/warnings.cpp
   src/load/materials.cpp)

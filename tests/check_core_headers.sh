@@ -7,7 +7,7 @@ set -euo pipefail
 cxx=${1:?usage: check_core_headers.sh CXX SOURCE_DIR GENERATED_INCLUDE_DIR}
 src=${2:?}
 gen=${3:?}
-core_headers=(angle fixed frame int128 mesh pipeline quality raster vec)
+core_headers=(angle fixed frame int128 mesh pipeline quality raster track vec)
 status=0
 count=0
 for f in "$src"/src/core/*.cpp; do

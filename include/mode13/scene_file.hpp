@@ -23,6 +23,8 @@ namespace mode13 {
 inline constexpr int kMaxSceneObjects = 64;
 
 struct SceneObject {
+  std::string name;              // its own, or its shape's or mesh file's (numbered when taken)
+  int name_line = 0;             // where `name` was given; 0: the name was made
   std::string mesh_path;         // empty: the built-in `shape`; else resolved against the file
   std::string shape = "torus";   // torus | sphere | cube
   bool fit = true;

@@ -13,6 +13,7 @@
 
 #include "mode13/scene.hpp"
 #include "mode13/scene_file.hpp"
+#include "mode13/timeline.hpp"
 
 namespace mode13::app {
 
@@ -89,6 +90,46 @@ class FrameSource {
   std::vector<MaterialRamp> material_ramps_;  // the one object's (not a scene file's)
   Palette palette_;
 };
+
+// A demo file played frame by frame: each frame drawn only when its geometry changed,
+// re-presented when only its palette did, skipped when neither did (timeline.hpp).
+class DemoPlayer {
+ public:
+  enum class Step { Drawn, Presented, Skipped };
+  DemoPlayer(const std::string& path, Warnings& warnings);
+  // Makes frame `n` (0 <= n < demo().frames) the one shown; frame() holds its indices.
+  Step show(int64_t n);
+  const Demo& demo() const { return demo_; }
+  const Frame& frame() const { return *frame_; }
+  const Palette& palette() const { return last_.palette; }
+  // 64-bit FNV-1a of the shown frame's indices and then its palette.
+  uint64_t hash() const;
+  // Per part, how many frames shown so far were drawn, re-presented and skipped.
+  std::string explain() const;
+
+ private:
+  struct Counts {
+    int64_t drawn = 0, presented = 0, skipped = 0;
+  };
+  Demo demo_;
+  DemoMeshes meshes_;
+  std::unique_ptr<Frame> frame_;
+  std::unique_ptr<DepthBuffer> depth_;
+  Workspace work_;
+  DemoFrame last_;
+  bool shown_ = false;
+  std::vector<Counts> counts_;  // per part, then the gaps
+};
+
+// `mode13 render --demo`: frame `frame` alone to --out / --indices / --hash; with `hashes`,
+// every frame's "FRAME HASH" of a whole playback to that file; with `explain`, the counts.
+struct RenderDemo {
+  std::string path;
+  int64_t frame = 0;
+  std::string hashes, out, indices;
+  bool hash = false, explain = false;
+};
+int render_demo(const RenderDemo& options);
 
 // --explain and --no-skips, for the subcommands that draw through a FrameSource.
 struct SkipOptions {

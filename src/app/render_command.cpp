@@ -260,6 +260,7 @@ Command add_render_command(CLI::App& app) {
     bool hash = false;
     std::string lanes = "widest";
     std::string quality;
+    RenderDemo demo;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand("render", "draw frames offscreen; write the last as PNG and/or raw indices");
@@ -273,6 +274,15 @@ Command add_render_command(CLI::App& app) {
   c->add_flag("--hash", state->hash,
               "print each frame's hash, \"FRAME HASH\" (64-bit FNV-1a of its 64000 indices, hex); "
               "writes no PNG unless --out");
+  CLI::Option* demo = c->add_option("--demo", state->demo.path, "TOML demo file: parts, tracks, palette effects (docs/demos.md)");
+  for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
+                           "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene", "--frames", "--no-skips"})
+    demo->excludes(c->get_option(name));
+  c->add_option("--frame", state->demo.frame, "with --demo: the frame to write (default: 0)")
+      ->check(CLI::Range(int64_t{0}, kMaxDemoFrames - 1))
+      ->needs(demo);
+  c->add_option("--hashes", state->demo.hashes, "with --demo: write every frame's \"FRAME HASH\" of a whole playback")
+      ->needs(demo);
   std::vector<std::string> settings;
   for (const Setting& setting : standard_settings()) settings.push_back(setting.name);
   c->add_option("--quality", state->quality, "one of mode13 bench's quality settings, by its name (default: default)")
@@ -293,6 +303,15 @@ Command add_render_command(CLI::App& app) {
       }
       set_span_plain(s.lanes == "plain");
       set_span_lanes(s.lanes == "8" || s.lanes == "widest" ? widest_span_lanes() : 4);
+      if (!s.demo.path.empty()) {
+        s.demo.out = s.out;
+        s.demo.indices = s.indices;
+        s.demo.hash = s.hash;
+        s.demo.explain = s.skips.explain;
+        if (s.demo.out.empty() && s.demo.indices.empty() && !s.demo.hash && s.demo.hashes.empty() && !s.demo.explain)
+          s.demo.out = "mode13.png";
+        return render_demo(s.demo);
+      }
       for (const Setting& setting : standard_settings())
         if (setting.name == s.quality) {
           s.scene.quality = setting.quality;

@@ -114,38 +114,7 @@ struct Reader {
     fail(file, line_of(node), what);
   }
 
-  int hex_digit(char c) const {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-  }
-
-  Rgb colour(const toml::node& node, std::string_view key) const {
-    const std::string what = std::string(key) + " colour";
-    const std::string expected = " (expected \"#rrggbb\" or [r, g, b] with integers 0..255)";
-    if (const auto* s = node.as_string()) {
-      const std::string& t = s->get();
-      bool ok = t.size() == 7 && t[0] == '#';
-      for (size_t i = 1; ok && i < 7; ++i) ok = hex_digit(t[i]) >= 0;
-      if (!ok) bad(node, "bad " + what + " \"" + shown(t) + "\"" + expected);
-      auto byte = [&](size_t i) { return static_cast<uint8_t>(hex_digit(t[i]) * 16 + hex_digit(t[i + 1])); };
-      return Rgb{byte(1), byte(3), byte(5)};
-    }
-    if (const auto* a = node.as_array()) {
-      if (a->size() != 3) bad(node, what + " has " + std::to_string(a->size()) + " values" + expected);
-      uint8_t c[3];
-      for (size_t i = 0; i < 3; ++i) {
-        const toml::node& v = *a->get(i);
-        if (!v.is_integer()) bad(v, what + " channel is " + type_name(v) + expected);
-        const int64_t x = v.as_integer()->get();
-        if (x < 0 || x > 255) bad(v, what + " channel " + std::to_string(x) + " is out of range" + expected);
-        c[i] = static_cast<uint8_t>(x);
-      }
-      return Rgb{c[0], c[1], c[2]};
-    }
-    bad(node, what + " is " + type_name(node) + expected);
-  }
+  Rgb colour(const toml::node& node, std::string_view key) const { return toml_support::colour(node, file, key); }
 
   double number(const toml::node& node, std::string_view key, double lo, double hi, bool open_lo) const {
     char range[96];

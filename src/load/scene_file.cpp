@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <cctype>
 #include <map>
+#include <set>
 
 #include <sys/stat.h>
 
@@ -16,6 +18,7 @@
 #include "mode13/prepare.hpp"
 #include "mode13/shapes.hpp"
 #include "shown.hpp"
+#include "scene_table.hpp"
 #include "toml_support.hpp"
 
 namespace mode13 {
@@ -132,6 +135,12 @@ struct Reader {
         o.shape = string(node, "shape", "\"torus\", \"sphere\" or \"cube\"");
         if (o.shape != "torus" && o.shape != "sphere" && o.shape != "cube")
           bad(node, "unknown shape \"" + shown(o.shape) + "\" (expected \"torus\", \"sphere\" or \"cube\")");
+      } else if (k == "name") {
+        o.name = string(node, "name", "a name of letters, digits, '_', '-' or '.'");
+        if (o.name.empty() || o.name.size() > 32 ||
+            !std::all_of(o.name.begin(), o.name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; }))
+          bad(node, "bad name \"" + shown(o.name) + "\" (expected 1 to 32 letters, digits, '_', '-' or '.')");
+        o.name_line = line_of(node);
       } else if (k == "fit") {
         o.fit = boolean(node, "fit");
       } else if (k == "shading") {
@@ -153,7 +162,7 @@ struct Reader {
         o.materials_line = line_of(node);
       } else {
         bad(node, "unknown key '" + shown(k) +
-                      "' in [[object]] (expected mesh, shape, fit, shading, position, angles, "
+                      "' in [[object]] (expected name, mesh, shape, fit, shading, position, angles, "
                       "spin, ramp or materials)");
       }
     }
@@ -190,10 +199,29 @@ struct Reader {
   }
 };
 
+// Each object's name: its own, or its shape's or mesh file's stem, numbered from the second
+// of a name on ("torus", "torus2"). Two objects given one name are an error.
+void name_objects(SceneFile& scene) {
+  std::set<std::string> given;
+  for (const SceneObject& o : scene.objects)
+    if (o.name_line && !given.insert(o.name).second)
+      fail(scene.source, o.name_line, "a second object named \"" + o.name + "\" (expected names of their own)");
+  std::set<std::string> taken = given;
+  for (SceneObject& o : scene.objects) {
+    if (o.name_line) continue;
+    std::string base = o.mesh_path.empty() ? o.shape : std::filesystem::path(o.mesh_path).stem().string();
+    std::replace_if(base.begin(), base.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.'; }, '_');
+    base = base.substr(0, 28);
+    if (base.empty()) base = "object";
+    o.name = base;
+    for (int n = 2; taken.count(o.name); ++n) o.name = base + std::to_string(n);
+    taken.insert(o.name);
+  }
+}
+
 }  // namespace
 
-SceneFile parse_scene_file(std::string_view text, const std::string& name) {
-  const toml::table root = toml_support::parse(text, name, "a TOML scene file");
+SceneFile scene_from_table(const toml::table& root, const std::string& name, int end_line) {
   const Reader read{name, std::filesystem::path(name).parent_path()};
   SceneFile scene;
   scene.source = name;
@@ -225,9 +253,13 @@ SceneFile parse_scene_file(std::string_view text, const std::string& name) {
                          "' (expected [[object]], [light], [camera], ambient or palette)");
     }
   }
-  if (scene.objects.empty())
-    fail(name, count_lines(text) + 1, "no [[object]] tables (expected at least one)");
+  if (scene.objects.empty()) fail(name, end_line, "no [[object]] tables (expected at least one)");
+  name_objects(scene);
   return scene;
+}
+
+SceneFile parse_scene_file(std::string_view text, const std::string& name) {
+  return scene_from_table(toml_support::parse(text, name, "a TOML scene file"), name, count_lines(text) + 1);
 }
 
 SceneFile load_scene_file(const std::string& path) { return parse_scene_file(read_file(path), path); }

@@ -1,4 +1,4 @@
-// toml_support.cpp — toml_depth and shortest_text (toml_support.hpp). toml_depth measures a
+// toml_support.cpp — toml_depth, colour and shortest_text (toml_support.hpp). toml_depth measures a
 // TOML document's nesting in one pass over its characters, without recursion, before toml++.
 //
 // What nests: a key's dotted parts (`a.b.c = 1` puts the value 3 deep), a header's parts
@@ -8,6 +8,8 @@
 // comments and line ends. Valid TOML is measured exactly; anything else is measured as far as
 // it reads like TOML, and toml++ refuses it at or before the point where the two part.
 #include "toml_support.hpp"
+
+#include "shown.hpp"
 
 #include <charconv>
 #include <cstdio>
@@ -150,6 +152,38 @@ class DepthReader {
 }  // namespace
 
 TomlDepth toml_depth(std::string_view text) { return DepthReader(text).read(); }
+
+Rgb colour(const toml::node& node, const std::string& file, std::string_view key) {
+  const std::string what = std::string(key) + " colour";
+  const std::string expected = " (expected \"#rrggbb\" or [r, g, b] with integers 0..255)";
+  const auto hex_digit = [](char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  if (const auto* s = node.as_string()) {
+    const std::string& t = s->get();
+    bool ok = t.size() == 7 && t[0] == '#';
+    for (size_t i = 1; ok && i < 7; ++i) ok = hex_digit(t[i]) >= 0;
+    if (!ok) fail(file, line_of(node), "bad " + what + " \"" + shown(t) + "\"" + expected);
+    const auto byte = [&](size_t i) { return static_cast<uint8_t>(hex_digit(t[i]) * 16 + hex_digit(t[i + 1])); };
+    return Rgb{byte(1), byte(3), byte(5)};
+  }
+  if (const auto* a = node.as_array()) {
+    if (a->size() != 3) fail(file, line_of(node), what + " has " + std::to_string(a->size()) + " values" + expected);
+    uint8_t c[3];
+    for (size_t i = 0; i < 3; ++i) {
+      const toml::node& v = *a->get(i);
+      if (!v.is_integer()) fail(file, line_of(v), what + " channel is " + type_name(v) + expected);
+      const int64_t x = v.as_integer()->get();
+      if (x < 0 || x > 255) fail(file, line_of(v), what + " channel " + std::to_string(x) + " is out of range" + expected);
+      c[i] = static_cast<uint8_t>(x);
+    }
+    return Rgb{c[0], c[1], c[2]};
+  }
+  fail(file, line_of(node), what + " is " + type_name(node) + expected);
+}
 
 std::string shortest_text(double v) {
   char s[32];

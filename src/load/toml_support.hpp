@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "mode13/mesh_data.hpp"  // LoadError
+#include "mode13/palette.hpp"    // Rgb
 
 namespace mode13::toml_support {
 
@@ -30,6 +31,9 @@ inline std::string type_name(const toml::node& node) {
     default: return "a date or time";
   }
 }
+
+// "#rrggbb" or [r, g, b] with integers 0..255; anything else a LoadError naming `key`.
+Rgb colour(const toml::node& node, const std::string& file, std::string_view key);
 
 // The shortest text that reads back as `v`, so that a value just out of range never reads
 // as the limit (360.0001, not 360).
