@@ -23,7 +23,7 @@ endfunction()
 mode13_test(test_core test_fixed.cpp test_angle.cpp test_vec.cpp test_raster.cpp
             test_pipeline.cpp test_library.cpp)
 mode13_test(test_load test_obj.cpp test_prepare.cpp test_shapes.cpp)
-mode13_test(test_palette_io test_palette.cpp test_image_io.cpp)
+mode13_test(test_palette_io test_palette.cpp test_image_io.cpp test_files.cpp)
 # Issue 6: numerical stress (guarded frames, limits, grazing, slivers, 10^6 frames), and
 # the fuzzers' corpora and crash regressions replayed through the fuzz targets' bodies.
 mode13_test(test_stress test_stress.cpp test_fuzz_corpus.cpp ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)

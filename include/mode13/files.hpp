@@ -5,12 +5,26 @@
 //                         device or FIFO — /dev/zero, /dev/urandom, a pipe —, unreadable,
 //                         or larger than the limit), so that no input can take unbounded
 //                         memory or block forever.
-//   write_file_atomically writes a temporary file beside PATH and renames it into place,
-//                         so a failure leaves neither a half-written target nor the
-//                         temporary; IoError "PATH: cannot write: reason".
+//   OutputFiles           the one writer of every output: several files written all or
+//                         nothing. What a PATH is decides how it is written:
+//                           - a regular file, or nothing yet: a temporary beside it is
+//                             written, synced and closed, then renamed over PATH, so a
+//                             failure leaves neither a half-written target nor the
+//                             temporary;
+//                           - a symbolic link: followed (up to 40 links); the rename
+//                             happens at the link's final target and the link stays a link;
+//                           - a FIFO or a character device (/dev/null, /dev/full, a
+//                             terminal): written through, never replaced — opening a FIFO
+//                             waits for its reader, as a shell's `>` does;
+//                           - a directory, a block device or a socket: refused.
+//                         Every write, sync and close is checked: IoError "PATH: cannot
+//                         write: reason" (a path over 400 bytes is shown cut in the middle).
+//   write_file_atomically one output alone, through OutputFiles.
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "mode13/mesh_data.hpp"  // LoadError
 
@@ -34,6 +48,46 @@ inline constexpr size_t kMaxTextFileBytes = size_t{1} << 20;
 
 std::string read_file(const std::string& path, size_t max_bytes = kMaxTextFileBytes);
 
-void write_file_atomically(const std::string& path, const std::string& bytes);
+// Outputs written all or nothing. add() prepares each one (a regular target's temporary is
+// written now, so memory holds one output at a time; a FIFO's or device's bytes are kept);
+// commit() writes the FIFOs and devices through, then renames every temporary into place.
+// An IoError from add() or commit(), or destruction before commit(), removes every
+// temporary and every folder make_folder() created, so nothing is left that was not there
+// before — except what a FIFO or device was already given, which cannot be taken back, and
+// outputs already renamed if a later rename fails (only when a folder changes meanwhile).
+// add() never waits and leaves no trace once undone, so an add() without a commit() is a
+// check that a path can be written.
+class OutputFiles {
+ public:
+  OutputFiles() = default;
+  OutputFiles(const OutputFiles&) = delete;
+  OutputFiles& operator=(const OutputFiles&) = delete;
+  ~OutputFiles();
+
+  // Prepares `path` to receive `bytes` (IoError for a path that cannot be written).
+  void add(const std::string& path, std::string_view bytes);
+  // Creates the folder `path` and any missing parents now, so that outputs can be added
+  // inside it (IoError "PATH: cannot make the folder: reason"); a rollback removes those
+  // it created.
+  void make_folder(const std::string& path);
+  // Puts every output in place (IoError at the first failure, after a rollback).
+  void commit();
+
+ private:
+  struct Pending {
+    std::string path;    // as given, for messages
+    std::string target;  // where the bytes go: the final target of any symbolic links
+    std::string temp;    // a regular target's temporary, until renamed
+    bool special = false;  // a FIFO or character device: written through by commit
+    std::string bytes;     // what the FIFO or device is to be given
+    int fd = -1;           // the FIFO or device while commit writes it
+  };
+  void rollback() noexcept;
+  std::vector<Pending> pending_;
+  std::vector<std::string> folders_;  // created by make_folder, parents first
+  bool done_ = false;
+};
+
+void write_file_atomically(const std::string& path, std::string_view bytes);
 
 }  // namespace mode13

@@ -1,7 +1,8 @@
 #pragma once
-// mode13/image_io.hpp — frames to files. Every writer writes a temporary file beside the
-// target and renames it into place, so a failed write leaves nothing half-written; failures
-// throw IoError naming the path.
+// mode13/image_io.hpp — frames to files, and to the bytes of files. Every writer goes through
+// write_file_atomically (files.hpp: a regular target is replaced by a rename, so a failed
+// write leaves nothing half-written; a FIFO or device is written through); failures throw
+// IoError naming the path. The encoders are for outputs written together (OutputFiles).
 #include <stdexcept>
 #include <string>
 
@@ -19,5 +20,11 @@ void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int h
 
 // The raw 64000-byte index frame.
 void write_indices(const std::string& path, const Frame& frame);
+
+// The bytes of the files above: a PNG of 8-bit RGB rows (IoError "bad image WxH" for a
+// size below 1 or no pixels), the frame's PNG, its raw indices.
+std::string encode_png_rgb(const uint8_t* rgb, int width, int height);
+std::string encode_png(const Frame& frame, const Palette& palette);
+std::string index_bytes(const Frame& frame);
 
 }  // namespace mode13

@@ -1,6 +1,6 @@
-// frame_files.cpp — a frame to a PNG through its palette, and to a raw index file: one copy
-// for the native build (write_png_rgb by libpng, image_io.cpp) and the browser's
-// (image_io_web.cpp).
+// frame_files.cpp — a frame to a PNG through its palette, and to a raw index file, through
+// the one writer (files.hpp): one copy for the native build (encode_png_rgb by libpng,
+// image_io.cpp) and the browser's (image_io_web.cpp).
 #include <vector>
 
 #include "mode13/files.hpp"
@@ -8,7 +8,7 @@
 
 namespace mode13 {
 
-void write_png(const std::string& path, const Frame& frame, const Palette& palette) {
+std::string encode_png(const Frame& frame, const Palette& palette) {
   std::vector<uint8_t> rgb(static_cast<size_t>(kFramePixels) * 3);
   for (int i = 0; i < kFramePixels; ++i) {
     const Rgb c = palette.colors[frame.pixels[i]];
@@ -16,11 +16,25 @@ void write_png(const std::string& path, const Frame& frame, const Palette& palet
     rgb[3 * i + 1] = c.g;
     rgb[3 * i + 2] = c.b;
   }
-  write_png_rgb(path, rgb.data(), kFrameWidth, kFrameHeight);
+  return encode_png_rgb(rgb.data(), kFrameWidth, kFrameHeight);
 }
 
-void write_indices(const std::string& path, const Frame& frame) {
-  write_file_atomically(path, std::string(frame.pixels.begin(), frame.pixels.end()));
+std::string index_bytes(const Frame& frame) { return std::string(frame.pixels.begin(), frame.pixels.end()); }
+
+void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int height) {
+  std::string bytes;
+  try {
+    bytes = encode_png_rgb(rgb, width, height);
+  } catch (const IoError& e) {
+    throw IoError(path + ": cannot write: " + e.what());
+  }
+  write_file_atomically(path, bytes);
 }
+
+void write_png(const std::string& path, const Frame& frame, const Palette& palette) {
+  write_file_atomically(path, encode_png(frame, palette));
+}
+
+void write_indices(const std::string& path, const Frame& frame) { write_file_atomically(path, index_bytes(frame)); }
 
 }  // namespace mode13

@@ -1,31 +1,22 @@
-// image_io.cpp — RGB images to PNG by libpng, always through a temporary file and a rename.
-// Frames (through their palette) and raw index files: frame_files.cpp.
+// image_io.cpp — RGB images to PNG in memory by libpng. Frames (through their palette), raw
+// index files and writing them: frame_files.cpp.
 #include "mode13/image_io.hpp"
 
-#include <fcntl.h>
 #include <png.h>
-#include <unistd.h>
 
-#include <atomic>
-#include <cerrno>
 #include <csetjmp>
 #include <cstdio>
-#include <cstring>
 #include <new>
-#include <vector>
+#include <string>
 
 namespace mode13 {
 namespace {
 
-[[noreturn]] void fail_write(const std::string& path, const std::string& reason) {
-  throw IoError(path + ": cannot write: " + reason);
-}
-
 // ---- PNG encoding into memory ----------------------------------------------------------
 // libpng reports errors by longjmp (its documented mechanism); throwing a C++ exception
 // through libpng's C frames is not safe. So the encoder below keeps only trivially
-// destructible locals between setjmp and any libpng call, and the output goes into memory
-// first: the file is written only once the whole PNG exists.
+// destructible locals between setjmp and any libpng call, and the output goes into memory:
+// a file is written only once the whole PNG exists.
 
 struct PngState {
   std::string* out;
@@ -54,7 +45,7 @@ void png_write_fn(png_structp png, png_bytep data, png_size_t length) {
 void png_flush_fn(png_structp) {}
 
 // Encodes 8-bit RGB rows as a PNG into state.out; false (with state.message) on failure.
-bool encode_png(PngState& state, const uint8_t* rgb, int width, int height) {
+bool encode_png_into(PngState& state, const uint8_t* rgb, int width, int height) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, png_error_fn,
                                             png_warning_fn);
   if (png == nullptr) {
@@ -89,15 +80,14 @@ bool encode_png(PngState& state, const uint8_t* rgb, int width, int height) {
 
 }  // namespace
 
-void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int height) {
-  if (rgb == nullptr || width <= 0 || height <= 0) {
-    fail_write(path, "bad image " + std::to_string(width) + "x" + std::to_string(height) +
-                         (rgb == nullptr ? " (no pixels)" : ""));
-  }
+std::string encode_png_rgb(const uint8_t* rgb, int width, int height) {
+  if (rgb == nullptr || width <= 0 || height <= 0)
+    throw IoError("bad image " + std::to_string(width) + "x" + std::to_string(height) +
+                  (rgb == nullptr ? " (no pixels)" : ""));
   std::string bytes;
   PngState state{&bytes, {}};
-  if (!encode_png(state, rgb, width, height)) fail_write(path, state.message);
-  write_file_atomically(path, bytes);
+  if (!encode_png_into(state, rgb, width, height)) throw IoError(state.message);
+  return bytes;
 }
 
 }  // namespace mode13

@@ -1,4 +1,4 @@
-// write_png_rgb for the browser build, which has no libpng: the same files, the PNG's pixel
+// encode_png_rgb for the browser build, which has no libpng: the same files, the PNG's pixel
 // data in stored (uncompressed) deflate blocks. A screenshot is 192 KB instead of a few;
 // it goes to the page's memory file system and from there to a download.
 #include <algorithm>
@@ -41,9 +41,10 @@ void chunk(std::string& out, const char* type, const std::string& data) {
 
 }  // namespace
 
-void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int height) {
+std::string encode_png_rgb(const uint8_t* rgb, int width, int height) {
   if (rgb == nullptr || width <= 0 || height <= 0)
-    throw IoError(path + ": cannot write: bad image " + std::to_string(width) + "x" + std::to_string(height));
+    throw IoError("bad image " + std::to_string(width) + "x" + std::to_string(height) +
+                  (rgb == nullptr ? " (no pixels)" : ""));
   // The filtered rows: a 0 (no filter) before each.
   const size_t row = static_cast<size_t>(width) * 3;
   std::string raw;
@@ -73,7 +74,7 @@ void write_png_rgb(const std::string& path, const uint8_t* rgb, int width, int h
   chunk(png, "IHDR", header);
   chunk(png, "IDAT", z);
   chunk(png, "IEND", "");
-  write_file_atomically(path, png);
+  return png;
 }
 
 }  // namespace mode13
