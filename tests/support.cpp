@@ -1,9 +1,12 @@
 #include "support.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -46,6 +49,26 @@ std::string read_file(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// Opened without waiting (O_NONBLOCK), then polled: a FIFO with no writer yet reports
+// neither data nor a hang-up (Linux), so nothing is read before the writer comes.
+std::string read_fifo(const std::string& path, int timeout_seconds, size_t max_bytes) {
+  const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK);
+  if (fd < 0) return {};
+  std::string bytes;
+  char buffer[65536];
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, timeout_seconds * 1000) <= 0) break;
+    const ssize_t n = read(fd, buffer, std::min(sizeof buffer, max_bytes - bytes.size()));
+    if (n < 0 && errno == EAGAIN) continue;
+    if (n <= 0) break;  // the writer closed it
+    bytes.append(buffer, static_cast<size_t>(n));
+    if (bytes.size() == max_bytes) break;
+  }
+  close(fd);
+  return bytes;
 }
 
 TempDir::TempDir() {

@@ -1,6 +1,8 @@
 #pragma once
 // What the test programs share: a temporary directory, reading a file whole, running the
 // built mode13 executable as a user would, and Newell's normal in double.
+#include <cstddef>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -22,6 +24,11 @@ RunResult run_mode13(const std::vector<std::string>& args, const std::string& di
 
 // The file's bytes, or "" when it cannot be read (tests compare; they do not report).
 std::string read_file(const std::string& path);
+
+// Reads a FIFO as another program would, until its writer closes it: "" when no writer
+// comes within `timeout_seconds` (so that a test whose writer replaced the FIFO fails
+// instead of hanging). With `max_bytes`, it closes the FIFO after reading that many.
+std::string read_fifo(const std::string& path, int timeout_seconds, size_t max_bytes = SIZE_MAX);
 
 // A fresh, empty temporary directory, removed with its contents (and any permissions a
 // test took away) by the destructor.

@@ -40,11 +40,11 @@ mode_t lstat_mode(const std::string& path) {
   return ::lstat(path.c_str(), &st) == 0 ? st.st_mode : 0;
 }
 
-// Reads a FIFO to its end on a thread of its own, as another program would.
+// Reads a FIFO to its end on a thread of its own, as another program would (60 s at most).
 class FifoReader {
  public:
-  explicit FifoReader(const std::string& path)
-      : thread_([this, path] { bytes_ = read_file(path); }) {}
+  explicit FifoReader(const std::string& path, size_t max_bytes = SIZE_MAX)
+      : thread_([this, path, max_bytes] { bytes_ = testing::read_fifo(path, 60, max_bytes); }) {}
   ~FifoReader() {
     if (thread_.joinable()) thread_.join();
   }
@@ -74,14 +74,9 @@ TEST(Writer, AFifoWhoseReaderLeavesIsAnIoErrorNotTheEndOfTheProcess) {
   TempDir dir;
   const std::string fifo = dir / "out.png";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  std::thread reader([&] {
-    const int fd = ::open(fifo.c_str(), O_RDONLY);
-    char c = 0;
-    EXPECT_EQ(::read(fd, &c, 1), 1);
-    ::close(fd);  // gone with most of it unread: the writer's next write is EPIPE
-  });
+  FifoReader reader(fifo, 1);  // gone with most of it unread: the writer's next write is EPIPE
   const std::string message = io_error_message([&] { write_file_atomically(fifo, std::string(1 << 20, 'x')); });
-  reader.join();
+  EXPECT_EQ(reader.bytes(), "x");
   EXPECT_EQ(message, fifo + ": cannot write: " + std::strerror(EPIPE));
   EXPECT_TRUE(S_ISFIFO(lstat_mode(fifo)));
 }

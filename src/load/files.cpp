@@ -109,13 +109,16 @@ std::string shown(const std::string& path) {
 // Writes all of `bytes` to `fd`; 0 or the errno of the failure. SIGPIPE (a FIFO whose
 // reader has gone) is held back meanwhile, so that it is the write's EPIPE, not the end of
 // the process.
+// (The browser's file system has no FIFOs and no signals.)
 int write_all(int fd, std::string_view bytes) {
+#if !defined(__EMSCRIPTEN__)
   sigset_t pipe_signal, old_mask, pending;
   sigemptyset(&pipe_signal);
   sigaddset(&pipe_signal, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipe_signal, &old_mask);
   sigpending(&pending);
   const bool was_pending = sigismember(&pending, SIGPIPE) == 1;
+#endif
   int error = 0;
   const char* data = bytes.data();
   size_t left = bytes.size();
@@ -131,12 +134,14 @@ int write_all(int fd, std::string_view bytes) {
       left -= static_cast<size_t>(n);
     }
   }
-  if (error == EPIPE && !was_pending) {
+#if !defined(__EMSCRIPTEN__)
+  if (error == EPIPE && !was_pending) {  // take the signal this write raised
     const timespec now{};
     while (sigtimedwait(&pipe_signal, nullptr, &now) < 0 && errno == EINTR) {
     }
   }
   pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
+#endif
   return error;
 }
 
