@@ -1,14 +1,24 @@
 // Hostile input at the command line (issue 6): every bad file exits 1 with a message naming
-// file:line (or the file) and what was expected, and leaves no output file behind.
+// file:line (or the file) and what was expected, and leaves no output file behind. Issue 28:
+// outputs onto special files, several outputs at once, paths the file system refuses, the
+// plot's name and gnuplot, and bad option values (NaN, empty paths, overflowing sizes).
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <limits.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "support.hpp"
@@ -22,6 +32,13 @@ void write_bytes(const std::string& path, const std::string& bytes) {
 }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// The names directly inside a folder.
+std::set<std::string> entries_of(const std::string& folder) {
+  std::set<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(folder)) names.insert(e.path().filename().string());
+  return names;
+}
 
 }  // namespace
 
@@ -180,4 +197,88 @@ TEST(CliHostile, UnwritableOutputsLeaveNothingBehind) {
   int entries = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++entries;
   EXPECT_EQ(entries, 1) << "a temporary file was left behind";
+}
+
+// ---- Outputs and the command line (issue 28) ---------------------------------------------
+
+namespace {
+
+mode_t lstat_mode(const std::string& path) {
+  struct stat st {};
+  return ::lstat(path.c_str(), &st) == 0 ? st.st_mode : 0;
+}
+
+// Runs mode13 in `directory` with its stdout on `stdout_path` (/dev/full: a full disk);
+// the status and stderr.
+RunResult run_with_stdout(const std::vector<std::string>& args, const std::string& directory,
+                          const std::string& stdout_path) {
+  TempDir capture;
+  const std::string err_path = capture / "stderr";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int out = ::open(stdout_path.c_str(), O_WRONLY);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    if (::chdir(directory.c_str()) != 0) ::_exit(127);
+    ::alarm(60);
+    std::vector<std::string> copy = args;
+    std::string exe = MODE13_EXE;
+    std::vector<char*> argv{exe.data()};
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  RunResult r;
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.err = read_file(err_path);
+  return r;
+}
+
+const std::string kPalette = std::string(MODE13_SOURCE_DIR) + "/assets/palettes/default.toml";
+const std::string kNoSpace = std::string(": cannot write: ") + std::strerror(ENOSPC);
+// bench at its quickest (about a second): one scene, no llvmpipe.
+const std::vector<std::string> kQuickBench = {"bench", "--quick", "--scenes", "cube", "--no-llvmpipe"};
+
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+}  // namespace
+
+
+// What is printed must arrive: a full stdout is exit 1 with a message, never 0.
+TEST(CliHostile, AFullStdoutExitsOne) {
+  TempDir dir;
+  const std::vector<std::vector<std::string>> commands = {
+      {"render", "--hash"},
+      {"render", "--hash", "--frames", "2000"},  // more than stdout's buffer: fails on the way
+      {"render", "--explain", "--indices", dir / "x.raw"},
+      {"palette", "check", kPalette},
+      {"--help"},
+  };
+  for (const auto& args : commands) {
+    const RunResult r = run_with_stdout(args, dir.path(), "/dev/full");
+    EXPECT_EQ(r.status, 1) << args[0] << " " << args[1] << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "mode13: standard output: cannot write")) << r.err;
+  }
+  EXPECT_EQ(run_with_stdout({"render", "--hash"}, dir.path(), "/dev/null").status, 0);
+}
+
+TEST(CliHostile, AnUnknownSubcommandIsNamed) {
+  RunResult r = run_mode13({"rendre", "--out", "x.png"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "mode13: unknown subcommand 'rendre' (expected render, capture, demo, bench or palette"))
+      << r.err;
+  r = run_mode13({"palette", "chek", "x.gpl"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "mode13 palette: unknown subcommand 'chek' (expected make, convert, show, check or from-obj"))
+      << r.err;
+  r = run_mode13({"palette"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "A subcommand is required")) << r.err;  // none given: CLI11's words fit
 }
