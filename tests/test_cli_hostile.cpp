@@ -251,6 +251,67 @@ std::vector<std::string> with(std::vector<std::string> args, const std::vector<s
 }  // namespace
 
 
+// A FIFO and a character device are written through and stay what they are: /dev/null is
+// never replaced (these runs are often root's), /dev/full is a full disk.
+TEST(CliHostile, OutputsOntoFifosAndDevicesWriteThroughAndNeverReplaceThem) {
+  TempDir dir;
+  const std::string fifo = dir / "fifo.png";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] { received = read_fifo(fifo, 60); });
+  RunResult r = run_mode13({"render", "--out", fifo}, dir.path(), 60);
+  reader.join();
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(received.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_TRUE(S_ISFIFO(lstat_mode(fifo)));
+
+  struct stat null_before {};
+  ASSERT_EQ(::lstat("/dev/null", &null_before), 0);
+  for (const std::string option : {"--out", "--indices"}) {
+    r = run_mode13({"render", option, "/dev/null"}, dir.path());
+    EXPECT_EQ(r.status, 0) << r.err;
+    r = run_mode13({"render", option, "/dev/full"}, dir.path());
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_TRUE(contains(r.err, "mode13: /dev/full" + kNoSpace)) << r.err;
+    EXPECT_FALSE(contains(r.out, "wrote")) << r.out;
+  }
+  r = run_mode13({"palette", "show", kPalette, "--out", "/dev/full"}, dir.path());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "/dev/full" + kNoSpace)) << r.err;
+  struct stat null_after {};
+  ASSERT_EQ(::lstat("/dev/null", &null_after), 0);
+  EXPECT_TRUE(S_ISCHR(null_after.st_mode));
+  EXPECT_EQ(null_after.st_ino, null_before.st_ino);
+  EXPECT_EQ(null_after.st_rdev, null_before.st_rdev);
+  EXPECT_TRUE(S_ISCHR(lstat_mode("/dev/full")));
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"fifo.png"});
+}
+
+TEST(CliHostile, ASymbolicLinkOutputIsFollowedAndSocketsAreRefused) {
+  TempDir dir;
+  write_bytes(dir / "real.png", "old");
+  std::filesystem::create_symlink("real.png", dir / "link.png");
+  RunResult r = run_mode13({"render", "--out", dir / "link.png"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(S_ISLNK(lstat_mode(dir / "link.png")));
+  EXPECT_EQ(read_file(dir / "real.png").substr(0, 8), "\x89PNG\r\n\x1a\n");
+
+  const std::string socket_path = dir / "socket.png";
+  const int s = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  ASSERT_LT(socket_path.size(), sizeof address.sun_path);
+  std::strcpy(address.sun_path, socket_path.c_str());
+  ASSERT_EQ(::bind(s, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  r = run_mode13({"render", "--out", socket_path});
+  ::close(s);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, socket_path + ": cannot write: a socket (expected a regular file, a FIFO or a character device)"))
+      << r.err;
+  EXPECT_TRUE(S_ISSOCK(lstat_mode(socket_path)));
+  EXPECT_EQ(dir.entries(), (std::set<std::string>{"link.png", "real.png", "socket.png"}));
+}
+
 // What is printed must arrive: a full stdout is exit 1 with a message, never 0.
 TEST(CliHostile, AFullStdoutExitsOne) {
   TempDir dir;
@@ -267,6 +328,67 @@ TEST(CliHostile, AFullStdoutExitsOne) {
     EXPECT_TRUE(contains(r.err, "mode13: standard output: cannot write")) << r.err;
   }
   EXPECT_EQ(run_with_stdout({"render", "--hash"}, dir.path(), "/dev/null").status, 0);
+}
+
+// Commands with several outputs write all or none, and leave what was there as it was.
+TEST(CliHostile, SeveralOutputsAreWrittenAllOrNothing) {
+  TempDir dir;
+  write_bytes(dir / "kept.png", "old");
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const Case cases[] = {
+      {{"render", "--out", dir / "kept.png", "--indices", "/dev/full"}, "/dev/full" + kNoSpace},
+      {{"render", "--out", dir / "new.png", "--indices", "/dev/full"}, "/dev/full" + kNoSpace},
+      {{"render", "--out", "/dev/full", "--indices", dir / "new.raw"}, "/dev/full" + kNoSpace},
+      {{"render", "--out", dir / "new.png", "--indices", dir / "missing/x.raw"}, dir / "missing/x.raw: cannot write"},
+      {{"palette", "make", kPalette, "--out", dir / "new.gpl", "--preview", "/dev/full"}, "/dev/full" + kNoSpace},
+      {{"palette", "make", kPalette, "--out", dir / "new.gpl", "--preview", dir / "missing/x.png"},
+       dir / "missing/x.png: cannot write"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run_mode13(c.args, dir.path(), 120);
+    EXPECT_EQ(r.status, 1) << c.args[1] << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, c.says)) << r.err;
+    EXPECT_FALSE(contains(r.out, "wrote")) << r.out;
+  }
+  EXPECT_EQ(read_file(dir / "kept.png"), "old");
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"kept.png"});
+}
+
+// capture checks everything before it makes its folder, and a failure among the frames
+// removes those written and the folder it made.
+TEST(CliHostile, CaptureLeavesNoFolderOrFramesBehindWhenItFails) {
+  TempDir dir;
+  struct Case {
+    std::vector<std::string> args;
+    int status;
+    std::string says;
+  };
+  const Case cases[] = {
+      {{"--light", "0,0,-3"}, 2, "the point light sits at the object's centre"},
+      {{"--sun", "0,0,0"}, 2, "the sun's direction must be a non-zero finite vector"},
+      {{"--mesh", dir / "missing.obj"}, 1, dir / "missing.obj: cannot read"},
+      {{"--palette", dir / "missing.gpl"}, 1, dir / "missing.gpl: cannot read"},
+      {{"--scene", dir / "missing.toml"}, 1, dir / "missing.toml: cannot read"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run_mode13(with({"capture", "--size", "32x24", "--out", dir / "frames/sub"}, c.args));
+    EXPECT_EQ(r.status, c.status) << c.args[0] << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, c.says)) << r.err;
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  // The second frame's name is taken by a folder: the first frame goes too.
+  std::filesystem::create_directories(dir / "frames/frame-0001.png");
+  RunResult r = run_mode13({"capture", "--frames", "3", "--size", "32x24", "--out", dir / "frames"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, dir / "frames/frame-0001.png: cannot write: " + std::strerror(EISDIR))) << r.err;
+  EXPECT_EQ(std::set<std::string>(entries_of(dir / "frames")), std::set<std::string>{"frame-0001.png"});
+  std::filesystem::remove(dir / "frames/frame-0001.png");
+  r = run_mode13({"capture", "--frames", "2", "--size", "32x24", "--out", dir / "frames/new/"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(entries_of(dir / "frames/new"), (std::set<std::string>{"frame-0000.png", "frame-0001.png"}));
 }
 
 TEST(CliHostile, AnUnknownSubcommandIsNamed) {

@@ -89,24 +89,22 @@ Command add_capture_command(CLI::App& app) {
     parse_size(s.size, width, height);
     const bool gif = ends_with_gif(s.out);
     return run_reporting("capture", [&] {
+      // Whatever can fail on bad input or a missing GL fails before any output exists.
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
       apply_skip_options(source, s.skips);
       const Palette& palette = source.palette();
-      if (!gif) {
-        std::error_code e;
-        std::filesystem::create_directories(s.out, e);
-        if (!std::filesystem::is_directory(s.out))
-          throw IoError(s.out + ": cannot make the folder" + (e ? ": " + e.message() : ""));
-      }
-
       platform::Offscreen target(width, height);
       Presenter presenter(target.get_proc());
       // A GIF takes the indices: present through the identity palette, read red back.
       presenter.set_palette(gif ? index_palette() : palette);
       std::unique_ptr<platform::GifWriter> writer;
       if (gif) writer = std::make_unique<platform::GifWriter>(width, height, palette, kGifDelayCs);
+      // The frames' PNGs are put in place together once all are written; a failure removes
+      // them, and the folder if this made it.
+      OutputFiles outputs;
+      if (!gif) outputs.make_folder(s.out);
 
       auto frame = std::make_unique<Frame>();
       auto depth = std::make_unique<DepthBuffer>();
@@ -129,10 +127,12 @@ Command add_capture_command(CLI::App& app) {
           for (size_t p = 0; p < indices.size(); ++p) indices[p] = image.rgb[3 * p];
           writer->add_frame(indices.data());
         } else {
-          write_png_rgb((std::filesystem::path(s.out) / frame_name(i)).string(), image.rgb.data(), width, height);
+          outputs.add((std::filesystem::path(s.out) / frame_name(i)).string(),
+                      encode_png_rgb(image.rgb.data(), width, height));
         }
       }
       if (gif) writer->write(s.out);
+      outputs.commit();
       std::cout << "wrote " << s.frames << (s.frames == 1 ? " frame" : " frames") << " to " << s.out
                 << '\n';
       if (s.timing) {

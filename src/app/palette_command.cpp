@@ -7,6 +7,7 @@
 #include "../platform/swatch.hpp"
 #include "commands.hpp"
 #include "mode13/files.hpp"
+#include "mode13/image_io.hpp"
 #include "mode13/materials.hpp"
 #include "mode13/obj.hpp"
 #include "mode13/ramp_spec.hpp"
@@ -77,13 +78,17 @@ Command add_palette_command(CLI::App& app) {
   return [st, make, convert, show, check, from_obj] {
     return run_reporting("palette", [&] {
       if (make->parsed()) {
+        // The palette and its preview together, or neither.
         const Palette palette = load_palette(st->in);
-        write_palette(palette, st->out);
-        std::cout << "wrote " << st->out << '\n';
+        OutputFiles outputs;
+        outputs.add(st->out, ends_with(st->out, ".pal") ? format_jasc(palette) : format_gpl(palette));
         if (!st->preview.empty()) {
-          platform::write_swatch_png(st->preview, palette);
-          std::cout << "wrote " << st->preview << '\n';
+          const platform::RgbImage swatch = platform::render_swatch(palette);
+          outputs.add(st->preview, encode_png_rgb(swatch.rgb.data(), swatch.width, swatch.height));
         }
+        outputs.commit();
+        std::cout << "wrote " << st->out << '\n';
+        if (!st->preview.empty()) std::cout << "wrote " << st->preview << '\n';
       } else if (convert->parsed()) {
         write_any(st->in, st->out);
         std::cout << "wrote " << st->out << '\n';

@@ -146,6 +146,7 @@ FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_p
   } else {
     palette_ = load_scene_palette(options);
     meshes_.push_back(load_scene_mesh(options, palette_, warnings, &material_ramps_));
+    draw_params(options, 0);  // a bad light fails here, before anything is drawn or written
   }
 }
 
@@ -310,14 +311,12 @@ Command add_render_command(CLI::App& app) {
         if (s.hash) std::printf("%d %016" PRIx64 "\n", i, frame_hash(*frame));
       }
       if (s.out.empty() && s.indices.empty() && !s.hash) s.out = "mode13.png";
-      if (!s.out.empty()) {
-        write_png(s.out, *frame, palette);
-        std::cout << "wrote " << s.out << '\n';
-      }
-      if (!s.indices.empty()) {
-        write_indices(s.indices, *frame);
-        std::cout << "wrote " << s.indices << '\n';
-      }
+      OutputFiles outputs;  // the PNG and the indices together, or neither
+      if (!s.out.empty()) outputs.add(s.out, encode_png(*frame, palette));
+      if (!s.indices.empty()) outputs.add(s.indices, index_bytes(*frame));
+      outputs.commit();
+      if (!s.out.empty()) std::cout << "wrote " << s.out << '\n';
+      if (!s.indices.empty()) std::cout << "wrote " << s.indices << '\n';
       return kExitOk;
     });
   };
