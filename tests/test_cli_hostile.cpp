@@ -346,6 +346,7 @@ TEST(CliHostile, SeveralOutputsAreWrittenAllOrNothing) {
       {{"palette", "make", kPalette, "--out", dir / "new.gpl", "--preview", "/dev/full"}, "/dev/full" + kNoSpace},
       {{"palette", "make", kPalette, "--out", dir / "new.gpl", "--preview", dir / "missing/x.png"},
        dir / "missing/x.png: cannot write"},
+      {with(kQuickBench, {"--csv", dir / "new.csv", "--plot", "/dev/full"}), "/dev/full" + kNoSpace},
   };
   for (const Case& c : cases) {
     const RunResult r = run_mode13(c.args, dir.path(), 120);
@@ -389,6 +390,19 @@ TEST(CliHostile, CaptureLeavesNoFolderOrFramesBehindWhenItFails) {
   r = run_mode13({"capture", "--frames", "2", "--size", "32x24", "--out", dir / "frames/new/"});
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(entries_of(dir / "frames/new"), (std::set<std::string>{"frame-0000.png", "frame-0001.png"}));
+}
+
+// The plot's name reaches neither a shell nor gnuplot's script: it is written as named.
+TEST(CliHostile, BenchPlotNamesRunNoShell) {
+  TempDir dir;
+  for (const std::string name : {"x';touch PWNED;'.png", "$(touch PWNED).png", "a\"b'\nset output 'PWNED'.png"}) {
+    const RunResult r = run_mode13(with(kQuickBench, {"--plot", name}), dir.path(), 120);
+    EXPECT_EQ(r.status, 0) << name << "\n" << r.err;
+    EXPECT_EQ(read_file(dir / name).substr(0, 8), "\x89PNG\r\n\x1a\n") << name;
+    EXPECT_FALSE(std::filesystem::exists(dir / "PWNED")) << name;
+    std::filesystem::remove(dir / name);
+  }
+  EXPECT_TRUE(dir.entries().empty());
 }
 
 TEST(CliHostile, AnUnknownSubcommandIsNamed) {

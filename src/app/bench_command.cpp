@@ -4,18 +4,26 @@
 // prints a table, and optionally writes it as CSV and plots time against error with the
 // Pareto front marked (gnuplot, PNG). With --scene it times the frames of one scene file
 // instead, its skips (SceneSkips) on and off, and the presenter.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
+#include <string_view>
 
 #include "commands.hpp"
 #include "mode13/files.hpp"
@@ -235,48 +243,115 @@ std::vector<std::string> plot_labels(const std::vector<Summary>& s, double Summa
   return labels;
 }
 
+// gnuplot's 1400x700 PNG is some 100 KB.
+constexpr size_t kMaxPlotBytes = size_t{64} << 20;
+
+// A private folder (mkdtemp) for gnuplot's files, removed with them.
+class ScratchFolder {
+ public:
+  ScratchFolder() {
+    std::error_code error;
+    const std::filesystem::path base = std::filesystem::temp_directory_path(error);
+    std::string pattern = (error ? std::filesystem::path("/tmp") : base).string() + "/mode13-plot-XXXXXX";
+    if (::mkdtemp(pattern.data()) == nullptr)
+      throw IoError(pattern + ": cannot make a scratch folder for gnuplot: " + std::strerror(errno));
+    path_ = pattern;
+  }
+  ~ScratchFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// Text for a gnuplot string in single quotes: only characters that cannot end it or mean
+// anything to gnuplot; any other becomes '?'.
+std::string gnuplot_text(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && std::string_view(" _,.:()+-").find(c) == std::string_view::npos)
+      c = '?';
+  return out;
+}
+
+// Runs `gnuplot plot.gp` in `folder`, without a shell (posix_spawnp: the arguments are an
+// array; stdin /dev/null; gnuplot's messages go to stderr). IoError naming `png` unless it
+// exits 0.
+void run_gnuplot(const std::string& folder, const std::string& png) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::string program = "gnuplot", script = "plot.gp";
+  char* argv[] = {program.data(), script.data(), nullptr};
+  pid_t pid = -1;
+  const int started = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0)
+    throw IoError(png + ": cannot run gnuplot: " + std::strerror(started) +
+                  " (tools/setup installs gnuplot-nox)");
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw IoError(png + ": cannot wait for gnuplot: " + std::strerror(errno));
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw IoError(png + ": gnuplot failed (" +
+                  (WIFEXITED(status) ? "exit status " + std::to_string(WEXITSTATUS(status))
+                                     : "signal " + std::to_string(WTERMSIG(status))) + ")");
+}
+
 // Two panels, per-pixel and 4x4-box shade error against the summed run time; the Pareto
 // front (mark_pareto) drawn as a line through its points, the points named by plot_labels.
-void plot(const std::string& png, const std::vector<Summary>& summary, const std::string& title) {
-  const std::string dir = png + ".plot.d";
-  std::filesystem::create_directories(dir);
-  {
-    std::ofstream all(dir + "/all.dat"), front(dir + "/front.dat");
-    std::vector<Summary> sorted = summary;
-    std::sort(sorted.begin(), sorted.end(),
-              [](const Summary& a, const Summary& b) { return a.time_ns < b.time_ns; });
-    const std::vector<std::string> shade_labels = plot_labels(sorted, &Summary::shade);
-    const std::vector<std::string> box_labels = plot_labels(sorted, &Summary::box);
-    for (size_t i = 0; i < sorted.size(); ++i) {
-      const Summary& s = sorted[i];
-      all << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << ' ' << s.coverage << " \""
-          << shade_labels[i] << "\" \"" << box_labels[i] << "\"\n";
-      if (s.pareto)
-        front << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << " \"" << s.setting << "\"\n";
-    }
+// The plot's PNG bytes (IoError naming `png`, the file they are for). gnuplot works in a
+// scratch folder on files of fixed names: neither `png` nor any other path given reaches
+// its script (gnuplot has `system` too); the caller writes the bytes through the writer.
+std::string plot(const std::string& png, const std::vector<Summary>& summary, const std::string& title) {
+  const ScratchFolder folder;
+  std::ostringstream all, front;
+  std::vector<Summary> sorted = summary;
+  std::sort(sorted.begin(), sorted.end(), [](const Summary& a, const Summary& b) { return a.time_ns < b.time_ns; });
+  const std::vector<std::string> shade_labels = plot_labels(sorted, &Summary::shade);
+  const std::vector<std::string> box_labels = plot_labels(sorted, &Summary::box);
+  for (size_t i = 0; i < sorted.size(); ++i) {
+    const Summary& s = sorted[i];
+    all << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << ' ' << s.coverage << " \""
+        << gnuplot_text(shade_labels[i]) << "\" \"" << gnuplot_text(box_labels[i]) << "\"\n";
+    if (s.pareto)
+      front << s.time_ns / 1000 << ' ' << s.shade << ' ' << s.box << " \"" << gnuplot_text(s.setting) << "\"\n";
   }
-  std::ofstream script(dir + "/plot.gp");
+  std::ostringstream script;
   script << "set terminal pngcairo size 1400,700 font ',10' noenhanced\n"
-         << "set output '" << png << "'\n"
-         << "set multiplot layout 1,2 title '" << title << "'\n"
+         << "set output 'plot.png'\n"
+         << "set multiplot layout 1,2 title '" << gnuplot_text(title) << "'\n"
          << "set grid\nset key top right\nset offsets 0, graph 0.12, 0, 0\n"
          << "set xlabel 'run time: one frame of each scene, us (median)'\n"
          << "set ylabel 'shade error, mean over pixels both cover'\n"
          << "set title 'per pixel'\n"
-         << "plot '" << dir << "/all.dat' using 1:2 with points pt 7 ps 1 lc rgb '#4060c0' title 'setting', \\\n"
+         << "plot 'all.dat' using 1:2 with points pt 7 ps 1 lc rgb '#4060c0' title 'setting', \\\n"
          << "  '' using 1:2:5 with labels offset 0.8,0.4 left font ',8' notitle, \\\n"
-         << "  '" << dir << "/front.dat' using 1:2 with linespoints pt 6 ps 2.2 lw 2 lc rgb '#d02020' title 'Pareto front (time, shade, coverage)'\n"
+         << "  'front.dat' using 1:2 with linespoints pt 6 ps 2.2 lw 2 lc rgb '#d02020' title 'Pareto front (time, shade, coverage)'\n"
          << "set ylabel 'shade error after a 4x4 box filter, mean'\n"
          << "set title 'after a 4x4 box filter'\n"
-         << "plot '" << dir << "/all.dat' using 1:3 with points pt 7 ps 1 lc rgb '#4060c0' title 'setting', \\\n"
+         << "plot 'all.dat' using 1:3 with points pt 7 ps 1 lc rgb '#4060c0' title 'setting', \\\n"
          << "  '' using 1:3:6 with labels offset 0.8,0.4 left font ',8' notitle, \\\n"
-         << "  '" << dir << "/front.dat' using 1:3 with linespoints pt 6 ps 2.2 lw 2 lc rgb '#d02020' title 'Pareto front (per-pixel)'\n"
+         << "  'front.dat' using 1:3 with linespoints pt 6 ps 2.2 lw 2 lc rgb '#d02020' title 'Pareto front (per-pixel)'\n"
          << "unset multiplot\n";
-  script.close();
-  const std::string command = "gnuplot '" + dir + "/plot.gp'";
-  if (std::system(command.c_str()) != 0)
-    throw IoError(png + ": gnuplot failed (is gnuplot installed? tools/setup installs gnuplot-nox)");
-  std::filesystem::remove_all(dir);
+  OutputFiles inputs;
+  inputs.add(folder.path() + "/all.dat", all.str());
+  inputs.add(folder.path() + "/front.dat", front.str());
+  inputs.add(folder.path() + "/plot.gp", script.str());
+  inputs.commit();
+  run_gnuplot(folder.path(), png);
+  try {
+    return read_file(folder.path() + "/plot.png", kMaxPlotBytes);
+  } catch (const LoadError& e) {
+    throw IoError(png + ": gnuplot wrote no plot (" + e.what() + ")");
+  }
 }
 
 // The present size of bench --scene: capture's default, mode 13h's 4:3.
@@ -440,6 +515,11 @@ Command add_bench_command(CLI::App& app) {
                   << "' (expected torus, heavy_torus, sphere, cube, l_prism)\n";
         return kExitUsage;
       }
+      {  // outputs that cannot be written fail now, not after minutes of measuring
+        OutputFiles check;
+        if (!s.csv.empty()) check.add(s.csv, "");
+        if (!s.png.empty()) check.add(s.png, "");
+      }
       const std::vector<Setting> settings = standard_settings();
       std::vector<Row> rows;
       std::vector<SideBySide> versus;
@@ -515,16 +595,20 @@ Command add_bench_command(CLI::App& app) {
                       spread_percent(v.llvmpipe), v.llvmpipe.median / v.mode13.median);
       }
 
+      OutputFiles outputs;  // the table and the plot together, or neither
       if (!s.csv.empty()) {
         std::string text = std::string(kCsvHeader) + "\n";
         for (const Row& r : rows) text += csv_line(r) + "\n";
-        write_file_atomically(s.csv, text);
-        std::cout << "wrote " << s.csv << '\n';
+        outputs.add(s.csv, text);
       }
       if (!s.png.empty()) {
-        plot(s.png, summary, "mode13 bench: run time against error (" + s.scenes + ")");
-        std::cout << "wrote " << s.png << '\n';
+        std::string names;  // known scene names, each checked above
+        for (const std::string& name : wanted) names += (names.empty() ? "" : ",") + name;
+        outputs.add(s.png, plot(s.png, summary, "mode13 bench: run time against error (" + names + ")"));
       }
+      outputs.commit();
+      if (!s.csv.empty()) std::cout << "wrote " << s.csv << '\n';
+      if (!s.png.empty()) std::cout << "wrote " << s.png << '\n';
       return kExitOk;
     });
   };
