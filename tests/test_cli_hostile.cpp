@@ -392,6 +392,53 @@ TEST(CliHostile, CaptureLeavesNoFolderOrFramesBehindWhenItFails) {
   EXPECT_EQ(entries_of(dir / "frames/new"), (std::set<std::string>{"frame-0000.png", "frame-0001.png"}));
 }
 
+// Paths the file system refuses to look up were uncaught std::filesystem_error (SIGABRT):
+// each is exit 1 naming the path (cut in the middle when long).
+TEST(CliHostile, PathsThatCannotBeLookedUpExitOneInsteadOfAborting) {
+  TempDir dir;
+  std::filesystem::create_symlink("loop2.gpl", dir / "loop1.gpl");
+  std::filesystem::create_symlink("loop1.gpl", dir / "loop2.gpl");
+  write_bytes(dir / "file", "x");
+  // Every name ends in .gpl, which palette convert needs; the others write any name.
+  const std::string long_name = dir / (std::string(300, 'n') + ".gpl");
+  std::string deep = dir.path();
+  while (deep.size() <= PATH_MAX) deep += "/folder";
+  deep += "/x.gpl";
+  struct Case {
+    std::string path, says, capture_says;
+  };
+  const Case cases[] = {
+      {long_name, std::strerror(ENAMETOOLONG), std::strerror(ENAMETOOLONG)},
+      {dir / "loop1.gpl", std::strerror(ELOOP), std::strerror(ELOOP)},
+      {deep, std::strerror(ENAMETOOLONG), std::strerror(ENAMETOOLONG)},
+      {dir / "file/x.gpl", std::strerror(ENOTDIR), dir / "file/x.gpl: cannot make the folder: " + dir / "file is a file"},
+  };
+  const std::vector<std::vector<std::string>> commands = {
+      {"render", "--out"},
+      {"render", "--indices"},
+      {"capture", "--size", "32x24", "--out"},
+      {"palette", "show", kPalette, "--out"},
+      {"palette", "convert", kPalette},
+  };
+  for (const Case& c : cases) {
+    for (std::vector<std::string> args : commands) {
+      args.push_back(c.path);
+      const RunResult r = run_mode13(args, dir.path());
+      EXPECT_EQ(r.status, 1) << args[0] << " " << args[1] << " " << c.path.size() << "\n" << r.err;
+      EXPECT_TRUE(contains(r.err, args[0] == "capture" ? c.capture_says : c.says)) << r.err;
+      EXPECT_LT(r.err.size(), 600u) << r.err;
+    }
+  }
+  // bench refuses its outputs before minutes of measuring, not after.
+  for (const std::string& plot : {std::string("/proc/mode13-plot.png"), dir / "file/x.png", deep}) {
+    const RunResult r = run_mode13(with(kQuickBench, {"--plot", plot}), dir.path(), 120);
+    EXPECT_EQ(r.status, 1) << plot.substr(0, 40) << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, ": cannot write: ")) << r.err;
+    EXPECT_FALSE(contains(r.err, "measurements done")) << r.err;
+  }
+  EXPECT_EQ(dir.entries(), (std::set<std::string>{"file", "loop1.gpl", "loop2.gpl"}));
+}
+
 // The plot's name reaches neither a shell nor gnuplot's script: it is written as named.
 TEST(CliHostile, BenchPlotNamesRunNoShell) {
   TempDir dir;

@@ -95,7 +95,8 @@ std::string free_screenshot_path() {
   for (int i = 0;; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "mode13-%04d.png", i);
-    if (!std::filesystem::exists(name)) return std::filesystem::absolute(name).string();
+    std::error_code error;  // a folder that cannot be looked into: the write will say why
+    if (!std::filesystem::exists(name, error) || error) return std::filesystem::absolute(name, error).string();
   }
 }
 

@@ -152,7 +152,9 @@ std::string spec_path_for(const std::string& path) {
   std::filesystem::path p = path.empty() ? std::filesystem::path("mode13-palette.toml") : std::filesystem::path(path);
   p.replace_extension(".toml");
   const std::filesystem::path stem = p.parent_path() / p.stem();
-  for (int i = 1; std::filesystem::exists(p); ++i) p = stem.string() + "-" + std::to_string(i) + ".toml";
+  std::error_code error;  // a name that cannot be looked up is taken: the write says why
+  for (int i = 1; std::filesystem::exists(p, error) && !error; ++i)
+    p = stem.string() + "-" + std::to_string(i) + ".toml";
   return p.string();
 }
 
