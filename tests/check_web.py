@@ -36,7 +36,8 @@ CASES = [
 ]
 # URL parameters a page must refuse with an error on the page, and a word of that error.
 BAD = [("shape=dodecahedron", "shape"), ("colour=red", "unknown URL parameter"),
-       ("paused=yes", "paused"), ("frame=-3", "frame")]
+       ("paused=yes", "paused"), ("frame=-3", "frame"), ("yaw=nan", "yaw"),
+       ("mesh=assets/l_prism.obj%00.png", "NUL")]
 
 
 def read_png(path):

@@ -250,7 +250,6 @@ std::vector<std::string> with(std::vector<std::string> args, const std::vector<s
 
 }  // namespace
 
-
 // A FIFO and a character device are written through and stay what they are: /dev/null is
 // never replaced (these runs are often root's), /dev/full is a full disk.
 TEST(CliHostile, OutputsOntoFifosAndDevicesWriteThroughAndNeverReplaceThem) {
@@ -448,6 +447,90 @@ TEST(CliHostile, BenchPlotNamesRunNoShell) {
     EXPECT_EQ(read_file(dir / name).substr(0, 8), "\x89PNG\r\n\x1a\n") << name;
     EXPECT_FALSE(std::filesystem::exists(dir / "PWNED")) << name;
     std::filesystem::remove(dir / name);
+  }
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(CliHostile, CaptureSizesAreParsedWithoutOverflow) {
+  TempDir dir;
+  for (const std::string size : {"4294967616x200", "320x4294967496", "-320x200", "+320x200", " 320x200",
+                                 "320x200x", "0x200", "4097x200", "320x", "x200", "320X200", "1e3x200"}) {
+    const RunResult r = run_mode13({"capture", "--size", size, "--out", dir / "frames"});
+    EXPECT_EQ(r.status, 2) << size << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "--size: expected WxH, each 1..4096, got '" + size + "'")) << r.err;
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  const RunResult r = run_mode13({"capture", "--size", "0032x0024", "--out", dir / "frames"});
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+// NaN passes every range check (its comparisons are false): each number of the command line
+// refuses NaN and Inf instead of drawing them as 0 or never quitting.
+TEST(CliHostile, NanAndInfAreRefusedByEveryNumberOption) {
+  TempDir dir;
+  for (const std::string value : {"nan", "NaN", "-nan", "inf", "-inf", "infinity"}) {
+    for (const std::string option : {"--yaw", "--pitch", "--roll", "--distance"}) {
+      const RunResult r = run_mode13({"render", option, value, "--out", dir / "x.png"});
+      EXPECT_EQ(r.status, 2) << option << " " << value << "\n" << r.err;
+      EXPECT_TRUE(contains(r.err, option + ": expected a number in ")) << r.err;
+      EXPECT_TRUE(contains(r.err, "got '" + value + "'")) << r.err;
+    }
+    for (const std::string option : {"--light", "--sun"}) {
+      const RunResult r = run_mode13({"render", option, value + ",0,0", "--out", dir / "x.png"});
+      EXPECT_EQ(r.status, 2) << option << " " << value << "\n" << r.err;
+    }
+  }
+  for (const std::string value : {"nan", "inf", "0", "-1", "1e7", "soon"}) {
+    // Refused before any window: with no display it would be exit 1, and it never ended.
+    const RunResult r = run_mode13({"demo", "--quit-after", value}, dir.path(), 60);
+    EXPECT_EQ(r.status, 2) << value << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, "--quit-after: expected seconds, more than 0 and at most 1000000, got '" + value + "'"))
+        << r.err;
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  const RunResult r = run_mode13({"render", "--yaw", "-1e6", "--distance", "0.5", "--indices", dir / "ok.raw"});
+  EXPECT_EQ(r.status, 0) << r.err;  // the ends of the ranges are still numbers
+}
+
+// Empty values were ignored (--mesh "" drew the torus) or gave odd messages (": cannot
+// make the folder"): each is a usage error naming the option.
+TEST(CliHostile, EmptyPathsAreUsageErrors) {
+  TempDir dir;
+  const std::string spec = kPalette;
+  const std::string obj = std::string(MODE13_SOURCE_DIR) + "/assets/colour_cube.obj";
+  struct Case {
+    std::vector<std::string> args;
+    std::string option;
+  };
+  const Case cases[] = {
+      {{"render", "--mesh", ""}, "--mesh"},
+      {{"render", "--palette", ""}, "--palette"},
+      {{"render", "--scene", ""}, "--scene"},
+      {{"render", "--out", ""}, "--out"},
+      {{"render", "--indices", ""}, "--indices"},
+      {{"capture", "--out", ""}, "--out"},
+      {{"capture", "--mesh", "", "--out", "frames"}, "--mesh"},
+      {{"demo", ""}, "--scene"},
+      {{"demo", "--palette", ""}, "--palette"},
+      {{"bench", "--csv", ""}, "--csv"},
+      {{"bench", "--plot", ""}, "--plot"},
+      {{"bench", "--assets", ""}, "--assets"},
+      {{"bench", "--scene", ""}, "--scene"},
+      {{"palette", "make", "", "--out", "x.gpl"}, "SPEC"},
+      {{"palette", "make", spec, "--out", ""}, "--out"},
+      {{"palette", "make", spec, "--out", "x.gpl", "--preview", ""}, "--preview"},
+      {{"palette", "convert", "", "x.gpl"}, "IN"},
+      {{"palette", "convert", spec, ""}, "OUT"},
+      {{"palette", "show", "", "--out", "x.png"}, "PAL"},
+      {{"palette", "show", spec, "--out", ""}, "--out"},
+      {{"palette", "check", ""}, "PAL"},
+      {{"palette", "from-obj", "", "--out", "x.toml"}, "MODEL"},
+      {{"palette", "from-obj", obj, "--out", ""}, "--out"},
+  };
+  for (const Case& c : cases) {
+    const RunResult r = run_mode13(c.args, dir.path(), 60);
+    EXPECT_EQ(r.status, 2) << c.args[0] << " " << c.option << "\n" << r.err;
+    EXPECT_TRUE(contains(r.err, c.option + ": empty path")) << c.args[0] << "\n" << r.err;
   }
   EXPECT_TRUE(dir.entries().empty());
 }

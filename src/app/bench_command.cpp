@@ -466,9 +466,11 @@ Command add_bench_command(CLI::App& app) {
   CLI::Option* scenes = c->add_option(
       "--scenes", state->scenes, "comma-separated: torus, heavy_torus, sphere, cube, l_prism (default: all)");
   c->add_flag("--quick", state->quick, "fewer poses and runs (well under a minute)");
-  CLI::Option* csv = c->add_option("--csv", state->csv, "write the table as CSV");
-  CLI::Option* png = c->add_option("--plot", state->png, "plot run time against error as PNG (gnuplot)");
-  c->add_option("--assets", state->assets, "the folder of l_prism.obj (default: the installed run-time files)");
+  CLI::Option* csv = c->add_option("--csv", state->csv, "write the table as CSV")->check(not_empty());
+  CLI::Option* png =
+      c->add_option("--plot", state->png, "plot run time against error as PNG (gnuplot)")->check(not_empty());
+  c->add_option("--assets", state->assets, "the folder of l_prism.obj (default: the installed run-time files)")
+      ->check(not_empty());
   CLI::Option* llvmpipe = c->add_flag("!--no-llvmpipe", state->llvmpipe,
                                       "skip the side-by-side with Mesa's llvmpipe (OSMesa, one thread)");
   c->add_option("--lanes", state->lanes,
@@ -476,6 +478,7 @@ Command add_bench_command(CLI::App& app) {
       ->check(CLI::IsMember({4, 8}));
   c->add_option("--scene", state->scene_file,
                 "time the frames of this TOML scene file instead, skips on and off, and the presenter")
+      ->check(not_empty())
       ->excludes(scenes)
       ->excludes(csv)
       ->excludes(png)

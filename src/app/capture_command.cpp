@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string_view>
 
 #include "mode13/platform/gif.hpp"
 #include "mode13/platform/offscreen.hpp"
@@ -27,12 +28,23 @@ bool ends_with_gif(const std::string& path) {
 // The presenter's exact-scaling limit (presenter_gl.cpp).
 constexpr int kMaxCaptureSide = 4096;
 
+// One side of a size: decimal digits only (no sign, space or exponent), at most five of
+// them, so that no value can wrap; 1..kMaxCaptureSide.
+bool parse_side(std::string_view text, int& side) {
+  if (text.empty() || text.size() > 5) return false;
+  side = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return false;
+    side = side * 10 + (c - '0');
+  }
+  return side >= 1 && side <= kMaxCaptureSide;
+}
+
 // "WxH" with 1 <= W, H <= kMaxCaptureSide.
 bool parse_size(const std::string& text, int& width, int& height) {
-  char x = 0;
-  char rest = 0;
-  return std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) == 3 && x == 'x' &&
-         width >= 1 && height >= 1 && width <= kMaxCaptureSide && height <= kMaxCaptureSide;
+  const size_t x = text.find('x');
+  return x != std::string::npos && parse_side(std::string_view(text).substr(0, x), width) &&
+         parse_side(std::string_view(text).substr(x + 1), height);
 }
 
 long median(std::vector<double> values) {
@@ -67,7 +79,8 @@ Command add_capture_command(CLI::App& app) {
   c->add_option("--frames", state->frames, "frames of the spin (default: 1)")
       ->check(CLI::Range(1, 100000));
   c->add_option("--out", state->out, "FILE.gif for one animated GIF, else a folder for frame-0000.png, ...")
-      ->required();
+      ->required()
+      ->check(not_empty());
   c->add_option("--size", state->size, "output size WxH (default: 640x480)")
       ->check(CLI::Validator(
           [](std::string& t) {

@@ -32,6 +32,13 @@ std::string data_dir();
 // exit 1; options that cannot be used together (std::invalid_argument) exit 2.
 int run_reporting(const std::string& command, const std::function<int()>& body);
 
+// Checks of option values, for every subcommand (a failure is a usage error, exit 2):
+//   finite_range  a number within low..high; NaN and +-Inf are refused (CLI::Range lets NaN
+//                 through: every comparison with it is false)
+//   not_empty     a file or folder name, which cannot be empty ("--out: empty path")
+CLI::Validator finite_range(double low, double high);
+CLI::Validator not_empty();
+
 // The scene options of DESIGN.md, shared by every subcommand that draws.
 void add_scene_options(CLI::App& command, SceneOptions& options);
 

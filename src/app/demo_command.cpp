@@ -103,7 +103,7 @@ std::string free_screenshot_path() {
 struct Demo {
   SceneOptions scene;  // with a scene file: its light and ambient, and the editor's ramp
   std::string scene_path;
-  double quit_after = 0;
+  double quit_after = 0;    // --quit-after: seconds, > 0; 0 (not given): never
   int start_frame = 0;      // --frame: the spin frame shown first
   bool no_overlay = false;  // --no-overlay: start with the overlay off (H brings it back)
 
@@ -579,8 +579,14 @@ Command add_demo_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("demo", "the spinning object in a window (keys: press H)");
   add_scene_options(*c, demo->scene);
   add_scene_file_option(*c, demo->scene_path, /*positional=*/true);
-  c->add_option("--quit-after", demo->quit_after, "quit after this many seconds (for scripted runs)")
-      ->check(CLI::Range(0.0, 1e6));
+  c->add_option("--quit-after", demo->quit_after, "quit after this many seconds, more than 0 (for scripted runs)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double seconds = 0;
+            if (CLI::detail::lexical_cast(text, seconds) && seconds > 0 && seconds <= 1e6) return std::string{};
+            return "expected seconds, more than 0 and at most 1000000, got '" + text + "'";  // NaN too
+          },
+          "SECONDS"));
   c->add_flag("--paused", demo->paused, "start with the spin paused (Space resumes it)");
   c->add_option("--frame", demo->start_frame, "start at this spin frame (as mode13 capture numbers them)")
       ->check(CLI::Range(0, 1000000));

@@ -53,27 +53,28 @@ Command add_palette_command(CLI::App& app) {
   c->require_subcommand(1);
 
   CLI::App* make = c->add_subcommand("make", "build a palette from a ramp spec (.toml)");
-  make->add_option("SPEC", st->in, "ramp spec (.toml; a .gpl or .pal is read too)")->required();
+  make->add_option("SPEC", st->in, "ramp spec (.toml; a .gpl or .pal is read too)")->required()->check(not_empty());
   make->add_option("--out", st->out, "palette to write: .gpl (GIMP) or .pal (JASC-PAL)")
-      ->required()->check(extension_check({".gpl", ".pal"}));
-  make->add_option("--preview", st->preview, "also draw its swatch to this PNG");
+      ->required()->check(not_empty())->check(extension_check({".gpl", ".pal"}));
+  make->add_option("--preview", st->preview, "also draw its swatch to this PNG")->check(not_empty());
 
   CLI::App* convert = c->add_subcommand("convert", "convert between .gpl, .pal and .toml (a spec)");
-  convert->add_option("IN", st->in, "palette or ramp spec to read")->required();
+  convert->add_option("IN", st->in, "palette or ramp spec to read")->required()->check(not_empty());
   convert->add_option("OUT", st->out, "file to write: .gpl, .pal or .toml")
-      ->required()->check(extension_check({".gpl", ".pal", ".toml"}));
+      ->required()->check(not_empty())->check(extension_check({".gpl", ".pal", ".toml"}));
 
   CLI::App* show = c->add_subcommand("show", "draw a palette's 16x16 swatch with ramp names");
-  show->add_option("PAL", st->in, "palette or ramp spec")->required();
-  show->add_option("--out", st->out, "swatch PNG to write")->required();
+  show->add_option("PAL", st->in, "palette or ramp spec")->required()->check(not_empty());
+  show->add_option("--out", st->out, "swatch PNG to write")->required()->check(not_empty());
 
   CLI::App* check = c->add_subcommand("check", "validate a palette or ramp spec (exit 1 with file:line)");
-  check->add_option("PAL", st->in, "palette or ramp spec")->required();
+  check->add_option("PAL", st->in, "palette or ramp spec")->required()->check(not_empty());
 
   CLI::App* from_obj = c->add_subcommand("from-obj", "a ramp spec with one ramp per material of an OBJ file");
-  from_obj->add_option("MODEL", st->in, "OBJ file whose materials (mtllib, usemtl, Kd) to use")->required();
+  from_obj->add_option("MODEL", st->in, "OBJ file whose materials (mtllib, usemtl, Kd) to use")
+      ->required()->check(not_empty());
   from_obj->add_option("--out", st->out, "ramp spec to write (.toml)")
-      ->required()->check(extension_check({".toml"}));
+      ->required()->check(not_empty())->check(extension_check({".toml"}));
 
   return [st, make, convert, show, check, from_obj] {
     return run_reporting("palette", [&] {

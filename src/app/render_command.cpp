@@ -24,6 +24,13 @@ const CLI::Validator kVec3{[](std::string& text) {
                            },
                            "X,Y,Z"};
 
+// A bound as the help shows it: whole numbers without an exponent.
+std::string bound_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, std::fabs(v) < 1e15 && v == std::floor(v) ? "%.0f" : "%g", v);
+  return text;
+}
+
 // Where the object's light vector is taken, and why (Quality::light_mode; LightMode::Auto's
 // bound: pipeline.hpp, light_per_object).
 std::string light_choice(const Mesh& mesh, const DrawParams& params) {
@@ -66,21 +73,36 @@ void print_warnings(const Warnings& warnings) {
   for (const std::string& w : warnings) std::cerr << "mode13: warning: " << w << '\n';
 }
 
+CLI::Validator finite_range(double low, double high) {
+  const std::string range = bound_text(low) + ".." + bound_text(high);
+  return CLI::Validator(
+      [low, high, range](std::string& text) {
+        double v = 0;
+        if (CLI::detail::lexical_cast(text, v) && v >= low && v <= high) return std::string{};  // false for NaN
+        return "expected a number in " + range + ", got '" + text + "'";
+      },
+      "NUMBER in " + range);
+}
+
+CLI::Validator not_empty() {
+  return CLI::Validator([](std::string& text) { return text.empty() ? "empty path" : std::string{}; }, "");
+}
+
 void add_scene_options(CLI::App& c, SceneOptions& o) {
   // Files are not checked here: a missing or unreadable file is bad input (exit 1, named by
   // the loader), not bad usage.
-  auto* mesh = c.add_option("--mesh", o.mesh_path, "Wavefront OBJ file to draw");
+  auto* mesh = c.add_option("--mesh", o.mesh_path, "Wavefront OBJ file to draw")->check(not_empty());
   c.add_option("--shape", o.shape, "built-in shape (default: torus)")
       ->check(CLI::IsMember({"torus", "sphere", "cube"}))
       ->excludes(mesh);
   c.add_option("--shading", o.shading, "flat or gouraud (default: gouraud)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, Shading>{{"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}}));
-  c.add_option("--yaw", o.yaw, "turn about y, degrees")->check(CLI::Range(-1e6, 1e6));
-  c.add_option("--pitch", o.pitch, "turn about x, degrees")->check(CLI::Range(-1e6, 1e6));
-  c.add_option("--roll", o.roll, "turn about z, degrees")->check(CLI::Range(-1e6, 1e6));
+  c.add_option("--yaw", o.yaw, "turn about y, degrees")->check(finite_range(-1e6, 1e6));
+  c.add_option("--pitch", o.pitch, "turn about x, degrees")->check(finite_range(-1e6, 1e6));
+  c.add_option("--roll", o.roll, "turn about z, degrees")->check(finite_range(-1e6, 1e6));
   c.add_option("--distance", o.distance, "object centre's distance from the camera (default: 3)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(finite_range(0.0, 10000.0));
   auto* light = c.add_option_function<std::string>(
                      "--light",
                      [&o](const std::string& t) {
@@ -120,13 +142,15 @@ void add_scene_options(CLI::App& c, SceneOptions& o) {
                                                         : "expected NAME=RAMP, got '" + text + "'";
           },
           "NAME=RAMP"));
-  c.add_option("--palette", o.palette_path, "palette file: .gpl, JASC .pal, or a .toml ramp spec");
+  c.add_option("--palette", o.palette_path, "palette file: .gpl, JASC .pal, or a .toml ramp spec")
+      ->check(not_empty());
   c.add_flag("--no-fit{false}", o.fit, "keep the OBJ file's coordinates (no centring or scaling)");
 }
 
 void add_scene_file_option(CLI::App& c, std::string& path, bool positional) {
   CLI::Option* scene = c.add_option(positional ? "scene,--scene" : "--scene", path,
-                                    "TOML scene file: several objects, a light (docs/scenes.md)");
+                                    "TOML scene file: several objects, a light (docs/scenes.md)")
+                          ->check(not_empty());
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance",
                            "--light", "--sun", "--ambient", "--ramp", "--material", "--palette", "--no-fit"})
     scene->excludes(c.get_option(name));
@@ -268,8 +292,9 @@ Command add_render_command(CLI::App& app) {
   add_skip_options(*c, state->skips);
   c->add_option("--frames", state->frames, "frames of the spin to draw; the last is written (default: 1)")
       ->check(CLI::Range(1, 10000000));
-  c->add_option("--out", state->out, "PNG file for the frame (default: mode13.png when no --indices)");
-  c->add_option("--indices", state->indices, "raw 64000-byte index frame");
+  c->add_option("--out", state->out, "PNG file for the frame (default: mode13.png when no --indices)")
+      ->check(not_empty());
+  c->add_option("--indices", state->indices, "raw 64000-byte index frame")->check(not_empty());
   c->add_flag("--hash", state->hash,
               "print each frame's hash, \"FRAME HASH\" (64-bit FNV-1a of its 64000 indices, hex); "
               "writes no PNG unless --out");
