@@ -81,9 +81,11 @@ int render_demo(const RenderDemo& r) {
   DemoPlayer alone(r.path, warnings);
   alone.show(r.frame);
   if (r.hash) std::printf("%" PRId64 " %016" PRIx64 "\n", r.frame, alone.hash());
-  if (!r.hashes.empty()) write_file_atomically(r.hashes, hashes);
-  if (!r.out.empty()) write_png(r.out, alone.frame(), alone.palette());
-  if (!r.indices.empty()) write_indices(r.indices, alone.frame());
+  OutputFiles outputs;  // all of them, or none
+  if (!r.hashes.empty()) outputs.add(r.hashes, hashes);
+  if (!r.out.empty()) outputs.add(r.out, encode_png(alone.frame(), alone.palette()));
+  if (!r.indices.empty()) outputs.add(r.indices, index_bytes(alone.frame()));
+  outputs.commit();
   for (const std::string& path : {r.hashes, r.out, r.indices})
     if (!path.empty()) std::cout << "wrote " << path << '\n';
   return kExitOk;
