@@ -77,7 +77,7 @@ add_dependencies(test_ramp_spec mode13)
 # Issue 7: scene files (parsing, messages), frames of several objects sharing one depth
 # buffer, and `mode13 render --scene` end to end against `mode13 render`; the light skips
 # (LightMode::Auto's bound, SceneSkips::relight).
-mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp)
+mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp test_timeline.cpp)
 add_dependencies(test_scene mode13)
 
 # Issue 12: colour per polygon — materials to ramps, palettes from a model's materials, and

@@ -17,9 +17,10 @@
 //             smooth  v_k + (v_k+1 - v_k) t^2 (3 - 2t)
 //             ramp    v_k + (v_k+1 - v_k) t^2
 //           Keys are sorted by row, one a row (timeline.hpp refuses anything else).
-//   Rounding  t and its curve in kTrackCurveBits fraction bits, each floored; the value
-//           rounded to nearest, halves up. So a track's value differs from Rocket's double by
-//           at most |v_k+1 - v_k| 2^-28 + 2^-17 (tests/test_timeline.cpp holds it to that).
+//   Rounding  t in kTrackCurveBits fraction bits, floored; its curve worked out exactly
+//           and floored; the value rounded to nearest, halves up. So a track's value differs
+//           from Rocket's double by at most |v_k+1 - v_k| 2^-28 + 2^-17 (the curves' slopes are
+//           at most 2: tests/test_timeline.cpp holds it to that).
 #include <cstdint>
 #include <span>
 

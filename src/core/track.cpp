@@ -22,14 +22,16 @@ int64_t floor_div(int64_t a, int64_t b) {
   return a % b != 0 && a < 0 ? q - 1 : q;
 }
 
-// The curve of an interpolation at t (both in kTrackCurveBits), floored.
+// The curve of an interpolation at t (both in kTrackCurveBits), worked out exactly and
+// floored once.
 int64_t curve(KeyInterpolation interpolation, int64_t t) {
-  const int64_t t2 = t * t >> kTrackCurveBits;  // < 2^30 squared: 2^60
+  const int64_t t2 = t * t;  // 2^60 at most
   switch (interpolation) {
     case KeyInterpolation::Step: return 0;
     case KeyInterpolation::Linear: return t;
-    case KeyInterpolation::Smooth: return t2 * (3 * kCurveOne - 2 * t) >> kTrackCurveBits;  // < 3 * 2^60
-    case KeyInterpolation::Ramp: return t2;
+    case KeyInterpolation::Smooth:  // (3 t^2 - 2 t^3) / 2^60, t^3 up to 2^90
+      return static_cast<int64_t>((Int128(t2) * (3 * kCurveOne) - Int128(t2) * (2 * t)) / (Int128(kCurveOne) * kCurveOne));
+    case KeyInterpolation::Ramp: return t2 >> kTrackCurveBits;
   }
   return 0;
 }

@@ -286,9 +286,6 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
                             "' in [[part]] (expected name, scene, start, length, fade_in, fade_out or fade_colour)");
       }
     }
-    if (!scene && !inline_scene) read.bad(t, "part \"" + part.name + "\" has no scene (expected scene = \"FILE\" or [part.scene])");
-    part.scene = scene ? load_scene_file(read.path(*scene, "scene"))
-                       : scene_from_table(*inline_scene->as_table(), name, line_of(*inline_scene));
     if (!length) read.bad(t, "part \"" + part.name + "\" has no length (expected length = ROWS)");
     part.length = read.integer(*length, "length", 1, kMaxDemoFrames);
     part.start = start ? read.integer(*start, "start", 0, kMaxDemoFrames) : next;
@@ -305,6 +302,9 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
     next = part.start + part.length;
     if (frame_at(demo.clock, next) > kMaxDemoFrames)
       read.bad(t, "the demo runs past " + std::to_string(kMaxDemoFrames) + " frames (expected a shorter one)");
+    if (!scene && !inline_scene) read.bad(t, "part \"" + part.name + "\" has no scene (expected scene = \"FILE\" or [part.scene])");
+    part.scene = scene ? load_scene_file(read.path(*scene, "scene"))
+                       : scene_from_table(*inline_scene->as_table(), name, line_of(*inline_scene));
     for (const SceneObject& o : part.scene.objects) object_names.push_back(o.name);
     demo.parts.push_back(std::move(part));
   }
