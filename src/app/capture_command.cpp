@@ -60,6 +60,48 @@ std::string frame_name(int i) {
 
 }  // namespace
 
+// `capture --demo`: the demo at `fps` frames a second (frame k shows the demo's frame
+// k * rate / fps), each drawn, presented or reused as DemoPlayer::show says.
+void capture_demo(const std::string& path, const std::string& out, int width, int height, Aspect aspect, int fps,
+                  bool explain) {
+  Warnings warnings;
+  DemoPlayer player(path, warnings);
+  print_warnings(warnings);
+  const Demo& demo = player.demo();
+  const bool gif = ends_with_gif(out);
+  if (fps == 0) fps = gif ? 25 : demo.clock.rate;
+  platform::Offscreen target(width, height);
+  Presenter presenter(target.get_proc());
+  if (gif) presenter.set_palette(index_palette());  // a GIF takes the indices, each frame its palette
+  std::unique_ptr<platform::GifWriter> writer;
+  if (gif) writer = std::make_unique<platform::GifWriter>(width, height, player.palette(), 100 / fps);
+  OutputFiles outputs;
+  if (!gif) outputs.make_folder(out);
+  const int64_t count = (demo.frames * fps + demo.clock.rate - 1) / demo.clock.rate;
+  std::vector<uint8_t> indices(static_cast<size_t>(width) * height);
+  RgbImage image;
+  for (int64_t k = 0; k < count; ++k) {
+    const DemoPlayer::Step step = player.show(k * demo.clock.rate / fps);
+    if (k == 0 || step != DemoPlayer::Step::Skipped) {
+      if (!gif) presenter.set_palette(player.palette());
+      presenter.draw(player.frame(), width, height, aspect);
+      presenter.finish();
+      image = presenter.read_rgb(width, height);
+    }
+    if (gif) {
+      for (size_t p = 0; p < indices.size(); ++p) indices[p] = image.rgb[3 * p];
+      writer->add_frame(indices.data(), player.palette());
+    } else {
+      outputs.add((std::filesystem::path(out) / frame_name(static_cast<int>(k))).string(),
+                  encode_png_rgb(image.rgb.data(), width, height));
+    }
+  }
+  if (gif) writer->write(out);
+  outputs.commit();
+  if (explain) std::cout << player.explain();
+  std::cout << "wrote " << count << (count == 1 ? " frame" : " frames") << " to " << out << '\n';
+}
+
 Command add_capture_command(CLI::App& app) {
   struct State {
     SceneOptions scene;
@@ -70,6 +112,8 @@ Command add_capture_command(CLI::App& app) {
     Aspect aspect = Aspect::Display4x3;
     bool timing = false;
     SkipOptions skips;
+    std::string demo;
+    int fps = 0;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand(
@@ -95,6 +139,14 @@ Command add_capture_command(CLI::App& app) {
           std::map<std::string, Aspect>{{"4:3", Aspect::Display4x3}, {"square", Aspect::Square}}));
   c->add_flag("--timing", state->timing, "print the median times of present (draw calls, glFinish) and read-back");
   add_skip_options(*c, state->skips);
+  CLI::Option* demo = c->add_option("--demo", state->demo, "TOML demo file to capture whole (docs/demos.md)")->check(not_empty());
+  for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
+                           "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene", "--frames", "--no-skips",
+                           "--timing"})
+    demo->excludes(c->get_option(name));
+  c->add_option("--fps", state->fps, "with --demo: frames a second captured (default: 25 for a GIF, else the demo's rate)")
+      ->check(CLI::Range(1, 100))
+      ->needs(demo);
 
   return [state] {
     State& s = *state;
@@ -102,6 +154,10 @@ Command add_capture_command(CLI::App& app) {
     parse_size(s.size, width, height);
     const bool gif = ends_with_gif(s.out);
     return run_reporting("capture", [&] {
+      if (!s.demo.empty()) {
+        capture_demo(s.demo, s.out, width, height, s.aspect, s.fps, s.skips.explain);
+        return kExitOk;
+      }
       // Whatever can fail on bad input or a missing GL fails before any output exists.
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
