@@ -324,6 +324,79 @@ TEST(Demo, FTurnsEverySceneObjectGouraud) {
   EXPECT_GT(c.object, 20000) << "too little of the objects on the screen";
 }
 
+// A demo file plays on its clock: paused at frame 40 (of 70), the window shows capture
+// --demo's frame 40, fade and all, with the status line on top and the timeline bar below.
+TEST(Demo, PlaysADemoFileUnderXvfb) {
+  if (!on_path("Xvfb") || !on_path("xwd")) GTEST_SKIP() << "needs Xvfb and xwd (tools/setup installs them)";
+  TempDir dir;
+  const std::string demo = dir.write("short.toml", R"(rows_per_second = 8
+[[part]]
+name = "only"
+length = 8
+fade_in = 8
+[part.scene]
+light = { point = [1, 2, 0] }
+[[part.scene.object]]
+name = "ball"
+shape = "sphere"
+position = [0, 0, -3]
+ramp = 9
+[[track]]
+name = "ball:x"
+keys = [[0, -1, "smooth"], [8, 1]]
+)");
+  Xvfb x(dir / "xvfb.log");
+  ASSERT_FALSE(x.display.empty()) << "no Xvfb display could start: " << read_file(dir / "xvfb.log");
+  const pid_t player = spawn({MODE13_EXE, "demo", demo, "--paused", "--frame", "40", "--quit-after", "4"}, x.display,
+                             dir / "demo.log");
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (read_file(dir / "demo.log").find("playing") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline && wait_for(player, 50ms) == -1) {
+  }
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(wait_for(spawn({"xwd", "-root", "-silent", "-out", dir / "screen.xwd"}, x.display, dir / "xwd.log"), 20000ms), 0);
+  const int status = wait_for(player, 30000ms);
+  if (status == -1) kill(player, SIGKILL), waitpid(player, nullptr, 0);
+  EXPECT_EQ(status, 0) << read_file(dir / "demo.log");
+  x.stop();
+  const Screenshot shot = read_xwd(read_file(dir / "screen.xwd"));
+  ASSERT_EQ(shot.width, 800);
+
+  const RunResult captured = run_mode13({"capture", "--demo", demo, "--fps", "70", "--size", "640x480", "--out", dir / "want"});
+  ASSERT_EQ(captured.status, 0) << captured.err;
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&image, (dir / "want/frame-0040.png").c_str()));
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> want(PNG_IMAGE_SIZE(image));
+  ASSERT_TRUE(png_image_finish_read(&image, nullptr, want.data(), 0, nullptr));
+  // Between the status lines (frame rows 0..19, screen rows 0..48) and the bar (frame rows
+  // 192.., screen 460..).
+  // The overlay is drawn in the palette's grey, so it fades with the demo: it shows as
+  // pixels unlike the capture's in its rows.
+  long differ = 0, object = 0, text = 0, bar = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const Rgb c = shot.at(x, y);
+      const uint8_t* w = &want[(static_cast<size_t>(y) * 640 + x) * 3];
+      const bool same = c == Rgb{w[0], w[1], w[2]};
+      if (y < 50) {
+        text += !same;
+      } else if (y >= 455) {
+        bar += !same;
+      } else {
+        differ += !same;
+        object += !(c == Rgb{0, 0, 0});
+      }
+    }
+  EXPECT_EQ(differ, 0) << "the window differs from capture --demo's frame 40";
+  EXPECT_GT(object, 20000) << "too little of the sphere on the screen";
+  EXPECT_GT(text, 100) << "the status line is missing";
+  EXPECT_GT(bar, 300) << "the timeline bar is missing";
+  EXPECT_NE(read_file(dir / "demo.log").find("playing " + demo + " (1 parts, 70 frames at 70 a second)"), std::string::npos)
+      << read_file(dir / "demo.log");
+}
+
 // A scene file is read before any window opens, so these need no display.
 TEST(Demo, ABadSceneFileIsBadInputNamingItsLine) {
   TempDir dir;

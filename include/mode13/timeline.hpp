@@ -94,6 +94,9 @@ struct Demo {
 // ramp 0..15 ("OBJECT:x", …, "palette:cycle.R").
 const std::vector<std::string>& demo_track_names();
 
+// True for text with a line that begins "[[part]]": a demo file rather than a scene file.
+bool is_demo_text(std::string_view text);
+
 // Parses a demo file's text; `name` names it in messages and files are resolved against its
 // folder. Rocket project files (`rocket = "FILE.rocket"`) are read through `read_file`.
 Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnings);

@@ -138,6 +138,15 @@ struct RenderDemo {
 };
 int render_demo(const RenderDemo& options);
 
+// `mode13 demo DEMO.toml`: the demo file in a window (demo_play.cpp).
+struct PlayDemo {
+  std::string path;
+  int64_t start_frame = 0;
+  double quit_after = 0;  // seconds; 0: never
+  bool paused = false, no_overlay = false;
+};
+int play_demo(const PlayDemo& options);
+
 // --explain and --no-skips, for the subcommands that draw through a FrameSource.
 struct SkipOptions {
   bool explain = false;   // print what the scene's analysis skips

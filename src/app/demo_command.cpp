@@ -24,6 +24,7 @@
 #include "mode13/platform/overlay.hpp"
 #include "mode13/platform/window.hpp"
 #include "commands.hpp"
+#include "mode13/files.hpp"
 #include "mode13/image_io.hpp"
 #include "mode13/live_palette.hpp"
 #include "mode13/present.hpp"
@@ -591,7 +592,14 @@ Command add_demo_command(CLI::App& app) {
   c->add_option("--frame", demo->start_frame, "start at this spin frame (as mode13 capture numbers them)")
       ->check(CLI::Range(0, 1000000));
   c->add_flag("--no-overlay", demo->no_overlay, "start with the overlay off (H shows it)");
-  return [demo] { return run_reporting("demo", [&] { return demo->run(); }); };
+  return [demo] {
+    return run_reporting("demo", [&] {
+      // A demo file (parts and tracks) plays on its clock; a scene file is shown live.
+      if (!demo->scene_path.empty() && is_demo_text(read_file(demo->scene_path)))
+        return play_demo({demo->scene_path, demo->start_frame, demo->quit_after, demo->paused, demo->no_overlay});
+      return demo->run();
+    });
+  };
 }
 
 }  // namespace mode13::app

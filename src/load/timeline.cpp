@@ -196,6 +196,15 @@ const std::vector<std::string>& demo_track_names() {
   return names;
 }
 
+bool is_demo_text(std::string_view text) {
+  for (size_t at = text.find("[[part]]"); at != std::string_view::npos; at = text.find("[[part]]", at + 1)) {
+    size_t start = at;
+    while (start > 0 && (text[start - 1] == ' ' || text[start - 1] == '\t')) --start;
+    if (start == 0 || text[start - 1] == '\n') return true;
+  }
+  return false;
+}
+
 Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnings) {
   const toml::table root = toml_support::parse(text, name, "a TOML demo file");
   const Reader read{name, std::filesystem::path(name).parent_path()};

@@ -1,0 +1,194 @@
+// demo_play.cpp — `mode13 demo DEMO.toml`: a demo file (timeline.hpp) played in a window at
+// its rate, from the clock: the frame shown is the one for the time elapsed, so a slow frame
+// is skipped over, not slowed. The overlay (part, frame, time and a bar of the timeline with
+// its parts) is drawn onto a copy of the frame, so that a frame whose geometry did not
+// change is not drawn again, and one identical to the last is not even uploaded.
+#include <algorithm>
+#include <cinttypes>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "mode13/platform/overlay.hpp"
+#include "mode13/platform/window.hpp"
+#include "commands.hpp"
+#include "mode13/present.hpp"
+
+namespace mode13::app {
+namespace {
+
+using platform::Key;
+
+constexpr uint8_t kInk = palette_index(0, kMaxShade);
+constexpr int kShadow = palette_index(0, 0);
+constexpr double kSeekSeconds = 1;
+
+constexpr const char* kDemoHelp =
+    "Space pause  , . step a frame\n"
+    "Left Right seek a second\n"
+    "Up Down next/previous part\n"
+    "H overlay  Esc quit";
+
+class Player {
+ public:
+  Player(const PlayDemo& options, Warnings& warnings) : options_(options), player_(options.path, warnings) {}
+
+  int run() {
+    const Demo& demo = player_.demo();
+    std::string no_display;
+    window_ = platform::Window::open("mode13 — " + options_.path, 4 * kFrameWidth, 3 * kFrameWidth, no_display);
+    if (!window_) {
+      std::cerr << "mode13 demo: no display to open a window on (" << no_display << ").\n"
+                << "To render without a display, use mode13 capture, e.g.\n"
+                << "  mode13 capture --demo " << options_.path << " --out demo.gif\n";
+      return kExitBadInput;
+    }
+    presenter_ = std::make_unique<Presenter>(window_->get_proc());
+    window_->events.key = [this](Key k, bool) { on_key(k); };
+    window_->events.text = [this](char32_t c) { on_text(c); };
+    window_->events.refresh = [this] { dirty_ = true; };
+    paused_ = options_.paused;
+    overlay_ = options_.no_overlay ? 2 : 0;
+    position_ = static_cast<double>(std::min(options_.start_frame, demo.frames - 1));
+    double last = window_->time();
+    bool first = true;
+    while (!window_->should_close()) {
+      const double now = window_->time();
+      if (options_.quit_after > 0 && now >= options_.quit_after) break;
+      if (!paused_) position_ += (now - last) * demo.clock.rate;
+      last = now;
+      if (position_ >= static_cast<double>(demo.frames)) {  // the end: hold the last frame
+        position_ = static_cast<double>(demo.frames - 1);
+        paused_ = true;
+      }
+      const int64_t n = static_cast<int64_t>(position_);
+      if (n != shown_ || dirty_) {
+        show(n);
+        if (first) {
+          std::cout << "mode13 demo: playing " << options_.path << " (" << demo.parts.size() << " parts, "
+                    << demo.frames << " frames at " << demo.clock.rate << " a second) through "
+                    << presenter_->renderer() << "; press H for the keys" << std::endl;
+          first = false;
+        }
+        window_->poll_events();
+      } else {
+        // Nothing new to show: wait for the next frame's time, or for a key when paused.
+        window_->wait_events(paused_ ? 0.25 : 0.5 / demo.clock.rate);
+      }
+    }
+    presenter_.reset();
+    window_.reset();
+    return kExitOk;
+  }
+
+ private:
+  void show(int64_t n) {
+    const DemoPlayer::Step step = player_.show(n);
+    const bool changed = shown_ < 0 || step != DemoPlayer::Step::Skipped;
+    shown_ = n;
+    if (changed || overlay_ < 2 || dirty_) {
+      // The overlay on a copy: the drawn frame stays as the pipeline left it.
+      *screen_ = player_.frame();
+      draw_overlay(n);
+      presenter_->set_palette(player_.palette());
+      int width = 0, height = 0;
+      window_->framebuffer_size(width, height);
+      presenter_->draw(*screen_, width, height, Aspect::Display4x3);
+      window_->swap_buffers();
+    }
+    dirty_ = false;
+  }
+
+  void draw_overlay(int64_t n) {
+    if (overlay_ == 2) return;
+    const Demo& demo = player_.demo();
+    const int64_t row = row_at(demo.clock, n);
+    int part = -1;
+    for (size_t p = 0; p < demo.parts.size(); ++p)
+      if (demo.parts[p].start <= row && row < demo.parts[p].start + demo.parts[p].length) part = static_cast<int>(p);
+    char status[160];
+    std::snprintf(status, sizeof status, "%.24s  frame %" PRId64 "/%" PRId64 "\n%.2f s  row %" PRId64 "%s",
+                  part < 0 ? "(gap)" : demo.parts[static_cast<size_t>(part)].name.c_str(), n, demo.frames - 1,
+                  static_cast<double>(n) / demo.clock.rate, row, paused_ ? "  paused" : "");
+    platform::draw_text(*screen_, 2, 2, status, kInk, kShadow);
+    if (overlay_ == 1) platform::draw_text(*screen_, 2, 2 + 3 * platform::kTextLineHeight, kDemoHelp, kInk, kShadow);
+    // The timeline: a bar across the bottom, a tick at each part's start, filled to now.
+    const int y = kFrameHeight - 6, left = 4, width = kFrameWidth - 8;
+    const int64_t rows = std::max<int64_t>(demo.rows(), 1);
+    const int filled = static_cast<int>(static_cast<int64_t>(width) * std::min(row, rows) / rows);
+    for (int x = 0; x < width; ++x) {
+      uint8_t* pixels = screen_->row(y) + left + x;
+      pixels[0] = x < filled ? kInk : static_cast<uint8_t>(palette_index(0, 6));
+      screen_->row(y + 1)[left + x] = pixels[0];
+    }
+    for (const DemoPart& p : demo.parts) {
+      const int x = left + static_cast<int>(static_cast<int64_t>(width) * p.start / rows);
+      for (int dy = -2; dy <= 3; ++dy) screen_->row(y + dy)[x] = kInk;
+    }
+  }
+
+  void seek(double frames) {
+    const Demo& demo = player_.demo();
+    position_ = std::clamp(position_ + frames, 0.0, static_cast<double>(demo.frames - 1));
+    dirty_ = true;
+  }
+
+  // The start of the part `step` parts from the one playing (+1 next, -1 previous: back to
+  // this one's start when it is more than a second in).
+  void jump_part(int step) {
+    const Demo& demo = player_.demo();
+    const int64_t row = row_at(demo.clock, static_cast<int64_t>(position_));
+    int at = 0;
+    for (size_t p = 0; p < demo.parts.size(); ++p)
+      if (demo.parts[p].start <= row) at = static_cast<int>(p);
+    const int64_t start = frame_at(demo.clock, demo.parts[static_cast<size_t>(at)].start);
+    if (step < 0 && position_ - static_cast<double>(start) > demo.clock.rate) step = 0;
+    at = std::clamp(at + step, 0, static_cast<int>(demo.parts.size()) - 1);
+    position_ = static_cast<double>(frame_at(demo.clock, demo.parts[static_cast<size_t>(at)].start));
+    dirty_ = true;
+  }
+
+  void on_key(Key key) {
+    const double second = player_.demo().clock.rate * kSeekSeconds;
+    switch (key) {
+      case Key::Escape: window_->close(); break;
+      case Key::F11: window_->toggle_fullscreen(); break;
+      case Key::Left: seek(-second); break;
+      case Key::Right: seek(second); break;
+      case Key::Up: jump_part(1); break;
+      case Key::Down: jump_part(-1); break;
+      case Key::Enter: break;
+    }
+  }
+
+  void on_text(char32_t c) {
+    switch (c) {
+      case ' ': paused_ = !paused_; dirty_ = true; break;
+      case ',': paused_ = true; seek(-1); break;
+      case '.': paused_ = true; seek(1); break;
+      case 'h': case 'H': overlay_ = (overlay_ + 1) % 3; dirty_ = true; break;
+      default: break;
+    }
+  }
+
+  const PlayDemo& options_;
+  DemoPlayer player_;
+  std::unique_ptr<platform::Window> window_;
+  std::unique_ptr<Presenter> presenter_;
+  std::unique_ptr<Frame> screen_ = std::make_unique<Frame>();  // the frame and its overlay
+  double position_ = 0;  // the demo's clock, in frames
+  int64_t shown_ = -1;
+  bool paused_ = false, dirty_ = true;
+  int overlay_ = 0;  // 0 the status and bar, 1 and the keys, 2 nothing
+};
+
+}  // namespace
+
+int play_demo(const PlayDemo& options) {
+  Warnings warnings;
+  Player player(options, warnings);
+  print_warnings(warnings);
+  return player.run();
+}
+
+}  // namespace mode13::app
