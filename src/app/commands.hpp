@@ -103,7 +103,8 @@ class FrameSource {
 class DemoPlayer {
  public:
   enum class Step { Drawn, Presented, Skipped };
-  DemoPlayer(const std::string& path, Warnings& warnings);
+  // With `skips` false every frame is drawn (the frames are the same).
+  DemoPlayer(const std::string& path, Warnings& warnings, bool skips = true);
   // Makes frame `n` (0 <= n < demo().frames) the one shown; frame() holds its indices.
   Step show(int64_t n);
   const Demo& demo() const { return demo_; }
@@ -125,6 +126,7 @@ class DemoPlayer {
   Workspace work_;
   DemoFrame last_;
   bool shown_ = false;
+  bool skips_ = true;
   std::vector<Counts> counts_;  // per part, then the gaps
 };
 
@@ -134,7 +136,7 @@ struct RenderDemo {
   std::string path;
   int64_t frame = 0;
   std::string hashes, out, indices;
-  bool hash = false, explain = false;
+  bool hash = false, explain = false, skips = true;
 };
 int render_demo(const RenderDemo& options);
 

@@ -12,17 +12,18 @@
 
 namespace mode13::app {
 
-DemoPlayer::DemoPlayer(const std::string& path, Warnings& warnings)
+DemoPlayer::DemoPlayer(const std::string& path, Warnings& warnings, bool skips)
     : demo_(load_demo(path, warnings)),
       meshes_(load_demo_meshes(demo_, warnings)),
       frame_(std::make_unique<Frame>()),
       depth_(std::make_unique<DepthBuffer>()),
+      skips_(skips),
       counts_(demo_.parts.size() + 1) {}
 
 DemoPlayer::Step DemoPlayer::show(int64_t n) {
   DemoFrame next = demo_frame(demo_, meshes_, n);
   Step step = Step::Drawn;
-  if (shown_ && same_geometry(next, last_)) {
+  if (skips_ && shown_ && same_geometry(next, last_)) {
     step = next.palette == last_.palette ? Step::Skipped : Step::Presented;
   } else {
     render_scene(next.items, next.background, *frame_, *depth_, work_,
@@ -60,7 +61,7 @@ std::string DemoPlayer::explain() const {
 
 int render_demo(const RenderDemo& r) {
   Warnings warnings;
-  DemoPlayer player(r.path, warnings);
+  DemoPlayer player(r.path, warnings, r.skips);
   print_warnings(warnings);
   const int64_t frames = player.demo().frames;
   if (r.frame >= frames)

@@ -303,7 +303,7 @@ Command add_render_command(CLI::App& app) {
   CLI::Option* demo = c->add_option("--demo", state->demo.path, "TOML demo file: parts, tracks, palette effects (docs/demos.md)")
                           ->check(not_empty());
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
-                           "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene", "--frames", "--no-skips"})
+                           "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene", "--frames"})
     demo->excludes(c->get_option(name));
   c->add_option("--frame", state->demo.frame, "with --demo: the frame to write (default: 0)")
       ->check(CLI::Range(int64_t{0}, kMaxDemoFrames - 1))
@@ -336,6 +336,7 @@ Command add_render_command(CLI::App& app) {
         s.demo.indices = s.indices;
         s.demo.hash = s.hash;
         s.demo.explain = s.skips.explain;
+        s.demo.skips = !s.skips.no_skips;
         if (s.demo.out.empty() && s.demo.indices.empty() && !s.demo.hash && s.demo.hashes.empty() && !s.demo.explain)
           s.demo.out = "mode13.png";
         return render_demo(s.demo);
