@@ -109,6 +109,10 @@ if(TARGET hello_frame)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh ci_check
                    $<TARGET_FILE:ci_check> $<TARGET_FILE:mode13> ${CMAKE_CURRENT_BINARY_DIR}/example-ci
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/ci_check_sphere.raw)
+  add_test(NAME example_timeline
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh timeline
+                   $<TARGET_FILE:timeline> $<TARGET_FILE:mode13> ${CMAKE_CURRENT_BINARY_DIR}/example-timeline
+                   ${PROJECT_SOURCE_DIR}/assets/demos/intro.toml)
   add_test(NAME example_own_loop
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh own_loop
                    $<TARGET_FILE:own_loop> ${PROJECT_SOURCE_DIR}/assets/l_prism.obj)

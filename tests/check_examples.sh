@@ -5,6 +5,8 @@
 #   check_examples.sh ci_check CI_CHECK MODE13 WORK EXPECTED.raw
 #       passes on the stored frame, which is `mode13 render`'s of the same scene, and fails
 #       (exit 1) on a copy with one byte changed
+#   check_examples.sh timeline TIMELINE MODE13 WORK DEMO.toml
+#       its frame 700 is byte for byte `mode13 render --demo --frame 700`'s
 #   check_examples.sh own_loop OWN_LOOP MESH.obj
 #       in an Xvfb of its own, the window loop ends by itself after --frames 30
 set -euo pipefail
@@ -30,6 +32,14 @@ case $example in
     if "$exe" broken.raw 2>err.txt; then echo "FAIL: ci_check passed a changed frame"; exit 1; fi
     grep -q 'pixel (160, 100)' err.txt || { echo "FAIL: no pixel named:"; cat err.txt; exit 1; }
     echo "ci_check: passes the stored frame, fails a changed one" ;;
+  timeline)
+    exe=$2 mode13=$3 work=$4 demo=$5
+    rm -rf "$work" && mkdir -p "$work" && cd "$work"
+    "$exe" "$demo" frame >/dev/null
+    "$mode13" render --demo "$demo" --frame 700 --out render.png >/dev/null
+    cmp frame-0700.png render.png
+    [[ $(ls frame-*.png | wc -l) == 20 ]] || { echo "FAIL: not a frame a second of the 20 s demo"; exit 1; }
+    echo "timeline: frame 700 is mode13 render --demo's, and 20 frames were written" ;;
   own_loop)
     exe=$2 mesh=$3
     out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" "$mesh" --frames 30)

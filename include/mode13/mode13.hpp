@@ -1,10 +1,10 @@
 #pragma once
 // mode13/mode13.hpp — every public header of the engine in one include.
 //   mode13::core       fixed.hpp angle.hpp vec.hpp frame.hpp mesh.hpp quality.hpp raster.hpp
-//                      pipeline.hpp (the per-frame pipeline, integer only)
+//                      pipeline.hpp track.hpp (the per-frame pipeline, integer only)
 //   mode13::load       mesh_data.hpp files.hpp obj.hpp materials.hpp shapes.hpp prepare.hpp
 //                      palette.hpp palette_effects.hpp ramp_spec.hpp live_palette.hpp
-//                      scene.hpp scene_file.hpp
+//                      scene.hpp scene_file.hpp timeline.hpp
 //   mode13::io         image_io.hpp (PNG and raw frames)
 //   mode13::reference  reference.hpp error_metrics.hpp measure.hpp (double precision)
 //   mode13::platform   present.hpp platform/window.hpp platform/offscreen.hpp platform/gif.hpp
@@ -19,6 +19,7 @@
 #include "mode13/pipeline.hpp"
 #include "mode13/quality.hpp"
 #include "mode13/raster.hpp"
+#include "mode13/track.hpp"
 #include "mode13/vec.hpp"
 
 #include "mode13/files.hpp"
@@ -33,6 +34,7 @@
 #include "mode13/scene.hpp"
 #include "mode13/scene_file.hpp"
 #include "mode13/shapes.hpp"
+#include "mode13/timeline.hpp"
 
 #include "mode13/image_io.hpp"
 
