@@ -1,6 +1,7 @@
 // fuzz/targets.cpp — the fuzz targets' bodies (targets.hpp).
 #include "targets.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include "mode13/scene_file.hpp"
 #include "mode13/scene.hpp"
 #include "mode13/shapes.hpp"
+#include "mode13/timeline.hpp"
 
 namespace mode13::fuzz {
 namespace {
@@ -250,6 +252,64 @@ void ramp_spec(const uint8_t* data, size_t size) {
     broken(std::string("a spec read does not read back once written: ") + e.what());
   }
   if (build_palette(again).colors != built.colors) broken("a spec written and read back builds another palette");
+}
+
+void demo(const uint8_t* data, size_t size) {
+  const std::string name = "fuzz.toml";
+  Warnings warnings;
+  Demo d;
+  try {
+    d = parse_demo(std::string_view(reinterpret_cast<const char*>(data), size), name, warnings);
+  } catch (const LoadError& e) {
+    // The demo file, or a file it names (a scene, a palette, a Rocket project), named.
+    if (std::string_view(e.what()).find(':') == std::string_view::npos) broken(std::string("unnamed error: ") + e.what());
+    return;
+  }
+  if (d.parts.empty() || d.frames < 1 || d.frames > kMaxDemoFrames) broken(std::to_string(d.frames) + " frames accepted");
+  for (const DemoTrack& t : d.tracks)
+    for (size_t k = 1; k < t.keys.size(); ++k)
+      if (t.keys[k].row <= t.keys[k - 1].row) broken("keys out of order accepted in " + t.name);
+  // Meshes from files are not the fuzzer's to open: only demos of built-in shapes are drawn.
+  for (const DemoPart& part : d.parts)
+    for (const SceneObject& o : part.scene.objects)
+      if (!o.mesh_path.empty()) return;
+  DemoMeshes meshes;
+  try {
+    meshes = load_demo_meshes(d, warnings);
+  } catch (const LoadError& e) {
+    expect_named(e, name + ":");
+    return;
+  }
+  Target& t = target();
+  for (int64_t n : {int64_t{0}, d.frames / 2, d.frames - 1, static_cast<int64_t>(hash(data, size) % d.frames)}) {
+    const DemoFrame f = demo_frame(d, meshes, n);
+    if (f.part >= static_cast<int>(d.parts.size())) broken("frame in part " + std::to_string(f.part));
+    render_scene(f.items, f.background, t.frame, t.depth, t.work);
+    for (size_t i = 0; i < kFence; ++i)
+      if (t.before[i] != kCanary || t.after[i] != kCanary) broken("write outside the frame");
+  }
+}
+
+void rocket(const uint8_t* data, size_t size) {
+  std::vector<DemoTrack> tracks;
+  try {
+    tracks = parse_rocket(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.rocket");
+  } catch (const LoadError& e) {
+    expect_named(e, "fuzz.rocket:");
+    return;
+  }
+  if (tracks.size() > static_cast<size_t>(kMaxDemoTracks)) broken(std::to_string(tracks.size()) + " tracks accepted");
+  const DemoClock clock;
+  for (const DemoTrack& t : tracks) {
+    if (t.keys.size() > static_cast<size_t>(kMaxTrackKeys)) broken("a track of " + std::to_string(t.keys.size()) + " keys");
+    std::vector<TrackKey> keys = t.keys;  // what parse_demo checks: in order, one a row
+    std::sort(keys.begin(), keys.end(), [](const TrackKey& a, const TrackKey& b) { return a.row < b.row; });
+    keys.erase(std::unique(keys.begin(), keys.end(), [](const TrackKey& a, const TrackKey& b) { return a.row == b.row; }),
+               keys.end());
+    for (const TrackKey& k : keys)
+      if (std::abs(k.value) > kMaxTrackValue) broken("a key value beyond kMaxTrackValue");
+    for (int64_t f : {int64_t{0}, int64_t{1000}, kMaxDemoFrames}) track_value(keys, clock, f);
+  }
 }
 
 }  // namespace mode13::fuzz

@@ -34,4 +34,10 @@ void scene(const uint8_t* data, size_t size);
 // palette.
 void ramp_spec(const uint8_t* data, size_t size);
 
+// parse_demo; a demo of built-in shapes is loaded and four of its frames drawn.
+void demo(const uint8_t* data, size_t size);
+
+// parse_rocket (GNU Rocket's XML); every track's keys evaluate.
+void rocket(const uint8_t* data, size_t size);
+
 }  // namespace mode13::fuzz

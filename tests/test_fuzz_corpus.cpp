@@ -37,3 +37,5 @@ TEST(FuzzCorpus, Palette) { EXPECT_GT(replay("palette", mode13::fuzz::palette), 
 TEST(FuzzCorpus, Vec3) { EXPECT_GT(replay("vec3", mode13::fuzz::vec3), 5); }
 TEST(FuzzCorpus, Scene) { EXPECT_GT(replay("scene", mode13::fuzz::scene), 5); }
 TEST(FuzzCorpus, RampSpec) { EXPECT_GT(replay("ramp_spec", mode13::fuzz::ramp_spec), 5); }
+TEST(FuzzCorpus, Demo) { EXPECT_GT(replay("demo", mode13::fuzz::demo), 5); }
+TEST(FuzzCorpus, Rocket) { EXPECT_GT(replay("rocket", mode13::fuzz::rocket), 5); }

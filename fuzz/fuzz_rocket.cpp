@@ -1,0 +1,8 @@
+// libFuzzer entry point for fuzz::rocket (targets.hpp). Built by MODE13_FUZZ=ON with clang;
+// run by tools/fuzz.
+#include "targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  mode13::fuzz::rocket(data, size);
+  return 0;
+}
