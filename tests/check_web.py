@@ -2,8 +2,9 @@
 """The browser build against the native one (issue 17).
 
 Serves build-web/ on 127.0.0.1 (http.server, a free port), takes headless Chromium
-screenshots of index.html?bare=1&paused=1&frame=N for a few shapes, shadings and frames,
-and checks each equal, pixel for pixel, to `mode13 capture` of the same frame at 640x480.
+screenshots of index.html?bare=1&paused=1&frame=N for a few shapes, shadings and frames, and
+of the example demo (demo=assets/demos/intro.toml), and checks each equal, pixel for pixel, to
+`mode13 capture` (--demo) of the same frame at 640x480.
 Then checks that pages with bad parameters show an error, drives a page through a drop of
 an OBJ with its .mtl and the keys E, r, W and S (web_interact.mjs: the ramp spec and the
 screenshot must arrive as downloads), and reports the build's size.
@@ -34,6 +35,9 @@ CASES = [
     ("shape=cube&ambient=6&yaw=30", ["--shape", "cube", "--ambient", "6", "--yaw", "30"], 7),
     ("mesh=assets/l_prism.obj&shading=gouraud", ["--mesh", "assets/l_prism.obj"], 12),
 ]
+# A demo file: the page at frame 700 against capture --demo at 1 frame a second, whose
+# frame 10 is the demo's 700 (and frame 9 its 630).
+DEMO = ("demo=assets/demos/intro.toml", ["--demo", "assets/demos/intro.toml", "--fps", "1"], 700, 10)
 # URL parameters a page must refuse with an error on the page, and a word of that error.
 BAD = [("shape=dodecahedron", "shape"), ("colour=red", "unknown URL parameter"),
        ("paused=yes", "paused"), ("frame=-3", "frame"), ("yaw=nan", "yaw"),
@@ -134,14 +138,15 @@ def main():
     source = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     failures = []
     try:
-        for n, (query, options, frame) in enumerate(CASES):
+        cases = [(query, options + ["--frames", str(frame + 1)], frame, frame) for query, options, frame in CASES]
+        for n, (query, options, frame, captured) in enumerate(cases + [DEMO]):
             shot = os.path.join(work, f"web-{n}.png")
             chromium(browser, os.path.join(work, f"profile-{n}"),
                      f"{base}?bare=1&paused=1&frame={frame}&{query}", f"--screenshot={shot}")
             folder = os.path.join(work, f"capture-{n}")
-            subprocess.run([mode13, "capture", *options, "--frames", str(frame + 1), "--size", "640x480",
+            subprocess.run([mode13, "capture", *options, "--size", "640x480",
                             "--out", folder], check=True, capture_output=True, cwd=source)
-            want = read_png(os.path.join(folder, f"frame-{frame:04d}.png"))
+            want = read_png(os.path.join(folder, f"frame-{captured:04d}.png"))
             got = read_png(shot)
             if got[:2] != want[:2]:
                 failures.append(f"{query} frame {frame}: the page is {got[0]}x{got[1]}, not {want[0]}x{want[1]}")
@@ -152,10 +157,10 @@ def main():
                   f"({lit} not black in the capture)")
             if lit == 0:
                 failures.append(f"{query} frame {frame}: the capture is all black (no object to compare)")
-            if frame > 0:  # the comparison can fail: the frame before differs from the page
-                before = read_png(os.path.join(folder, f"frame-{frame - 1:04d}.png"))[2]
+            if captured > 0:  # the comparison can fail: the frame before differs from the page
+                before = read_png(os.path.join(folder, f"frame-{captured - 1:04d}.png"))[2]
                 if before == got[2]:
-                    failures.append(f"{query} frame {frame}: the page equals frame {frame - 1} too")
+                    failures.append(f"{query} frame {frame}: the page equals the capture's frame {captured - 1} too")
             if differ:
                 x, y = (differ[0] // 3) % want[0], (differ[0] // 3) // want[0]
                 failures.append(f"{query} frame {frame}: {len(differ)} pixels differ, first at ({x}, {y}); "

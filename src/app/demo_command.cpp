@@ -592,11 +592,18 @@ Command add_demo_command(CLI::App& app) {
   c->add_option("--frame", demo->start_frame, "start at this spin frame (as mode13 capture numbers them)")
       ->check(CLI::Range(0, 1000000));
   c->add_flag("--no-overlay", demo->no_overlay, "start with the overlay off (H shows it)");
-  return [demo] {
+  auto demo_file = std::make_shared<std::string>();
+  CLI::Option* file = c->add_option("--demo", *demo_file, "a demo file to play (as the positional DEMO.toml does)")
+                          ->check(not_empty());
+  for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
+                           "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene"})
+    file->excludes(c->get_option(name));
+  return [demo, demo_file] {
     return run_reporting("demo", [&] {
       // A demo file (parts and tracks) plays on its clock; a scene file is shown live.
-      if (!demo->scene_path.empty() && is_demo_text(read_file(demo->scene_path)))
-        return play_demo({demo->scene_path, demo->start_frame, demo->quit_after, demo->paused, demo->no_overlay});
+      std::string path = *demo_file;
+      if (path.empty() && !demo->scene_path.empty() && is_demo_text(read_file(demo->scene_path))) path = demo->scene_path;
+      if (!path.empty()) return play_demo({path, demo->start_frame, demo->quit_after, demo->paused, demo->no_overlay});
       return demo->run();
     });
   };

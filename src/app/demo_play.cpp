@@ -14,6 +14,10 @@
 #include "commands.hpp"
 #include "mode13/present.hpp"
 
+#ifdef __EMSCRIPTEN__
+#include <emscripten.h>
+#endif
+
 namespace mode13::app {
 namespace {
 
@@ -33,7 +37,8 @@ class Player {
  public:
   Player(const PlayDemo& options, Warnings& warnings) : options_(options), player_(options.path, warnings) {}
 
-  int run() {
+  // Opens the window. kExitOk, or kExitBadInput with no display.
+  int start() {
     const Demo& demo = player_.demo();
     std::string no_display;
     window_ = platform::Window::open("mode13 — " + options_.path, 4 * kFrameWidth, 3 * kFrameWidth, no_display);
@@ -50,31 +55,47 @@ class Player {
     paused_ = options_.paused;
     overlay_ = options_.no_overlay ? 2 : 0;
     position_ = static_cast<double>(std::min(options_.start_frame, demo.frames - 1));
-    double last = window_->time();
-    bool first = true;
-    while (!window_->should_close()) {
-      const double now = window_->time();
-      if (options_.quit_after > 0 && now >= options_.quit_after) break;
-      if (!paused_) position_ += (now - last) * demo.clock.rate;
-      last = now;
-      if (position_ >= static_cast<double>(demo.frames)) {  // the end: hold the last frame
-        position_ = static_cast<double>(demo.frames - 1);
-        paused_ = true;
+    last_ = window_->time();
+    return kExitOk;
+  }
+
+  // One turn of the loop: shows the frame for the clock's time, if it is new. False once
+  // the loop should end (the window closed, --quit-after passed).
+  bool step() {
+    const Demo& demo = player_.demo();
+    if (window_->should_close()) return false;
+    const double now = window_->time();
+    if (options_.quit_after > 0 && now >= options_.quit_after) return false;
+    if (!paused_) position_ += (now - last_) * demo.clock.rate;
+    last_ = now;
+    if (position_ >= static_cast<double>(demo.frames)) {  // the end: hold the last frame
+      position_ = static_cast<double>(demo.frames - 1);
+      paused_ = true;
+    }
+    const int64_t n = static_cast<int64_t>(position_);
+    if (n != shown_ || dirty_) {
+      show(n);
+      if (first_) {
+        std::cout << "mode13 demo: playing " << options_.path << " (" << demo.parts.size() << " parts, "
+                  << demo.frames << " frames at " << demo.clock.rate << " a second) through "
+                  << presenter_->renderer() << "; press H for the keys" << std::endl;
+        first_ = false;
       }
-      const int64_t n = static_cast<int64_t>(position_);
-      if (n != shown_ || dirty_) {
-        show(n);
-        if (first) {
-          std::cout << "mode13 demo: playing " << options_.path << " (" << demo.parts.size() << " parts, "
-                    << demo.frames << " frames at " << demo.clock.rate << " a second) through "
-                    << presenter_->renderer() << "; press H for the keys" << std::endl;
-          first = false;
-        }
-        window_->poll_events();
-      } else {
-        // Nothing new to show: wait for the next frame's time, or for a key when paused.
-        window_->wait_events(paused_ ? 0.25 : 0.5 / demo.clock.rate);
-      }
+      window_->poll_events();
+    } else {
+#ifdef __EMSCRIPTEN__
+      window_->poll_events();  // the browser calls step once an animation frame
+#else
+      // Nothing new to show: wait for the next frame's time, or for a key when paused.
+      window_->wait_events(paused_ ? 0.25 : 0.5 / demo.clock.rate);
+#endif
+    }
+    return true;
+  }
+
+  int run() {
+    if (const int status = start(); status != kExitOk) return status;
+    while (step()) {
     }
     presenter_.reset();
     window_.reset();
@@ -171,14 +192,15 @@ class Player {
     }
   }
 
-  const PlayDemo& options_;
+  const PlayDemo options_;
   DemoPlayer player_;
   std::unique_ptr<platform::Window> window_;
   std::unique_ptr<Presenter> presenter_;
   std::unique_ptr<Frame> screen_ = std::make_unique<Frame>();  // the frame and its overlay
   double position_ = 0;  // the demo's clock, in frames
   int64_t shown_ = -1;
-  bool paused_ = false, dirty_ = true;
+  double last_ = 0;       // the window's time at the last step
+  bool paused_ = false, dirty_ = true, first_ = true;
   int overlay_ = 0;  // 0 the status and bar, 1 and the keys, 2 nothing
 };
 
@@ -186,9 +208,24 @@ class Player {
 
 int play_demo(const PlayDemo& options) {
   Warnings warnings;
-  Player player(options, warnings);
+  auto player = std::make_unique<Player>(options, warnings);
   print_warnings(warnings);
-  return player.run();
+#ifdef __EMSCRIPTEN__
+  // The browser calls step once an animation frame; play_demo returns at once and the
+  // player lives on with the page. A throw in a step ends the loop with its message.
+  if (const int status = player->start(); status != kExitOk) return status;
+  emscripten_set_main_loop_arg(
+      [](void* self) {
+        Player& p = *static_cast<Player*>(self);
+        bool more = true;
+        if (run_reporting("demo", [&] { more = p.step(); return kExitOk; }) != kExitOk || !more)
+          emscripten_cancel_main_loop();
+      },
+      player.release(), 0, false);
+  return kExitOk;
+#else
+  return player->run();
+#endif
 }
 
 }  // namespace mode13::app
