@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cinttypes>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -449,6 +450,45 @@ int bench_scene(const std::string& path, bool quick) {
   return kExitOk;
 }
 
+// bench --demo: whole playbacks of a demo file, each frame shown as DemoPlayer shows it, with
+// the skip of frames whose geometry did not change and without it, runs taking turns.
+int bench_demo(const std::string& path, bool quick) {
+  const int runs = quick ? 3 : 11;
+  Warnings warnings;
+  DemoPlayer with(path, warnings, true), without(path, warnings, false);
+  print_warnings(warnings);
+  const int64_t frames = with.demo().frames;
+  using Clock = std::chrono::steady_clock;
+  // The frames are the same both ways: checked on the first playback, which warms up too.
+  bool same = true;
+  for (int64_t n = 0; n < frames; ++n) {
+    with.show(n);
+    without.show(n);
+    same = same && with.hash() == without.hash();
+  }
+  const std::string counts = with.explain();
+  auto run = [&](DemoPlayer& player) {
+    const auto start = Clock::now();
+    for (int64_t n = 0; n < frames; ++n) player.show(n);
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count() / static_cast<double>(frames);
+  };
+  std::vector<double> on_ns, off_ns;
+  for (int i = 0; i < runs; ++i) {
+    on_ns.push_back(run(with));
+    off_ns.push_back(run(without));
+  }
+  const Timing on = timing_of(on_ns), off = timing_of(off_ns);
+  std::printf("demo %s: %" PRId64 " frames a playback, %d playbacks taking turns: us per frame shown (median, spread)\n",
+              path.c_str(), frames, runs);
+  std::printf("%s", counts.c_str());
+  std::printf("%-24s %10s %8s\n", "frames", "us/frame", "spread");
+  std::printf("%-24s %10.1f %7.1f%%\n", "palette-only not drawn", on.median / 1000, spread_percent(on));
+  std::printf("%-24s %10.1f %7.1f%%\n", "every frame drawn", off.median / 1000, spread_percent(off));
+  std::printf("%-24s %9.2fx   (frames byte for byte the same both ways: %s)\n", "drawn / not", off.median / on.median,
+              same ? "yes" : "NO");
+  return kExitOk;
+}
+
 }  // namespace
 
 Command add_bench_command(CLI::App& app) {
@@ -456,7 +496,7 @@ Command add_bench_command(CLI::App& app) {
     std::string scenes = "torus,heavy_torus,sphere,cube,l_prism";
     bool quick = false, llvmpipe = true;
     std::string csv, png, assets = data_dir();  // empty: none found
-    std::string scene_file;
+    std::string scene_file, demo_file;
     int lanes = 0;  // 0: the widest span loop the processor runs
   };
   auto state = std::make_shared<State>();
@@ -476,13 +516,20 @@ Command add_bench_command(CLI::App& app) {
   c->add_option("--lanes", state->lanes,
                 "the span loop's lanes: 4 (SSE2) or 8 (AVX2); default the widest this processor runs")
       ->check(CLI::IsMember({4, 8}));
+  CLI::Option* demo = c->add_option("--demo", state->demo_file, "time whole playbacks of this demo file, with and without skipping palette-only frames")
+                          ->check(not_empty())
+                          ->excludes(scenes)
+                          ->excludes(csv)
+                          ->excludes(png)
+                          ->excludes(llvmpipe);
   c->add_option("--scene", state->scene_file,
                 "time the frames of this TOML scene file instead, skips on and off, and the presenter")
       ->check(not_empty())
       ->excludes(scenes)
       ->excludes(csv)
       ->excludes(png)
-      ->excludes(llvmpipe);
+      ->excludes(llvmpipe)
+      ->excludes(demo);
 
   return [state] {
     State& s = *state;
@@ -494,6 +541,7 @@ Command add_bench_command(CLI::App& app) {
       set_span_lanes(s.lanes == 0 ? widest_span_lanes() : s.lanes);
       std::printf("span loop: %d lanes%s\n", span_lanes(), span_lanes() == 8 ? " (AVX2)" : "");
       if (!s.scene_file.empty()) return bench_scene(s.scene_file, s.quick);
+      if (!s.demo_file.empty()) return bench_demo(s.demo_file, s.quick);
       const int poses = s.quick ? 2 : 8;
       const int runs = s.quick ? 3 : 11;
       const double min_run_ns = s.quick ? 1e6 : 2e7;
