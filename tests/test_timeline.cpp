@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <tuple>
 #include <memory>
 #include <random>
 #include <string>
@@ -241,4 +243,56 @@ keys = [[16, -2, "linear"], [24, 2]]
   EXPECT_FALSE(same_geometry(a, b));
   EXPECT_EQ(demo_frame(demo, meshes, 0).palette.colors[17], (Rgb{0, 0, 0}));  // from black
   EXPECT_EQ(demo_frame(demo, meshes, 209).part, 1);
+}
+
+namespace {
+
+// A track as Rocket's player saves it: count, then row, value and type a key (little-endian).
+std::string track_file(const std::vector<std::tuple<int32_t, float, uint8_t>>& keys) {
+  std::string bytes;
+  const auto u32 = [&](uint32_t v) {
+    for (int b = 0; b < 4; ++b) bytes += static_cast<char>(v >> (8 * b));
+  };
+  u32(static_cast<uint32_t>(keys.size()));
+  for (const auto& [row, value, type] : keys) {
+    u32(static_cast<uint32_t>(row));
+    uint32_t raw = 0;
+    std::memcpy(&raw, &value, sizeof raw);
+    u32(raw);
+    bytes += static_cast<char>(type);
+  }
+  return bytes;
+}
+
+}  // namespace
+
+// The .track files Rocket's player saves (BASE_NAME.track, NAME's ':' as -3A) drive a part.
+TEST(Rocket, SavedTrackFilesDriveAPart) {
+  mode13::testing::TempDir dir;
+  dir.write("sync_cube-3Ax.track", track_file({{0, -1.5f, 0}, {4, 0.25f, 1}, {12, 1.0f, 2}, {20, -0.5f, 3}, {28, 2.0f, 0}}));
+  dir.write("sync_cube-3Ayaw.track", track_file({{0, 0.0f, 2}, {16, 180.0f, 0}}));
+  dir.write("sync_clear.r.track", track_file({{0, 0.5f, 1}}));
+  dir.write("other_cube-3Ay.track", track_file({{0, 3.0f, 0}}));  // another base: not read
+  Warnings warnings;
+  const Demo demo = parse_demo(one_part("rocket_tracks = \"sync\"\n"), dir / "demo.toml", warnings);
+  ASSERT_EQ(demo.tracks.size(), 2u);
+  EXPECT_EQ(demo.tracks[0].name, "cube:x");
+  EXPECT_EQ(demo.tracks[1].name, "cube:yaw");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("\"clear.r\" animates nothing"), std::string::npos) << warnings[0];
+  const std::vector<TrackKey>& keys = demo.tracks[0].keys;
+  ASSERT_EQ(keys.size(), 5u);
+  EXPECT_EQ(keys[2], (TrackKey{12, kTrackOne, KeyInterpolation::Smooth}));
+  for (int64_t f = 0; f < demo.frames; ++f)
+    EXPECT_NEAR(static_cast<double>(track_value(keys, demo.clock, f)) / kTrackOne,
+                rocket_value(keys, static_cast<double>(f) * 8 / 70), 1e-4) << f;
+
+  dir.write("bad_cube-3Ax.track", track_file({{0, 1.0f, 0}}) + "x");
+  try {
+    parse_demo(one_part("rocket_tracks = \"bad\"\n"), dir / "demo.toml", warnings);
+    ADD_FAILURE() << "a .track of 14 bytes for 1 key was read";
+  } catch (const LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad_cube-3Ax.track: 14 bytes for 1 keys of 9 bytes"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(demo_error(one_part("rocket_tracks = \"none\"\n")).find("no none_*.track files"), std::string::npos);
 }

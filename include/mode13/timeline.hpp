@@ -14,7 +14,9 @@
 //            allows gaps: their frames are the background, index 0). A part can fade in from
 //            and out to a colour over some rows, or cut.
 //   Tracks   "OBJECT:PROPERTY" for an object of a part's scene (its `name`), or "light:",
-//            "camera:", "scene:", "palette:" — the list is demo_track_names(). A track applies
+//            "camera:", "scene:", "palette:" — the list is demo_track_names(); or from GNU
+//            Rocket: a project file (`rocket`) or the player's BASE_NAME.track files
+//            (`rocket_tracks = "BASE"`). A track applies
 //            to every part whose scene has the object; its value replaces the scene's (an
 //            object's angle: angles + spin * frames into the part, when not tracked).
 //   Palette  each frame's: the part's palette, then `palette:cycle.R` (ramp R's shades 1..15
@@ -105,6 +107,11 @@ Demo load_demo(const std::string& path, Warnings& warnings);
 // Reads a GNU Rocket project file (the editor's XML: <sync><tracks><track name=…><key row=…
 // value=… interpolation=…/>…) into tracks, names as written.
 std::vector<DemoTrack> parse_rocket(std::string_view text, const std::string& name);
+
+// One track saved by Rocket's player, BASE_NAME.track (`bytes`, named `file` in messages),
+// as the track `track`; and the track's name from its file's NAME (-XX decoded).
+DemoTrack parse_rocket_track(std::string_view bytes, const std::string& file, const std::string& track);
+std::string rocket_track_name(std::string_view file_name);
 
 // The meshes of every part's scene, loaded once (load_scene_file_meshes).
 struct DemoMeshes {

@@ -11,9 +11,15 @@
 // attributes (in double or single quotes, with the five named entities and numeric ones).
 // Interpolation 0..3 is step, linear, smooth, ramp; other attributes of a track (folded,
 // colour, …) are ignored. Anything else is a LoadError naming its line.
+//
+// And parse_rocket_track: one track as Rocket's player saves it (lib/device.c, save_track),
+// BASE_NAME.track with NAME's bytes other than letters, digits, '.', '_' and '/' written
+// -XX (hex): an int32 count, then each key's int32 row, float32 value and int8 type, in the
+// byte order of the machine that saved it — little-endian (x86, ARM) read here on any CPU.
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <string>
 #include <string_view>
@@ -215,6 +221,51 @@ std::vector<DemoTrack> parse_rocket(std::string_view text, const std::string& na
   }
   if (!ended) xml.fail(toml_support::count_lines(text), "the file ends inside <sync>");
   return tracks;
+}
+
+std::string rocket_track_name(std::string_view file_name) {
+  std::string name;
+  for (size_t i = 0; i < file_name.size(); ++i) {
+    const auto hex = [](char c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; };
+    if (file_name[i] == '-' && i + 2 < file_name.size() && hex(file_name[i + 1]) >= 0 && hex(file_name[i + 2]) >= 0) {
+      name += static_cast<char>(hex(file_name[i + 1]) * 16 + hex(file_name[i + 2]));
+      i += 2;
+    } else {
+      name += file_name[i];
+    }
+  }
+  return name;
+}
+
+DemoTrack parse_rocket_track(std::string_view bytes, const std::string& file, const std::string& track) {
+  const auto fail = [&](const std::string& what) {
+    throw LoadError(file + ": " + what + " (expected a GNU Rocket .track file: a key count, then row, value and type a key)");
+  };
+  const auto u32 = [&](size_t at) {
+    uint32_t v = 0;
+    for (int b = 3; b >= 0; --b) v = v << 8 | static_cast<uint8_t>(bytes[at + static_cast<size_t>(b)]);
+    return v;
+  };
+  if (bytes.size() < 4) fail("shorter than its key count");
+  const uint32_t count = u32(0);
+  if (count > static_cast<uint32_t>(kMaxTrackKeys)) fail(std::to_string(count) + " keys, more than " + std::to_string(kMaxTrackKeys));
+  if (bytes.size() != 4 + 9 * static_cast<size_t>(count))
+    fail(std::to_string(bytes.size()) + " bytes for " + std::to_string(count) + " keys of 9 bytes");
+  DemoTrack out{track, {}, 0};
+  for (uint32_t k = 0; k < count; ++k) {
+    const size_t at = 4 + 9 * static_cast<size_t>(k);
+    const auto row = static_cast<int32_t>(u32(at));
+    const uint32_t raw = u32(at + 4);
+    float value = 0;
+    std::memcpy(&value, &raw, sizeof value);
+    const auto type = static_cast<uint8_t>(bytes[at + 8]);
+    if (row < 0 || row > kMaxDemoFrames) fail("key " + std::to_string(k) + " on row " + std::to_string(row));
+    if (!std::isfinite(value) || std::abs(value) > 1e9) fail("key " + std::to_string(k) + " of value " + toml_support::shortest_text(value));
+    if (type > 3) fail("key " + std::to_string(k) + " of interpolation " + std::to_string(type) + " (expected 0..3)");
+    out.keys.push_back({row, static_cast<TrackValue>(std::llround(static_cast<double>(value) * kTrackOne)),
+                        static_cast<KeyInterpolation>(type)});
+  }
+  return out;
 }
 
 }  // namespace mode13

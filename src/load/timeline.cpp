@@ -211,8 +211,8 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
   Demo demo;
   demo.source = name;
   std::optional<Palette> palette;  // every part's, unless its scene names its own
-  const toml::node *parts = nullptr, *tracks = nullptr, *rocket = nullptr, *rows_per_second = nullptr, *bpm = nullptr,
-                   *rows_per_beat = nullptr;
+  const toml::node *parts = nullptr, *tracks = nullptr, *rocket = nullptr, *rocket_tracks = nullptr,
+                   *rows_per_second = nullptr, *bpm = nullptr, *rows_per_beat = nullptr;
   for (auto&& [key, node] : root) {
     const std::string_view k = key.str();
     if (k == "rate") {
@@ -238,10 +238,12 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
       tracks = &node;
     } else if (k == "rocket") {
       rocket = &node;
+    } else if (k == "rocket_tracks") {
+      rocket_tracks = &node;
     } else {
       read.bad(node, "unknown key '" + shown(k) +
                          "' (expected rate, rows_per_second, bpm, rows_per_beat, palette, blend_palette, "
-                         "fade_colour, gaps, [[part]], [[track]] or rocket)");
+                         "fade_colour, gaps, [[part]], [[track]], rocket or rocket_tracks)");
     }
   }
   // The clock: rows_per_second, or bpm * rows_per_beat / 60.
@@ -375,6 +377,27 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
     for (DemoTrack& track : parse_rocket(read_file(path, kMaxRocketFileBytes), path)) {
       track.line = line_of(*rocket);
       add_track(std::move(track), true);
+    }
+  }
+  if (rocket_tracks) {
+    // BASE_NAME.track beside BASE, one a track, in the order of their names.
+    const std::filesystem::path base(read.path(*rocket_tracks, "rocket_tracks"));
+    const std::string prefix = base.filename().string() + "_";
+    std::vector<std::filesystem::path> files;
+    std::error_code error;
+    for (const auto& entry : std::filesystem::directory_iterator(base.parent_path().empty() ? "." : base.parent_path(), error)) {
+      const std::string file = entry.path().filename().string();
+      if (file.size() > prefix.size() + 6 && file.starts_with(prefix) && file.ends_with(".track")) files.push_back(entry.path());
+    }
+    if (error) read.bad(*rocket_tracks, "cannot list the folder of " + base.string() + ": " + error.message());
+    if (files.empty()) read.bad(*rocket_tracks, "no " + prefix + "*.track files beside " + base.string() + " (expected Rocket's saved tracks)");
+    std::sort(files.begin(), files.end());
+    for (const std::filesystem::path& f : files) {
+      const std::string file = f.filename().string();
+      const std::string track = rocket_track_name(file.substr(prefix.size(), file.size() - prefix.size() - 6));
+      DemoTrack t = parse_rocket_track(read_file(f.string(), kMaxRocketFileBytes), f.string(), track);
+      t.line = line_of(*rocket_tracks);
+      add_track(std::move(t), true);
     }
   }
   resolve(demo, palette);
