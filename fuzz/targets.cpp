@@ -53,11 +53,16 @@ Target& target() {
   return *t;
 }
 
+// The guard bytes on either side of the frame, untouched.
+void check_fences(const Target& t) {
+  for (size_t i = 0; i < kFence; ++i)
+    if (t.before[i] != kCanary || t.after[i] != kCanary) broken("write outside the frame");
+}
+
 void draw_checked(const Mesh& mesh, const DrawParams& p) {
   Target& t = target();
   render_frame(mesh, p, 0, t.frame, t.depth, t.work);
-  for (size_t i = 0; i < kFence; ++i)
-    if (t.before[i] != kCanary || t.after[i] != kCanary) broken("write outside the frame");
+  check_fences(t);
   for (uint8_t v : t.frame.pixels) {
     if (v != 0 && (v / kShadesPerRamp != p.ramp || v % kShadesPerRamp < p.ambient))
       broken("pixel " + std::to_string(v) + " outside ramp " + std::to_string(p.ramp));
@@ -226,8 +231,7 @@ void scene(const uint8_t* data, size_t size) {
     const std::vector<SceneItem> items = scene_items(file, meshes, frame_index);
     Target& t = target();
     render_scene(items, static_cast<uint8_t>(file.background), t.frame, t.depth, t.work);
-    for (size_t i = 0; i < kFence; ++i)
-      if (t.before[i] != kCanary || t.after[i] != kCanary) broken("write outside the frame");
+    check_fences(t);
   } catch (const LoadError& e) {
     expect_named(e, name + ":");
   }
@@ -285,8 +289,7 @@ void demo(const uint8_t* data, size_t size) {
     const DemoFrame f = demo_frame(d, meshes, n);
     if (f.part >= static_cast<int>(d.parts.size())) broken("frame in part " + std::to_string(f.part));
     render_scene(f.items, f.background, t.frame, t.depth, t.work);
-    for (size_t i = 0; i < kFence; ++i)
-      if (t.before[i] != kCanary || t.after[i] != kCanary) broken("write outside the frame");
+    check_fences(t);
   }
 }
 

@@ -168,6 +168,19 @@ TEST(Demo, WithoutADisplayItSaysSoAndPointsToCapture) {
   EXPECT_NE(log.find("mode13 capture"), std::string::npos) << log;
 }
 
+// Frame `frame` of a capture into `folder` (frame-NNNN.png) as RGB bytes, or none.
+std::vector<uint8_t> captured_frame(const std::string& folder, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/frame-%04d.png", frame);
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, (folder + name).c_str())) return {};
+  image.format = PNG_FORMAT_RGB;
+  std::vector<uint8_t> rgb(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) return {};
+  return rgb;
+}
+
 // What a screenshot of the demo holds against `mode13 capture`'s frame at 640x480.
 struct ScreenCheck {
   long differ = 0;   // window pixels below the overlay's text that are not capture's
@@ -224,17 +237,11 @@ ScreenCheck check_demo_screen(const std::vector<std::string>& demo_args,
   capture.insert(capture.end(), capture_args.begin(), capture_args.end());
   const RunResult captured = run_mode13(capture);
   EXPECT_EQ(captured.status, 0) << captured.err;
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  char frame_name[32];
-  std::snprintf(frame_name, sizeof frame_name, "want/frame-%04d.png", frame);
-  if (!png_image_begin_read_from_file(&image, (dir / frame_name).c_str())) {
+  const std::vector<uint8_t> want = captured_frame(dir / "want", frame);
+  if (want.empty()) {
     ADD_FAILURE() << "capture wrote no frame";
     return check;
   }
-  image.format = PNG_FORMAT_RGB;
-  std::vector<uint8_t> want(PNG_IMAGE_SIZE(image));
-  EXPECT_TRUE(png_image_finish_read(&image, nullptr, want.data(), 0, nullptr));
 
   // Below the overlay's three lines of text (frame rows 0..30, screen rows 0..74), the
   // window is that image; the rest of the screen is empty.
@@ -364,12 +371,8 @@ keys = [[0, -1, "smooth"], [8, 1]]
 
   const RunResult captured = run_mode13({"capture", "--demo", demo, "--fps", "70", "--size", "640x480", "--out", dir / "want"});
   ASSERT_EQ(captured.status, 0) << captured.err;
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  ASSERT_TRUE(png_image_begin_read_from_file(&image, (dir / "want/frame-0040.png").c_str()));
-  image.format = PNG_FORMAT_RGB;
-  std::vector<uint8_t> want(PNG_IMAGE_SIZE(image));
-  ASSERT_TRUE(png_image_finish_read(&image, nullptr, want.data(), 0, nullptr));
+  const std::vector<uint8_t> want = captured_frame(dir / "want", 40);
+  ASSERT_EQ(want.size(), 640u * 480 * 3);
   // Between the status lines (frame rows 0..19, screen rows 0..48) and the bar (frame rows
   // 192.., screen 460..).
   // The overlay is drawn in the palette's grey, so it fades with the demo: it shows as
