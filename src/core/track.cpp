@@ -71,7 +71,7 @@ TrackValue track_value(std::span<const TrackKey> keys, const DemoClock& clock, i
 Angle angle_from_track(TrackValue degrees) {
   // 2^32 units a turn: degrees * 2^32 / 360, the degrees in kTrackBits: * 2^(32 - 16).
   constexpr int64_t kTurn = int64_t{360} << kTrackBits;
-  const int64_t turns_part = degrees % kTurn;  // |degrees| < 2^47: the product below fits
+  const int64_t turns_part = degrees % kTurn;  // less than a turn: the product below fits in 41 bits
   const int64_t units = floor_div(turns_part * (int64_t{1} << (32 - kTrackBits)) + 180, 360);
   return Angle{static_cast<uint32_t>(units)};
 }

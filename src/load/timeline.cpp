@@ -62,7 +62,8 @@ const Property* property_of(const std::string& name, const std::vector<std::stri
   if (group == "palette") {
     if (what.starts_with("cycle.")) {
       const std::string ramp = what.substr(6);
-      if (!ramp.empty() && ramp.size() <= 2 && std::all_of(ramp.begin(), ramp.end(), ::isdigit) && std::stoi(ramp) < kRamps)
+      const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+      if (!ramp.empty() && ramp.size() <= 2 && std::all_of(ramp.begin(), ramp.end(), digit) && std::stoi(ramp) < kRamps)
         return &kCycleProperty;
       return nullptr;
     }
@@ -322,16 +323,17 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
   demo.frames = frame_at(demo.clock, demo.rows());
 
   // Tracks: the file's, then the Rocket project's.
+  const auto unknown_track = [&](const DemoTrack& track) {
+    fail(name, track.line, "unknown track \"" + shown(track.name) + "\" (expected one of " + listed(demo_track_names()) +
+                               ", OBJECT an object's name)");
+  };
   const auto add_track = [&](DemoTrack track, bool from_rocket) {
     const Property* property = property_of(track.name, object_names);
-    if (!property) {
-      if (from_rocket) {
-        warnings.push_back(name + ": Rocket track \"" + shown(track.name) + "\" animates nothing of this demo, left out");
-        return;
-      }
-      fail(name, track.line, "unknown track \"" + shown(track.name) + "\" (expected one of " + listed(demo_track_names()) +
-                                 ", OBJECT an object's name)");
+    if (!property && from_rocket) {
+      warnings.push_back(name + ": Rocket track \"" + shown(track.name) + "\" animates nothing of this demo, left out");
+      return;
     }
+    if (!property) unknown_track(track);
     for (const TrackKey& k : track.keys)
       if (k.value < to_value(property->lo) || k.value > to_value(property->hi))
         fail(name, track.line, track.name + " value " + toml_support::shortest_text(static_cast<double>(k.value) / kTrackOne) +
@@ -362,7 +364,7 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
         }
       }
       const Property* property = property_of(track.name, object_names);
-      if (!property) add_track(track, false);  // says what is wrong
+      if (!property) unknown_track(track);
       if (!keys || !keys->is_array()) read.bad(keys ? *keys : t, track.name + " has no keys (expected keys = [[row, value, \"linear\"], …])");
       for (const toml::node& k : *keys->as_array()) {
         TrackKey key = read.key(k, *property, track.name);
