@@ -29,16 +29,16 @@ struct Property {
   const char* name;
   double lo, hi;
 };
-constexpr double kMaxUnits = 10000, kMaxDegrees = 1e6;
+constexpr double kMaxPlaceUnits = 10000, kMaxDegrees = 1e6;
 constexpr size_t kMaxRocketFileBytes = size_t{16} << 20;  // 65536 keys of a few tracks
 constexpr Property kObjectProperties[] = {
-    {"x", -kMaxUnits, kMaxUnits},          {"y", -kMaxUnits, kMaxUnits},
-    {"z", -kMaxUnits, kMaxUnits},          {"yaw", -kMaxDegrees, kMaxDegrees},
+    {"x", -kMaxPlaceUnits, kMaxPlaceUnits},          {"y", -kMaxPlaceUnits, kMaxPlaceUnits},
+    {"z", -kMaxPlaceUnits, kMaxPlaceUnits},          {"yaw", -kMaxDegrees, kMaxDegrees},
     {"pitch", -kMaxDegrees, kMaxDegrees},  {"roll", -kMaxDegrees, kMaxDegrees},
     {"ramp", 0, 15},                       {"gouraud", 0, 1},
 };
-constexpr Property kLightProperties[] = {{"x", -kMaxUnits, kMaxUnits}, {"y", -kMaxUnits, kMaxUnits}, {"z", -kMaxUnits, kMaxUnits}};
-constexpr Property kCameraProperties[] = {{"x", -kMaxUnits, kMaxUnits}, {"y", -kMaxUnits, kMaxUnits}, {"z", -kMaxUnits, kMaxUnits}};
+constexpr Property kLightProperties[] = {{"x", -kMaxPlaceUnits, kMaxPlaceUnits}, {"y", -kMaxPlaceUnits, kMaxPlaceUnits}, {"z", -kMaxPlaceUnits, kMaxPlaceUnits}};
+constexpr Property kCameraProperties[] = {{"x", -kMaxPlaceUnits, kMaxPlaceUnits}, {"y", -kMaxPlaceUnits, kMaxPlaceUnits}, {"z", -kMaxPlaceUnits, kMaxPlaceUnits}};
 constexpr Property kSceneProperties[] = {{"ambient", 0, 15}, {"background", 0, 255}};
 constexpr Property kPaletteProperties[] = {{"fade", 0, 1}, {"flash", 0, 1}, {"blend", 0, 1}};
 constexpr Property kCycleProperty = {"cycle.R", -1e6, 1e6};
