@@ -95,7 +95,7 @@ TEST(CliHostileLoad, OversizedObjFilesExitOneAtTheRecordTooMany) {
   EXPECT_EQ(r.err, "mode13: " + dir / "many.mtl:32769: more than 16384 materials (expected at most 16384)\n");
 }
 
-// A spiral of 4096 corners took 10 s to split, fifty of them minutes.
+// A spiral of 4096 corners and 40 turns took 5 s to split (of CPU time), fifty of them minutes.
 TEST(CliHostileLoad, SpiralPolygonsSplitAndDraw) {
   TempDir dir;
   std::string obj;
@@ -103,7 +103,7 @@ TEST(CliHostileLoad, SpiralPolygonsSplitAndDraw) {
   for (int side = 0; side < 2; ++side)
     for (int k = 0; k < 2048; ++k) {
       const int at = side == 0 ? k : 2047 - k;
-      const double t = at * 12 * 3.14159265358979 / 2047, radius = 0.2 + 0.1 * t - side * 0.05;
+      const double t = at * 80 * 3.14159265358979 / 2047, radius = 0.2 + 0.1 * t - side * 0.05;
       std::snprintf(line, sizeof line, "v %.6f %.6f 0\n", radius * std::cos(t), radius * std::sin(t));
       obj += line;
     }
