@@ -51,6 +51,7 @@ target_include_directories(mode13_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${MODE13_GENERATED_INCLUDE}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+include(src/core/kernels/kernels.cmake)  # each instruction set's kernels with its own flags
 
 # Loading: OBJ files, built-in shapes, fitting, normals, palettes, scene options.
 # Floating point is allowed here.
@@ -116,6 +117,8 @@ if(MODE13_BUILD_PLATFORM)
 endif()
 # mode13_reference: the bench's yardstick, and its quality settings for render --quality.
 target_link_libraries(mode13 PRIVATE mode13_io mode13_reference CLI11::CLI11)
+# render --lanes and bench --lanes force a kernel set (src/core/kernels/choice.hpp).
+target_include_directories(mode13 PRIVATE ${MODE13_CORE_INTERNAL_INCLUDE})
 # Run-time files (`mode13 bench`'s l_prism.obj) are found relative to the executable:
 # installed, DATADIR/mode13 as seen from BINDIR; in the build tree, share/mode13 next to it
 # (copied there from assets/ below). Never a path of the machine that built it.

@@ -15,6 +15,7 @@
 #include "mode13/scene.hpp"
 #include "mode13/scene_file.hpp"
 #include "mode13/shapes.hpp"
+#include "kernels/choice.hpp"
 
 namespace mode13 {
 namespace {
@@ -165,10 +166,12 @@ void BM_Frame(benchmark::State& state) {
   MeasureScene& scene = scenes[static_cast<size_t>(state.range(0))];
   Quality quality;
   if (state.range(1) == 1) quality.light_mode = LightMode::PerObject;
-  // Third argument: the span loop's lanes (raster.hpp), 0 for the widest the processor has.
-  const int lanes = state.range(2) == 0 ? widest_span_lanes() : static_cast<int>(state.range(2));
-  set_span_lanes(lanes);
-  state.SetLabel(scene.name + (state.range(1) == 1 ? " light=object" : "") + " lanes=" + std::to_string(lanes));
+  // Third argument: the fill's lanes (src/core/kernels/choice.hpp), 0 for the widest set the
+  // processor runs.
+  const kernels::KernelSet set =
+      state.range(2) == 0 ? kernels::widest() : kernels::widest_with_lanes(static_cast<int>(state.range(2)));
+  kernels::choose(set);
+  state.SetLabel(scene.name + (state.range(1) == 1 ? " light=object" : "") + " kernels=" + kernels::name(set));
   Yardstick yard(scene);
   const Mesh& mesh = yard.mesh(kPosBits);
   std::vector<DrawParams> params;
@@ -180,7 +183,7 @@ void BM_Frame(benchmark::State& state) {
     for (const DrawParams& p : params) render_frame(mesh, p, 0, *frame, *depth, work);
     benchmark::ClobberMemory();
   }
-  set_span_lanes(widest_span_lanes());
+  kernels::choose(kernels::widest());
   // Time per frame: one iteration draws every pose.
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(params.size()));
   state.counters["us_per_frame"] = benchmark::Counter(

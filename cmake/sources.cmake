@@ -7,9 +7,17 @@ set(mode13_core_sources
   src/core/light.cpp
   src/core/clip.cpp
   src/core/cull.cpp
-  src/core/raster.cpp
+  src/core/raster/fill.cpp
+  src/core/raster/reference.cpp
   src/core/pipeline.cpp
-  src/core/scene.cpp)
+  src/core/scene.cpp
+  src/core/kernels/portable.cpp
+  src/core/kernels/sse2.cpp
+  src/core/kernels/dispatch.cpp)
+# The kernels that need their own instruction set's flags (src/core/kernels/kernels.cmake):
+# x86-64 only.
+set(mode13_core_avx2_sources src/core/kernels/avx2.cpp)
+set(mode13_core_avx512_sources src/core/kernels/avx512.cpp)
 set(mode13_load_sources
   src/load/files.cpp
   src/load/obj.cpp

@@ -14,6 +14,7 @@ target_compile_definitions(mode13_test_support PRIVATE
 function(mode13_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE mode13_io mode13_test_support GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${MODE13_CORE_INTERNAL_INCLUDE})  # kernels/choice.hpp
   target_compile_definitions(${name} PRIVATE
     MODE13_EXE="$<TARGET_FILE:mode13>"
     MODE13_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -43,6 +44,13 @@ add_test(NAME core_has_no_floating_point
 add_test(NAME core_includes_no_platform_header
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_headers.sh ${CMAKE_CXX_COMPILER}
                  ${PROJECT_SOURCE_DIR} ${MODE13_GENERATED_INCLUDE})
+
+# Each instruction set in src/core/kernels/ alone, and its objects without weak symbols
+# (issue 24).
+add_test(NAME core_kernels_stay_in_their_folder
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_kernels_folder.sh ${PROJECT_SOURCE_DIR}
+                 "$<TARGET_OBJECTS:mode13_core>"
+         COMMAND_EXPAND_LISTS)
 
 # The presenter (OSMesa target), the overlay font and GIF output, in process; capture and
 # the demo through the executable. test_demo starts its own Xvfb.

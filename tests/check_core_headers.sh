@@ -10,8 +10,14 @@ gen=${3:?}
 core_headers=(angle fixed frame int128 mesh pipeline quality raster vec)
 status=0
 count=0
-for f in "$src"/src/core/*.cpp; do
-  deps=$("$cxx" -std=c++20 -I"$src/include" -I"$gen" -M "$f" | tr -s ' \\' '\n' | grep -v ':$' | grep -v '^$')
+while read -r f; do
+  isa=()  # the kernels' own flags (src/core/kernels/kernels.cmake)
+  case $(uname -m):$f in
+    x86_64:*/kernels/avx2.cpp) isa=(-mavx2) ;;
+    x86_64:*/kernels/avx512.cpp) isa=(-mavx2 -mavx512f -mavx512vl -mavx512dq -mavx512cd -mavx512bw) ;;
+    *:*/kernels/avx*.cpp) continue ;;  # (not built off x86-64)
+  esac
+  deps=$("$cxx" -std=c++20 "${isa[@]}" -I"$src/include" -I"$src/src/core" -I"$gen" -M "$f" | tr -s ' \\' '\n' | grep -v ':$' | grep -v '^$')
   while read -r h; do
     count=$((count + 1))
     case $h in
@@ -24,7 +30,7 @@ for f in "$src"/src/core/*.cpp; do
         echo "$f includes $h: a platform or file-format header"; status=1 ;;
     esac
   done <<<"$deps"
-done
+done < <(find "$src/src/core" -name '*.cpp' | sort)
 ((count > 20)) || { echo "no headers found (the compiler's -M gave nothing)"; exit 1; }
 ((status == 0)) && echo "src/core: $count header references, all core or standard"
 exit $status

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mode13/raster.hpp"
+#include "kernels/choice.hpp"
 #include "support.hpp"
 
 using namespace mode13;
@@ -51,7 +52,7 @@ TEST(Bench, LanesPicksTheSpanLoop) {
   EXPECT_NE(four.out.find("span loop: 4 lanes\n"), std::string::npos) << four.out;
   const RunResult widest = run_mode13({"bench", "--quick", "--scenes", "cube", "--no-llvmpipe"});
   ASSERT_EQ(widest.status, 0) << widest.err;
-  EXPECT_NE(widest.out.find("span loop: " + std::to_string(widest_span_lanes()) + " lanes"), std::string::npos)
+  EXPECT_NE(widest.out.find("span loop: " + std::to_string(kernels::lanes(kernels::widest())) + " lanes"), std::string::npos)
       << widest.out;
   EXPECT_EQ(run_mode13({"bench", "--quick", "--lanes", "5"}).status, 2);
 }

@@ -19,6 +19,7 @@
 #include "mode13/scene.hpp"
 #include "mode13/scene_file.hpp"
 #include "mode13/shapes.hpp"
+#include "kernel_sets.hpp"
 #include "support.hpp"
 
 using namespace mode13;
@@ -191,9 +192,9 @@ TEST(AutoLight, PerObjectOnlyWithinHalfAShadeOfPerVertex) {
   RecordProperty("worst_exact", std::to_string(worst_exact));
 }
 
-// A point light per position is taken eight positions at a time in AVX-512 where the
-// processor has it (light.cpp), in the eight-lane copy only: its shades are the scalar
-// code's, set_span_lanes(4) and plain, for meshes from 0.05 to 50 units in three position
+// A point light per position is taken eight positions at a time by the AVX-512 kernels where
+// the processor has them (kernels/avx512.cpp): its shades are every other set's (the scalar
+// rule, light.cpp), for meshes from 0.05 to 50 units in three position
 // formats, lights from inside the mesh to far away, every ambient and shade precision.
 TEST(PointLight, ShadesInLanesAreTheScalarOnes) {
   std::mt19937 rng(7919);
@@ -232,16 +233,11 @@ TEST(PointLight, ShadesInLanesAreTheScalarOnes) {
     if (!scene_in_range(mesh, p)) continue;
     far += n % 10 == 5;
     on_position += n % 10 == 7 && mesh.pos_bits == kPosBits;
-    set_span_lanes(widest_span_lanes());
-    const std::vector<int32_t> lanes = gouraud_vertex_shades(mesh, p);
-    set_span_lanes(4);
-    const std::vector<int32_t> four = gouraud_vertex_shades(mesh, p);
-    set_span_plain(true);
-    const std::vector<int32_t> plain = gouraud_vertex_shades(mesh, p);
-    set_span_plain(false);
-    set_span_lanes(widest_span_lanes());
-    ASSERT_EQ(lanes, four) << "case " << n;
-    ASSERT_EQ(lanes, plain) << "case " << n;
+    const std::vector<int32_t> lanes = gouraud_vertex_shades(mesh, p);  // the widest set
+    for (const kernels::KernelSet set : test::available_kernel_sets()) {
+      const test::WithKernelSet with(set);
+      ASSERT_EQ(gouraud_vertex_shades(mesh, p), lanes) << kernels::name(set) << ", case " << n;
+    }
     lit += std::count_if(lanes.begin(), lanes.end(), [&](int32_t s) { return s > (p.ambient << p.quality.shade_bits); });
     shades += lanes.size();
   }
@@ -411,7 +407,7 @@ SceneItem torus_lit_per_position(const Mesh& torus) {
 
 }  // namespace
 
-// Shades lit lazily (in the four-lane copy, or for an object crossing a clip plane) hold -1
+// Shades lit lazily (in a set without the AVX-512 kernels, or for an object crossing a clip plane) hold -1
 // where no drawn polygon asked: a frame that takes them all at once (AVX-512, an object
 // inside every plane) must light them again, not reuse them, though the light in object
 // space is the same. The object moves with its point light, so the key's light stays.
@@ -429,20 +425,20 @@ TEST(Relight, LazyShadesAreNotReusedAsWhole) {
   };
   for (const bool switch_copies : {true, false}) {
     Workspace work;
-    // First lazily: in the four-lane copy, seen from the side (other faces to the front),
+    // First lazily: in the portable set, seen from the side (other faces to the front),
     // or crossing the near plane.
     if (switch_copies) {
-      set_span_lanes(4);
+      kernels::choose(kernels::KernelSet::Portable);
       place(4, -3);
     } else {
       place(0, -1);
     }
     const std::string first = render_items(std::span(&item, 1), 0, work, skips);
     EXPECT_EQ(first, fresh());
-    set_span_lanes(widest_span_lanes());
+    kernels::choose(kernels::widest());
     place(0, -3);
     const std::string second = render_items(std::span(&item, 1), 0, work, skips);
-    ASSERT_EQ(second, fresh()) << (switch_copies ? "four lanes, then eight" : "crossing, then inside");
+    ASSERT_EQ(second, fresh()) << (switch_copies ? "portable, then the widest set" : "crossing, then inside");
     EXPECT_GT(std::count_if(second.begin(), second.end(), [](char c) { return c != 0; }), 3000);
   }
 }

@@ -13,6 +13,7 @@
 #include "mode13/raster.hpp"
 #include "mode13/scene.hpp"
 #include "mode13/shapes.hpp"
+#include "kernel_sets.hpp"
 
 using namespace mode13;
 
@@ -255,10 +256,10 @@ TEST(Pipeline, EveryPolygonIsCountedOnce) {
   EXPECT_GT(s.culled, 150);
 }
 
-// Whole frames through both copies of the span loop (raster.hpp): the standard torus, a
-// sphere and a cube turning through many poses, flat and Gouraud, with and without dither.
-TEST(Pipeline, FourAndEightLaneSpansDrawTheSameFrames) {
-  if (widest_span_lanes() == 4) GTEST_SKIP() << "this processor runs only the four-lane copy";
+// Whole frames through every kernel set (src/core/kernels): the standard torus, a sphere and
+// a cube turning through many poses, flat and Gouraud, with and without dither, lit by the
+// sun and by a near point light (per position: the AVX-512 set's shades).
+TEST(Pipeline, EveryKernelSetDrawsTheSameFrames) {
   for (const char* shape : {"torus", "sphere", "cube"}) {
     const Mesh mesh = prepare_mesh(builtin_shape(shape));
     for (int i = 0; i < 48; ++i) {
@@ -268,13 +269,19 @@ TEST(Pipeline, FourAndEightLaneSpansDrawTheSameFrames) {
       p.yaw = angle_from_degrees(7.5 * i);
       p.pitch = angle_from_degrees(11.0 * i);
       p.roll = angle_from_degrees(3.0 * i);
-      Target four, eight;
-      set_span_lanes(4);
-      four.draw(mesh, p);
-      set_span_lanes(widest_span_lanes());
-      eight.draw(mesh, p);
-      ASSERT_GT(covered(*four.frame), 1000) << shape << " pose " << i;
-      ASSERT_TRUE(four.frame->pixels == eight.frame->pixels) << shape << " pose " << i;
+      if (i % 4 == 1) {
+        p.light.kind = LightKind::Point;
+        p.light.position = Vec3Pos{pos_from_units(1.5), pos_from_units(1.5), pos_from_units(-1)};
+      }
+      Target widest;
+      widest.draw(mesh, p);
+      ASSERT_GT(covered(*widest.frame), 1000) << shape << " pose " << i;
+      for (const kernels::KernelSet set : test::available_kernel_sets()) {
+        const test::WithKernelSet with(set);
+        Target target;
+        target.draw(mesh, p);
+        ASSERT_TRUE(target.frame->pixels == widest.frame->pixels) << kernels::name(set) << ", " << shape << " pose " << i;
+      }
     }
   }
 }

@@ -11,6 +11,8 @@
 
 #include "mode13/quality.hpp"
 #include "mode13/raster.hpp"
+#include "kernel_sets.hpp"
+#include "raster/reference.hpp"
 
 using namespace mode13;
 
@@ -378,12 +380,13 @@ TEST(Raster, DepthKeysStayWithinTheCornersRange) {
   EXPECT_GT(checked, 100000);
 }
 
-// The span loop's four- and eight-lane copies and the plain one (raster.hpp) draw the same
-// pixels and leave the same depth keys, for every fill style: overlapping random polygons, some beyond the
-// screen's edges, flat and Gouraud, dithered or not, with and without the depth test, at
+// Every kernel set's fill (src/core/kernels) draws the reference fill's pixels and leaves its
+// depth keys (raster/reference.cpp: one pixel at a time), for every fill style: overlapping
+// random polygons from a pixel to 60 across (the tiny, box and walker paths), some beyond
+// the screen's edges, flat and Gouraud, dithered or not, with and without the depth test, at
 // every sub-pixel and shade precision.
-TEST(Raster, FourAndEightLaneSpansDrawTheSame) {
-  if (widest_span_lanes() == 4) GTEST_SKIP() << "this processor runs only the four-lane copy";
+TEST(Raster, EveryKernelSetDrawsTheReferenceFill) {
+  const std::vector<kernels::KernelSet> sets = test::available_kernel_sets();
   std::mt19937 rng(29);
   std::uniform_real_distribution<double> u(0, 1);
   int drawn = 0;
@@ -415,29 +418,23 @@ TEST(Raster, FourAndEightLaneSpansDrawTheSame) {
       }
       if (signed_area2(v.data(), static_cast<int>(v.size())) > 0) polygons.push_back(v);
     }
-    auto draw = [&](int lanes, Frame& frame, DepthBuffer& depth) {
-      set_span_lanes(lanes);
+    auto draw = [&](auto fill, Frame& frame, DepthBuffer& depth) {
       frame.clear(7);
       depth.clear_all();
       for (const auto& v : polygons)
-        fill_convex(v.data(), static_cast<int>(v.size()), style, frame, depth_test ? &depth : nullptr);
+        fill(v.data(), static_cast<int>(v.size()), style, frame, depth_test ? &depth : nullptr);
     };
-    auto frame4 = std::make_unique<Frame>(), frame8 = std::make_unique<Frame>();
-    auto depth4 = std::make_unique<DepthBuffer>(), depth8 = std::make_unique<DepthBuffer>();
-    auto frame_plain = std::make_unique<Frame>();
-    auto depth_plain = std::make_unique<DepthBuffer>();
-    draw(4, *frame4, *depth4);
-    draw(widest_span_lanes(), *frame8, *depth8);
-    ASSERT_EQ(span_lanes(), 8);
-    set_span_plain(true);
-    draw(4, *frame_plain, *depth_plain);
-    set_span_plain(false);
-    for (int p = 0; p < kFramePixels; ++p) {
-      drawn += frame4->pixels[p] != 7;
-      ASSERT_EQ(frame4->pixels[p], frame8->pixels[p]) << "trial " << trial << " pixel " << p;
-      ASSERT_EQ(depth4->depth[p], depth8->depth[p]) << "trial " << trial << " pixel " << p;
-      ASSERT_EQ(frame4->pixels[p], frame_plain->pixels[p]) << "plain, trial " << trial << " pixel " << p;
-      ASSERT_EQ(depth4->depth[p], depth_plain->depth[p]) << "plain, trial " << trial << " pixel " << p;
+    auto frame_ref = std::make_unique<Frame>(), frame = std::make_unique<Frame>();
+    auto depth_ref = std::make_unique<DepthBuffer>(), depth = std::make_unique<DepthBuffer>();
+    draw(raster::fill_convex_reference, *frame_ref, *depth_ref);
+    for (int p = 0; p < kFramePixels; ++p) drawn += frame_ref->pixels[p] != 7;
+    for (const kernels::KernelSet set : sets) {
+      const test::WithKernelSet with(set);
+      draw(fill_convex, *frame, *depth);
+      for (int p = 0; p < kFramePixels; ++p) {
+        ASSERT_EQ(frame->pixels[p], frame_ref->pixels[p]) << kernels::name(set) << ", trial " << trial << " pixel " << p;
+        ASSERT_EQ(depth->depth[p], depth_ref->depth[p]) << kernels::name(set) << ", trial " << trial << " pixel " << p;
+      }
     }
   }
   EXPECT_GT(drawn, 400 * 2000);
@@ -553,7 +550,7 @@ TEST(Raster, TheSmallPolygonPathCoversExactlyWhatTheWalkerCovers) {
     if (signed_area2(v.data(), static_cast<int>(v.size())) <= 0) continue;
     const bool depth_test = t % 3 != 0;
     FillStyle walker = style;
-    walker.small = false;
+    walker.box_paths = false;
     walker.gouraud_rule = GouraudRule::EdgeAndSpan;
     const auto small = coverage_with(v, style, depth_test);
     const auto walked = coverage_with(v, walker, depth_test);
@@ -681,10 +678,9 @@ TEST(Raster, ATinyQuadWithAFanTriangleWithoutAreaDrawsAsItsOtherTriangle) {
     const ScreenVertex m2{(a.x + c.x) / 2, (a.y + c.y) / 2, shade(rng), key(rng)};
     const bool second = t % 2 == 1 && (a.x + c.x) % 2 == 0 && (a.y + c.y) % 2 == 0;
     std::vector<ScreenVertex> quad = second ? std::vector<ScreenVertex>{a, b, c, m2} : std::vector<ScreenVertex>{a, m, b, c};
-    for (int copy = 0; copy < 3; ++copy) {
-      if (copy == 2 && widest_span_lanes() == 4) continue;
-      set_span_plain(copy == 0);
-      set_span_lanes(copy == 2 ? widest_span_lanes() : 4);
+    for (const kernels::KernelSet set : test::available_kernel_sets()) {
+      const test::WithKernelSet with(set);
+      const char* copy = kernels::name(set);
       FillStyle style{t % 3 == 0 ? Shading::Flat : Shading::Gouraud, 16, 3};
       frame_q->clear(0), frame_t->clear(0);
       depth_q->clear(), depth_t->clear();  // (the rectangles the last fills marked)
@@ -698,8 +694,6 @@ TEST(Raster, ATinyQuadWithAFanTriangleWithoutAreaDrawsAsItsOtherTriangle) {
       ++compared;
     }
   }
-  set_span_plain(false);
-  set_span_lanes(widest_span_lanes());
   EXPECT_GT(compared, 1000);
   EXPECT_GT(drawn, 500);
 }

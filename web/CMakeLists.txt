@@ -23,7 +23,7 @@ foreach(list mode13_core_sources mode13_load_sources mode13_frame_file_sources m
 endforeach()
 
 # The span loop's lanes: plain code (scalar wasm), or WebAssembly SIMD (-msimd128), with
-# -msse2 too so that raster.cpp's SSE2 copy compiles to the same wasm SIMD instructions.
+# -msse2 too so that the SSE2 kernels (src/core/kernels/sse2.cpp) compile to the same wasm SIMD instructions.
 set(MODE13_WEB_SIMD "sse2" CACHE STRING "span lanes in wasm: none, simd128 or sse2 (simd128 + SSE2 intrinsics)")
 set(simd_flags)
 if(MODE13_WEB_SIMD STREQUAL "simd128")
@@ -55,7 +55,8 @@ configure_file(${root}/cmake/default_palette_spec.hpp.in
                generated/mode13_generated/default_palette_spec.hpp @ONLY)
 
 add_library(mode13_core STATIC ${mode13_core_sources})
-target_include_directories(mode13_core PUBLIC ${root}/include)
+# src/core: the core's own headers, and kernels/choice.hpp for render --lanes and the bench.
+target_include_directories(mode13_core PUBLIC ${root}/include ${root}/src/core)
 
 add_library(mode13_load STATIC ${mode13_load_sources} ${mode13_frame_file_sources}
   ${root}/src/web/image_io_web.cpp)

@@ -85,15 +85,15 @@ struct FillStyle {
   // flat_value (0..15 with shade_bits of fraction) instead of drawing flat_shade.
   bool dither = false;
   int32_t flat_value = 0;
-  // Gouraud on more than three corners (quality.hpp). Fan: small convex triangles and quads
-  // (every corner within 64 pixels of every other, no dithering) are filled by integer edge
-  // functions over their bounding box, shade and depth as planes; a larger polygon as its
-  // fan of triangles, each by the edge walker. EdgeAndSpan: every Gouraud polygon by the
-  // edge walker, whole. Flat polygons take the small path under either rule.
+  // Gouraud on more than three corners (quality.hpp). Fan: convex triangles and quads whose
+  // corners lie within 64 pixels of each other (no dithering) take the box paths: integer
+  // edge functions over their bounding box, shade and depth as planes; a larger polygon is
+  // filled as its fan of triangles, each by the edge walker. EdgeAndSpan: every Gouraud
+  // polygon by the edge walker, whole. Flat polygons take the box paths under either rule.
   GouraudRule gouraud_rule = GouraudRule::Fan;
-  // Off: every polygon takes the edge walker (for the tests that hold the two paths' pixels
-  // equal). The pixels drawn are the same either way.
-  bool small = true;
+  // Off: every polygon takes the edge walker, none the box paths (for the tests that hold
+  // the paths' pixels equal). The pixels drawn are the same either way.
+  bool box_paths = true;
   // Set when the caller has marked a rectangle of the depth buffer holding every pixel the
   // polygon can cover (DepthBuffer::mark), so that the fill need not mark its own.
   bool depth_marked = false;
@@ -119,19 +119,5 @@ bool fill_convex(const ScreenVertex* v, int count, const FillStyle& style, Frame
 void mark_depth_box(const ScreenVertex* v, size_t count, int subpixel_bits, DepthBuffer& depth);
 
 inline constexpr int kMaxFillCorners = 80;
-
-// The span loop has two copies that compute the same values lane for lane: four lanes
-// (SSE2, or plain code off x86-64) and eight (AVX2, chosen at run time). fill_convex runs
-// the widest the processor has; set_span_lanes(4) or (widest_span_lanes()) picks one, for
-// the tests that hold the two equal and for the bench. The vertex stage and polygon loop
-// run their AVX2 copies exactly where the fill runs eight lanes.
-int span_lanes();
-int widest_span_lanes();
-void set_span_lanes(int lanes);
-// The third copy: four lanes in vector extensions alone, no intrinsics, which is what runs
-// where there is no SSE2 (i686, AArch64). set_span_plain(true) takes it in place of either
-// copy above on x86-64 too, so that tools/cross holds all three equal on one machine.
-bool span_plain();
-void set_span_plain(bool plain);
 
 }  // namespace mode13

@@ -22,6 +22,7 @@
 #include "mode13/measure.hpp"
 #include "mode13/present.hpp"
 #include "mode13/raster.hpp"
+#include "kernels/choice.hpp"
 #include "../platform/llvmpipe_timer.hpp"
 #include "mode13/platform/offscreen.hpp"
 
@@ -409,12 +410,12 @@ Command add_bench_command(CLI::App& app) {
   return [state] {
     State& s = *state;
     return run_reporting("bench", [&] {
-      if (s.lanes == 8 && widest_span_lanes() < 8) {
+      const kernels::KernelSet set = s.lanes == 0 ? kernels::widest() : kernels::widest_with_lanes(s.lanes);
+      if ((s.lanes != 0 && kernels::lanes(set) != s.lanes) || !kernels::choose(set)) {
         std::cerr << "mode13 bench: --lanes 8 needs AVX2, which this processor does not have\n";
         return kExitUsage;
       }
-      set_span_lanes(s.lanes == 0 ? widest_span_lanes() : s.lanes);
-      std::printf("span loop: %d lanes%s\n", span_lanes(), span_lanes() == 8 ? " (AVX2)" : "");
+      std::printf("span loop: %d lanes%s\n", kernels::lanes(set), kernels::lanes(set) == 8 ? " (AVX2)" : "");
       if (!s.scene_file.empty()) return bench_scene(s.scene_file, s.quick);
       const int poses = s.quick ? 2 : 8;
       const int runs = s.quick ? 3 : 11;

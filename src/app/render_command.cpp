@@ -12,6 +12,7 @@
 #include "mode13/measure.hpp"
 #include "mode13/pipeline.hpp"
 #include "mode13/raster.hpp"
+#include "kernels/choice.hpp"
 
 namespace mode13::app {
 namespace {
@@ -277,21 +278,26 @@ Command add_render_command(CLI::App& app) {
   c->add_option("--quality", state->quality, "one of mode13 bench's quality settings, by its name (default: default)")
       ->check(CLI::IsMember(settings))
       ->excludes(c->get_option("--scene"));
-  // Hidden: which copy of the span loop draws (raster.hpp), for tools/cross, which holds the
-  // three copies' frames equal. 8 needs AVX2; plain is the copy without intrinsics.
-  c->add_option("--lanes", state->lanes, "the span loop's copy: widest, 8 (AVX2), 4 (SSE2) or plain")
-      ->check(CLI::IsMember({"widest", "8", "4", "plain"}))
+  // Hidden: which kernel set draws (src/core/kernels/choice.hpp), for tools/cross, which holds
+  // the sets' frames equal. 8: AVX2 (with AVX-512 where the processor has it); avx2: AVX2
+  // alone; 4: SSE2; plain: the portable set.
+  c->add_option("--lanes", state->lanes, "the kernel set: widest, 8, avx2, 4 or plain")
+      ->check(CLI::IsMember({"widest", "8", "avx2", "4", "plain"}))
       ->group("");
 
   return [state] {
     State& s = *state;
     return run_reporting("render", [&] {
-      if (s.lanes == "8" && widest_span_lanes() < 8) {
-        std::cerr << "mode13 render: --lanes 8 needs AVX2, which this processor does not have\n";
+      namespace k = kernels;
+      const k::KernelSet set = s.lanes == "widest" ? k::widest()
+                               : s.lanes == "plain" ? k::KernelSet::Portable
+                               : s.lanes == "avx2"  ? k::KernelSet::Avx2
+                                                    : k::widest_with_lanes(s.lanes == "8" ? 8 : 4);
+      const bool eight = s.lanes == "8" || s.lanes == "avx2";
+      if ((eight && k::lanes(set) != 8) || !k::choose(set)) {
+        std::cerr << "mode13 render: --lanes " << s.lanes << " needs AVX2, which this processor does not have\n";
         return kExitUsage;
       }
-      set_span_plain(s.lanes == "plain");
-      set_span_lanes(s.lanes == "8" || s.lanes == "widest" ? widest_span_lanes() : 4);
       for (const Setting& setting : standard_settings())
         if (setting.name == s.quality) {
           s.scene.quality = setting.quality;

@@ -24,10 +24,7 @@
 #include <string>
 #include <type_traits>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
+#include "raster/planes.hpp"
 #include "stages.hpp"
 
 namespace mode13 {
@@ -121,59 +118,27 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
 namespace detail {
 namespace {
 
-// The cull and copy of a quad in the loop below: whether signed_area2 > 0 (a front face),
-// and then its corners copied into corners[0..4), and `unknown` whether one of their shades
-// is kShadeUnknown (negative).
-struct PlainQuad {
-  bool operator()(const ScreenVertex* screen, const uint32_t* index, ScreenVertex* corners,
-                  bool& unknown) const {
-    const ScreenVertex &a = screen[index[0]], &b = screen[index[1]], &c = screen[index[2]],
-                       &d = screen[index[3]];
-    if (signed_area2(screen, index, 4) <= 0) return false;
-    corners[0] = a;
-    corners[1] = b;
-    corners[2] = c;
-    corners[3] = d;
-    unknown = (a.shade | b.shade | c.shade | d.shade) < 0;
-    return true;
-  }
-};
-
-#if defined(__x86_64__)
-// The same, each corner one 16-byte register: signed_area2's diagonal form (c - a) x (d - b)
-// with the differences in 32-bit lanes (exact: the corners are inside the guard band, below
-// 2^22 sub-pixels) and the two products in 64 bits, as in raster.hpp.
-struct Avx2Quad {
-  __attribute__((target("avx2"))) bool operator()(const ScreenVertex* screen,
-                                                  const uint32_t* index, ScreenVertex* corners,
-                                                  bool& unknown) const {
-    auto* to = reinterpret_cast<__m128i*>(corners);
-    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[0]));
-    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[1]));
-    const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[2]));
-    const __m128i d = _mm_loadu_si128(reinterpret_cast<const __m128i*>(screen + index[3]));
-    const __m128i e = _mm_sub_epi32(c, a), f = _mm_sub_epi32(d, b);  // (x, y, ...) each
-    const __m128i ey_fx = _mm_mul_epi32(_mm_srli_epi64(e, 32), f);
-    const __m128i ex_fy = _mm_mul_epi32(e, _mm_srli_epi64(f, 32));
-    if (_mm_cvtsi128_si64(_mm_sub_epi64(ey_fx, ex_fy)) <= 0) return false;
-    _mm_storeu_si128(to, a);
-    _mm_storeu_si128(to + 1, b);
-    _mm_storeu_si128(to + 2, c);
-    _mm_storeu_si128(to + 3, d);
-    const __m128i any = _mm_or_si128(_mm_or_si128(a, b), _mm_or_si128(c, d));
-    unknown = (_mm_movemask_ps(_mm_castsi128_ps(any)) & 4) != 0;  // the shade lane's sign
-    return true;
-  }
-};
-#endif
-
 // Whether the polygon at index is a front face (the cull: signed_area2 > 0), and then its
 // corners copied into corners[0..n) and `unknown` whether one of their shades is
-// kShadeUnknown; a quad's by quad, which reads each corner once.
-template <class Quad>
-inline bool copy_front_face(const Quad& quad, const ScreenVertex* screen, const uint32_t* index,
-                            int n, ScreenVertex* corners, bool& unknown) {
-  if (n == 4) return quad(screen, index, corners, unknown);
+// kShadeUnknown (negative). A quad, the common case, reads each corner once, as one vector
+// (raster/planes.hpp's Corner): signed_area2's diagonal form (c - a) x (d - b) with the
+// differences in 32-bit lanes (exact: the corners are inside the guard band, below 2^22
+// sub-pixels) and the two products in 64 bits.
+[[gnu::always_inline]] inline bool copy_front_face(const ScreenVertex* screen, const uint32_t* index, int n,
+                                                   ScreenVertex* corners, bool& unknown) {
+  using raster::Corner;
+  if (n == 4) {
+    const Corner a = raster::load_corner(screen[index[0]]), b = raster::load_corner(screen[index[1]]);
+    const Corner c = raster::load_corner(screen[index[2]]), d = raster::load_corner(screen[index[3]]);
+    const Corner e = c - a, f = d - b;  // (x, y, ...) each
+    if (int64_t{e[1]} * f[0] - int64_t{e[0]} * f[1] <= 0) return false;
+    raster::store_corner(corners[0], a);
+    raster::store_corner(corners[1], b);
+    raster::store_corner(corners[2], c);
+    raster::store_corner(corners[3], d);
+    unknown = (a | b | c | d)[2] < 0;  // the shade lane's sign
+    return true;
+  }
   if (signed_area2(screen, index, n) <= 0) return false;
   int32_t shades = 0;
   for (int k = 0; k < n; ++k) {
@@ -198,12 +163,11 @@ inline int32_t lazy_shade(int32_t* shade, uint32_t i, const PositionShader& shad
 // shades may be kShadeUnknown (vertex_shades' AVX-512 kernel), lit as asked for. The
 // general loop's per-object choices made once, its counts kept in registers; the same
 // polygons reach the fill in the same order, with the same corners.
-template <bool kLazy, bool kObjectSpace, class Quad>
+template <bool kLazy, bool kObjectSpace>
 inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
                                 const PositionShader& shade_position, FillStyle& style,
                                 uint8_t object_base, Frame& frame, DepthBuffer* depth,
                                 DrawStats& stats) {
-  const Quad front_quad;
   const uint32_t* const mesh_corners = mesh.corners.data();
   const Polygon* const end = mesh.polygons.data() + mesh.polygons.size();
   std::array<ScreenVertex, kMaxFillCorners> corners;
@@ -215,7 +179,7 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
     const uint32_t* index = mesh_corners + polygon->first;
     const int n = static_cast<int>(polygon->count);
     bool unknown = false;
-    if (!copy_front_face(front_quad, screen, index, n, corners.data(), unknown)) {
+    if (!copy_front_face(screen, index, n, corners.data(), unknown)) {
       ++culled;
       continue;
     }
@@ -258,21 +222,9 @@ void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* 
                          const PositionShader& shade_position, FillStyle& style,
                          uint8_t object_base, Frame& frame, DepthBuffer* depth,
                          DrawStats& stats) {
-  inside_gouraud_loop<kLazy, kObjectSpace, PlainQuad>(mesh, screen, shade, shade_position, style,
+  inside_gouraud_loop<kLazy, kObjectSpace>(mesh, screen, shade, shade_position, style,
                                                       object_base, frame, depth, stats);
 }
-
-#if defined(__x86_64__)
-// Compiled for AVX2 as a whole (flatten: the loop and the quad's cull inlined into it).
-template <bool kLazy, bool kObjectSpace>
-[[gnu::flatten]] __attribute__((target("avx2"))) void draw_inside_gouraud_avx2(
-    const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
-    const PositionShader& shade_position, FillStyle& style, uint8_t object_base, Frame& frame,
-    DepthBuffer* depth, DrawStats& stats) {
-  inside_gouraud_loop<kLazy, kObjectSpace, Avx2Quad>(mesh, screen, shade, shade_position, style,
-                                                     object_base, frame, depth, stats);
-}
-#endif
 
 }  // namespace
 
@@ -370,11 +322,6 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     auto draw = [&](auto lazy_c, auto object_space_c) {
       constexpr bool kLazy = decltype(lazy_c)::value;
       constexpr bool kObjectSpace = decltype(object_space_c)::value;
-#if defined(__x86_64__)
-      if (use_avx2())
-        return draw_inside_gouraud_avx2<kLazy, kObjectSpace>(
-            mesh, screen, shade, shade_position, style, object_base, frame, depth_buffer, stats);
-#endif
       draw_inside_gouraud<kLazy, kObjectSpace>(mesh, screen, shade, shade_position, style,
                                                object_base, frame, depth_buffer, stats);
     };
@@ -413,7 +360,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     int n = n_in;
     if (any_out == 0) {
       bool unknown = false;  // (the kernel leaves shades unknown for the loop above only)
-      if (!copy_front_face(PlainQuad{}, screen, index, n, corners.data(), unknown)) {
+      if (!copy_front_face(screen, index, n, corners.data(), unknown)) {
         ++stats.culled;
         continue;
       }

@@ -1,75 +1,26 @@
 #pragma once
-// src/core/stages.hpp — internal (not installed): what the core's stages hand one another.
+// src/core/stages.hpp — internal (not installed): what the core's stages hand one another,
+// and the scalar rules more than one of them applies (each written once, here).
 //
 //   transform.cpp  positions -> view space, clip-plane flags, screen (project)
 //   light.cpp      the light in the normals' space -> shades (flat, Gouraud)
 //   clip.cpp       a polygon against the planes its corners are outside of
 //   cull.cpp       an object's bounding sphere against the view (back faces: pipeline.cpp)
-//   pipeline.cpp   one object's polygons through the stages, into the fill (raster.cpp)
+//   pipeline.cpp   one object's polygons through the stages, into the fill (raster/fill.cpp)
 //   scene.cpp      several objects into one frame
+//   kernels/       the loops over many positions or pixels, one copy per instruction set,
+//                  chosen once (kernels/kernels.hpp); the stages call them through kernels()
 //
-// The helpers that the polygon loop inlined when the stages shared one file (project, the
-// shades, light_from) are inline here, so that it still does.
+// The rules the kernels apply too (project, gouraud_shade) have internal linkage (an unnamed
+// namespace): each kernel file is compiled for its own instruction set, and a copy compiled
+// there must never stand in for the one the other stages call (kernels/lanes.hpp).
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
 
 #include "mode13/pipeline.hpp"
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
-// The target of the AVX-512 copies (use_avx512, below), and what brackets their code: GCC 12
-// warns of its AVX-512 headers' own _mm512_undefined_epi32 (-Wmaybe-uninitialized).
-#define MODE13_AVX512 __attribute__((target("avx2,avx512f,avx512vl,avx512dq,avx512cd,avx512bw")))
-#if defined(__clang__)
-#define MODE13_AVX512_BEGIN
-#define MODE13_AVX512_END
-#else
-#define MODE13_AVX512_BEGIN \
-  _Pragma("GCC diagnostic push") _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
-#define MODE13_AVX512_END _Pragma("GCC diagnostic pop")
-#endif
-
 namespace mode13::detail {
-
-#if defined(__x86_64__)
-// x, y and z of eight int32 triples (Vec3Pos, Vec3Q12) in lanes, from three loads: two blends
-// and a permutation each.
-static_assert(sizeof(Vec3Pos) == 3 * sizeof(int32_t) && sizeof(Vec3Q12) == 3 * sizeof(int32_t));
-[[gnu::always_inline]] __attribute__((target("avx2"))) inline void load_triples(
-    const void* from, __m256i& x, __m256i& y, __m256i& z) {
-  // x0 y0 z0 x1 y1 z1 x2 y2 | z2 x3 y3 z3 x4 y4 z4 x5 | y5 z5 x6 y6 z6 x7 y7 z7
-  const auto* in = static_cast<const __m256i*>(from);
-  const __m256i a = _mm256_loadu_si256(in), b = _mm256_loadu_si256(in + 1),
-                c = _mm256_loadu_si256(in + 2);
-  x = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x92), c, 0x24),
-                                  _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5));
-  y = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x24), c, 0x49),
-                                  _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6));
-  z = _mm256_permutevar8x32_epi32(_mm256_blend_epi32(_mm256_blend_epi32(a, b, 0x49), c, 0x92),
-                                  _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7));
-}
-
-MODE13_AVX512_BEGIN
-// floor(n / d) in eight 64-bit lanes (d > 0) from an estimate q within one of it either way
-// and its remainder rem = n - q d: moved by one where rem is below 0 or at least d; `bad`
-// gets the lanes whose remainder is still outside [0, d), where q was further off.
-[[gnu::always_inline]] MODE13_AVX512 inline __m512i settle_quotient(__m512i q, __m512i rem, __m512i d,
-                                                                   __mmask8& bad) {
-  const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
-  const __mmask8 low = _mm512_cmplt_epi64_mask(rem, zero);
-  q = _mm512_mask_sub_epi64(q, low, q, one);
-  rem = _mm512_mask_add_epi64(rem, low, rem, d);
-  const __mmask8 high = _mm512_cmpge_epi64_mask(rem, d);
-  q = _mm512_mask_add_epi64(q, high, q, one);
-  rem = _mm512_mask_sub_epi64(rem, high, rem, d);
-  bad |= _mm512_cmplt_epi64_mask(rem, zero) | _mm512_cmpge_epi64_mask(rem, d);
-  return q;
-}
-MODE13_AVX512_END
-#endif
 
 // The view-space clip planes, one bit each; a distance >= 0 is inside.
 enum ClipPlane : uint8_t {
@@ -99,15 +50,6 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
   return pos_bits == kPosBits ? v : shift_round(v, kPosBits - pos_bits);
 }
 
-// Whether the stages run their AVX2 copies (the rotation, the polygon loop's quads, the
-// shades): where the fill runs its eight-lane copy (raster.hpp: the processor has AVX2 and
-// neither set_span_lanes(4) nor set_span_plain asked otherwise), so that the settings that
-// hold the fill's copies equal hold these too. False off x86-64.
-bool use_avx2();
-// And the AVX-512 copies (F, VL, DQ, CD, BW: the vertex stage, the point lights' shades):
-// where use_avx2() holds and the processor has it (valgrind's has not).
-bool use_avx512();
-
 // --- transform.cpp
 
 // The object's centre in the mesh's format, rounded symmetrically about the camera.
@@ -125,6 +67,8 @@ void transform_positions(const Mesh& mesh, const Mat3& rotation, Vec3Pos origin,
 // The signed distance of p from a clip plane (one ClipPlane bit), in focal * position units
 // (the near plane: position units); >= 0 inside.
 int64_t plane_distance(int plane, Vec3Pos p, const Camera& camera);
+
+namespace {
 
 // Screen position (sub-pixel) and depth key of a point in front of the near plane. x/z is
 // the same number in any position format, so only the sub-pixel bits enter.
@@ -155,6 +99,8 @@ inline ScreenVertex project(Vec3Pos p, const Camera& camera) {
   return project(p.x, p.y, p.z, camera);
 }
 
+}  // namespace
+
 // --- light.cpp
 
 // shade = ambient + 15 max(0, n.l), from n.l in Q24: rounded to a whole shade (flat) or to
@@ -164,23 +110,31 @@ inline int flat_shade(int64_t n_dot_l, int ambient) {
   return static_cast<int>(std::min<int64_t>(ambient + lit, kMaxShade));
 }
 
-// gouraud_shade with the numbers of one ambient and shade_bits worked out once, for the
-// loops that take it position by position.
-struct GouraudRule {
-  GouraudRule(int ambient, int shade_bits)
-      : shift(2 * kQ12Bits - shade_bits), half(int64_t{1} << (shift - 1)),
-        base(int64_t{ambient} << shade_bits), top(int64_t{kMaxShade} << shade_bits) {}
-  int32_t operator()(int64_t n_dot_l) const {
-    const int64_t lit = (kMaxShade * std::max<int64_t>(n_dot_l, 0) + half) >> shift;  // shift_round
-    return static_cast<int32_t>(std::min<int64_t>(base + lit, top));
-  }
+// gouraud_shade's numbers for one ambient and shade_bits, worked out once for the loops that
+// take it position by position (shade_rule below).
+struct ShadeRule {
   int shift;
   int64_t half, base, top;
 };
 
-inline int32_t gouraud_shade(int64_t n_dot_l, int ambient, int shade_bits) {
-  return GouraudRule(ambient, shade_bits)(n_dot_l);
+namespace {
+
+inline ShadeRule shade_rule(int ambient, int shade_bits) {
+  const int shift = 2 * kQ12Bits - shade_bits;
+  return {shift, int64_t{1} << (shift - 1), int64_t{ambient} << shade_bits, int64_t{kMaxShade} << shade_bits};
 }
+
+// shade = ambient + 15 max(0, n.l) with the rule's shade_bits of fraction, clamped to 15.
+inline int32_t gouraud_shade(const ShadeRule& rule, int64_t n_dot_l) {
+  const int64_t lit = (kMaxShade * std::max<int64_t>(n_dot_l, 0) + rule.half) >> rule.shift;  // shift_round
+  return static_cast<int32_t>(std::min<int64_t>(rule.base + lit, rule.top));
+}
+
+inline int32_t gouraud_shade(int64_t n_dot_l, int ambient, int shade_bits) {
+  return gouraud_shade(shade_rule(ambient, shade_bits), n_dot_l);
+}
+
+}  // namespace
 
 // The light as the shading sees it (Quality::light_mode and normal_mode): in object space,
 // where the normals are as loaded, or in view space, where they are turned by R.
@@ -219,7 +173,7 @@ struct PositionShader {
   PositionShader(const Mesh& mesh, const DrawParams& params, const Mat3& rotation,
                  const Lighting& light, const Vec3Pos* at)
       : r(rotation), lighting(light), normals(mesh.vertex_normals.data()), positions(at),
-        mode(params.quality.normal_mode), gouraud(params.ambient, params.quality.shade_bits) {}
+        mode(params.quality.normal_mode), gouraud(shade_rule(params.ambient, params.quality.shade_bits)) {}
 
   // Out of line (light.cpp): the polygon loop calls it for a lazy shade not yet lit,
   // with a square root, and keeps its own registers.
@@ -232,7 +186,7 @@ struct PositionShader {
   }
   int32_t object_space_shade(size_t i) const {
     const Vec3Pos p = positions[i];
-    return gouraud(dot_q24(normals[i], light_from(lighting, p.x, p.y, p.z)));
+    return gouraud_shade(gouraud, dot_q24(normals[i], light_from(lighting, p.x, p.y, p.z)));
   }
 
   Mat3 r;
@@ -240,7 +194,7 @@ struct PositionShader {
   const Vec3Q12* normals;
   const Vec3Pos* positions;  // read only with a light per position
   NormalMode mode;
-  GouraudRule gouraud;
+  ShadeRule gouraud;
 };
 
 // The Gouraud shades of the positions: in work.vertex_shade, or, with a cache and the

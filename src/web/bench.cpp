@@ -12,6 +12,7 @@
 
 #include "mode13/measure.hpp"
 #include "mode13/raster.hpp"
+#include "kernels/choice.hpp"
 
 int main(int argc, char** argv) {
   using namespace mode13;
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
     std::vector<double> t;
     for (int i = 0; i < runs; ++i) t.push_back(run(repeat));
     std::sort(t.begin(), t.end());
-    std::printf("%s,%d,%.0f,%.0f,%.0f\n", yard.scene().name.c_str(), span_lanes(), t[t.size() / 2],
+    std::printf("%s,%d,%.0f,%.0f,%.0f\n", yard.scene().name.c_str(), kernels::lanes(kernels::chosen()), t[t.size() / 2],
                 t.front(), t.back());
     std::fflush(stdout);
   }
