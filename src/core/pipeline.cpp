@@ -149,61 +149,171 @@ namespace {
   return true;
 }
 
-// Lazy shade i: lit now (kObjectSpace: shader.object_space_shade) unless it already is.
-template <bool kObjectSpace = false>
+// Where the polygon loop takes its corners' Gouraud shades (none flat): the policy of
+// polygon_loop, chosen once per object by draw_mesh_checked.
+enum class CornerShades {
+  Flat,         // none: one flat shade per polygon, from its normal
+  Carried,      // each position's, carried in work.screen from the vertex stage, all known
+  Patched,      // the same, but the light stage left some kShadeUnknown (vertex_shades: all
+                // at once by the kernels, a position whose normal faces away from the eye):
+                // lit here for the few front faces that have one (object space)
+  Lazy,         // looked up and lit when first asked for (vertex_shades: lazily), by the
+                // PositionShader
+  LazyInline,   // the same, the light per position in object space lit inline
+  PerCorner,    // a point light per polygon centroid: each corner's shade from it
+};
+
+// Everything the polygon loop reads, fixed for one object.
+struct PolygonInputs {
+  const Mesh& mesh;
+  const DrawParams& params;
+  const Mat3& r;
+  const Lighting& lighting;
+  const Camera& camera;
+  const Workspace& work;
+  int32_t* shade;                        // Carried, Patched, Lazy*: one per position
+  const PositionShader& shade_position;  // Patched, Lazy*: lights position i
+  bool object_space;                     // the normals' space (lighting.point, centroids)
+  uint8_t object_base;                   // the object's ramp's first index
+  Frame& frame;
+  DepthBuffer* depth;                    // null: no depth test
+};
+
+// Shade i: lit now (kInline: shader.object_space_shade) unless it already is.
+template <bool kInline>
 inline int32_t lazy_shade(int32_t* shade, uint32_t i, const PositionShader& shader) {
   int32_t s = shade[i];
-  if (s == kShadeUnknown) shade[i] = s = kObjectSpace ? shader.object_space_shade(i) : shader(i);
+  if (s == kShadeUnknown) shade[i] = s = kInline ? shader.object_space_shade(i) : shader(i);
   return s;
 }
 
-// The polygon loop for an object inside every clip plane drawn Gouraud with a shade per
-// position: eager (carried in screen), or kLazy (shade[i], lit as first asked for). With
-// kObjectSpace, shade_position.lit_in_object_space(): a shade is lit inline, and eager
-// shades may be kShadeUnknown (vertex_shades' AVX-512 kernel), lit as asked for. The
-// general loop's per-object choices made once, its counts kept in registers; the same
-// polygons reach the fill in the same order, with the same corners.
-template <bool kLazy, bool kObjectSpace>
-inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
-                                const PositionShader& shade_position, FillStyle& style,
-                                uint8_t object_base, Frame& frame, DepthBuffer* depth,
-                                DrawStats& stats) {
+// One object's polygons in order: each wholly outside one plane dropped (unless kAllInside:
+// none can be), one with a corner outside clipped, back faces culled, and the rest filled
+// with their ramp and their corners' shades (kShades). The same polygons reach the fill in
+// the same order, with the same corners, whatever the policy: the policies only move the
+// per-object choices out of the loop.
+template <bool kAllInside, CornerShades kShades>
+void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
+  constexpr bool kFlat = kShades == CornerShades::Flat;
+  constexpr bool kLazy = kShades == CornerShades::Lazy || kShades == CornerShades::LazyInline;
+  constexpr bool kInline = kShades == CornerShades::LazyInline || kShades == CornerShades::Patched;
+  const Mesh& mesh = in.mesh;
+  const Quality& quality = in.params.quality;
+  const Lighting& lighting = in.lighting;
+  // Copies of the arrays' addresses: fill_convex, opaque here, could otherwise have changed
+  // the vectors, which would be read again for every polygon.
   const uint32_t* const mesh_corners = mesh.corners.data();
   const Polygon* const end = mesh.polygons.data() + mesh.polygons.size();
+  const ScreenVertex* const screen = in.work.screen.data();
+  const uint8_t* const outside = in.work.outside.data();
+  int32_t* const shade = in.shade;
+  Frame& frame = in.frame;
+  DepthBuffer* const depth = in.depth;
+  const uint8_t object_base = in.object_base;
   std::array<ScreenVertex, kMaxFillCorners> corners;
+  // Where a point light is taken at a polygon's centroid, in the normals' space.
+  auto centroid_light = [&](const uint32_t* index, int n) {
+    int64_t sum[3] = {0, 0, 0};
+    for (int k = 0; k < n; ++k) {
+      const Vec3Pos p = in.object_space ? mesh.positions[index[k]] : in.work.view[index[k]];
+      sum[0] += p.x;
+      sum[1] += p.y;
+      sum[2] += p.z;
+    }
+    return light_from(lighting, div_round(sum[0], n), div_round(sum[1], n), div_round(sum[2], n));
+  };
+  // The shade of each of the polygon's corners (not kFlat), into shades[0..n).
+  auto corner_shades = [&](const uint32_t* index, int n, int32_t* shades) {
+    if constexpr (kShades == CornerShades::PerCorner) {
+      const Vec3Q12 l = centroid_light(index, n);
+      for (int k = 0; k < n; ++k) {
+        const Vec3Q12 normal = turn_normal(in.r, mesh.vertex_normals[index[k]], quality.normal_mode);
+        shades[k] = gouraud_shade(dot_q24(normal, l), in.params.ambient, quality.shade_bits);
+      }
+    } else if constexpr (kLazy || kShades == CornerShades::Patched) {
+      for (int k = 0; k < n; ++k) shades[k] = lazy_shade<kInline>(shade, index[k], in.shade_position);
+    } else if constexpr (!kFlat) {
+      for (int k = 0; k < n; ++k) shades[k] = shade[index[k]];
+    }
+  };
   uint8_t style_ramp = kObjectRamp;  // the ramp of style.base
   style.base = object_base;
-  int culled = 0;  // every other polygon is drawn
+  int culled = 0, clipped_away = 0;  // every other polygon is drawn
   bool covered = false;
   for (const Polygon* polygon = mesh.polygons.data(); polygon != end; ++polygon) {
     const uint32_t* index = mesh_corners + polygon->first;
-    const int n = static_cast<int>(polygon->count);
-    bool unknown = false;
-    if (!copy_front_face(screen, index, n, corners.data(), unknown)) {
-      ++culled;
-      continue;
-    }
-    if constexpr (!kLazy && kObjectSpace) {
-      // The shades the kernel left for positions facing away from the eye (vertex_shades),
-      // lit now for the few front faces that have one.
-      if (unknown) [[unlikely]] {
-        for (int k = 0; k < n; ++k)
-          if (corners[k].shade == kShadeUnknown)
-            corners[k].shade = lazy_shade<kObjectSpace>(shade, index[k], shade_position);
+    const int n_in = static_cast<int>(polygon->count);
+    uint8_t any_out = 0;
+    if constexpr (!kAllInside) {
+      uint8_t all_out = 0xff;
+      for (int k = 0; k < n_in; ++k) {
+        any_out |= outside[index[k]];
+        all_out &= outside[index[k]];
+      }
+      if (all_out != 0) {  // wholly outside one plane
+        ++clipped_away;
+        continue;
       }
     }
-    if constexpr (kLazy) {
-      auto light = [&](int k) {
-        corners[k].shade = lazy_shade<kObjectSpace>(shade, index[k], shade_position);
-      };
-      if (n == 4) {  // unrolled for the common quad
-        light(0);
-        light(1);
-        light(2);
-        light(3);
-      } else {
-        for (int k = 0; k < n; ++k) light(k);
+    int n = n_in;
+    if (any_out == 0) {
+      bool unknown = false;
+      if (!copy_front_face(screen, index, n, corners.data(), unknown)) {
+        ++culled;
+        continue;
       }
+      if constexpr (kShades == CornerShades::Patched) {
+        if (unknown) [[unlikely]] {
+          for (int k = 0; k < n; ++k)
+            if (corners[k].shade == kShadeUnknown)
+              corners[k].shade = lazy_shade<true>(shade, index[k], in.shade_position);
+        }
+      } else if constexpr (kLazy && kAllInside) {
+        auto light = [&](int k) { corners[k].shade = lazy_shade<kInline>(shade, index[k], in.shade_position); };
+        if (n == 4) {  // unrolled for the common quad
+          light(0);
+          light(1);
+          light(2);
+          light(3);
+        } else {
+          for (int k = 0; k < n; ++k) light(k);
+        }
+      } else if constexpr (kLazy || kShades == CornerShades::PerCorner) {
+        std::array<int32_t, kMaxPolygonCorners> shades;
+        corner_shades(index, n, shades.data());
+        for (int k = 0; k < n; ++k) corners[k].shade = shades[k];
+      }
+    } else if constexpr (!kAllInside) {
+      std::array<int32_t, kMaxPolygonCorners> shades{};
+      corner_shades(index, n, shades.data());
+      std::array<ClipVertex, kMaxFillCorners> clip_a, clip_b;
+      for (int k = 0; k < n; ++k) clip_a[k] = {in.work.view[index[k]], shades[k]};
+      ClipVertex* from = clip_a.data();
+      ClipVertex* to = clip_b.data();
+      for (int i = 0; i < kClipPlanes && n >= 3; ++i) {
+        if (!(any_out & (1 << i))) continue;
+        n = clip_against(1 << i, from, n, to, in.camera);
+        std::swap(from, to);
+      }
+      if (n < 3) {
+        ++clipped_away;
+        continue;
+      }
+      for (int k = 0; k < n; ++k) {
+        corners[k] = project(from[k].p, in.camera);
+        corners[k].shade = from[k].shade;
+      }
+      if (signed_area2(corners.data(), n) <= 0) {
+        ++culled;
+        continue;
+      }
+    }
+    if constexpr (kFlat) {
+      const Vec3Q12 l = lighting.per_polygon || lighting.per_vertex ? centroid_light(index, n_in)
+                                                                    : lighting.uniform;
+      const int64_t n_dot_l = dot_q24(turn_normal(in.r, polygon->normal, quality.normal_mode), l);
+      style.flat_shade = static_cast<uint8_t>(flat_shade(n_dot_l, in.params.ambient));
+      if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, in.params.ambient, quality.shade_bits);
     }
     assert(polygon->ramp == kObjectRamp || polygon->ramp < kRamps);
     if (polygon->ramp != style_ramp) {  // most polygons share their neighbour's ramp
@@ -212,18 +322,10 @@ inline void inside_gouraud_loop(const Mesh& mesh, const ScreenVertex* screen, in
     }
     covered |= fill_convex(corners.data(), n, style, frame, depth);
   }
-  stats.drawn += static_cast<int>(mesh.polygons.size()) - culled;
+  stats.drawn += static_cast<int>(mesh.polygons.size()) - culled - clipped_away;
   stats.culled += culled;
+  stats.clipped_away += clipped_away;
   stats.covered = stats.covered || covered;
-}
-
-template <bool kLazy, bool kObjectSpace>
-void draw_inside_gouraud(const Mesh& mesh, const ScreenVertex* screen, int32_t* shade,
-                         const PositionShader& shade_position, FillStyle& style,
-                         uint8_t object_base, Frame& frame, DepthBuffer* depth,
-                         DrawStats& stats) {
-  inside_gouraud_loop<kLazy, kObjectSpace>(mesh, screen, shade, shade_position, style,
-                                                      object_base, frame, depth, stats);
 }
 
 }  // namespace
@@ -270,42 +372,12 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   const bool keep_view = !all_inside || !object_space;
   transform_positions(mesh, r, origin, camera, all_inside, keep_view,
                       eager ? shades.shade : nullptr, work);
-  // Where a point light is taken, in the normals' space.
-  auto position_of = [&](uint32_t i) { return object_space ? mesh.positions[i] : work.view[i]; };
-  auto centroid_light = [&](const uint32_t* index, int n) {
-    int64_t sum[3] = {0, 0, 0};
-    for (int k = 0; k < n; ++k) {
-      const Vec3Pos p = position_of(index[k]);
-      sum[0] += p.x;
-      sum[1] += p.y;
-      sum[2] += p.z;
-    }
-    return light_from(lighting, div_round(sum[0], n), div_round(sum[1], n), div_round(sum[2], n));
-  };
   const Vec3Pos* light_positions = object_space ? mesh.positions.data() : work.view.data();
-  // The shade of position i, lit now if lazy and not yet lit.
   const PositionShader shade_position(mesh, params, r, lighting, light_positions);
-  int32_t* const shade = shades.shade;
-  auto vertex_shade = [&](uint32_t i) { return lazy ? lazy_shade(shade, i, shade_position) : shade[i]; };
-  std::array<int32_t, kMaxPolygonCorners> shade_of{};
-  auto corner_shades = [&](const uint32_t* index, int n) {
-    if (!shade_per_corner) {
-      for (int k = 0; k < n; ++k) shade_of[k] = vertex_shade(index[k]);
-      return;
-    }
-    const Vec3Q12 l = centroid_light(index, n);
-    for (int k = 0; k < n; ++k) {
-      const Vec3Q12 normal = lighting_normal(r, mesh.vertex_normals[index[k]], quality.normal_mode);
-      shade_of[k] = gouraud_shade(dot_q24(normal, l), params.ambient, quality.shade_bits);
-    }
-  };
 
   DepthBuffer* depth_buffer = uses_depth_test(mesh, params) ? &depth : nullptr;
   FillStyle style;
   style.shading = params.shading;
-  const uint8_t object_base = palette_index(params.ramp, 0);
-  style.base = object_base;
-  uint8_t style_ramp = kObjectRamp;  // the ramp of style.base
   style.subpixel_bits = quality.subpixel_bits;
   style.shade_bits = quality.shade_bits;
   style.dither = quality.dither;
@@ -316,100 +388,28 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     style.depth_marked = true;
   }
 
+  const PolygonInputs in{mesh, params, r, lighting, camera, work, shades.shade, shade_position,
+                         object_space, palette_index(params.ramp, 0), frame, depth_buffer};
+  // The corners' shades, by the light stage's contract (vertex_shades, stages.hpp).
+  const CornerShades source = !gouraud                               ? CornerShades::Flat
+                              : shade_per_corner                     ? CornerShades::PerCorner
+                              : lazy && shade_position.lit_in_object_space() ? CornerShades::LazyInline
+                              : lazy                                 ? CornerShades::Lazy
+                              : shade_position.lit_in_object_space() ? CornerShades::Patched
+                                                                     : CornerShades::Carried;
   DrawStats stats;
-  if (all_inside && gouraud && !shade_per_corner) {
-    const ScreenVertex* const screen = work.screen.data();
-    auto draw = [&](auto lazy_c, auto object_space_c) {
-      constexpr bool kLazy = decltype(lazy_c)::value;
-      constexpr bool kObjectSpace = decltype(object_space_c)::value;
-      draw_inside_gouraud<kLazy, kObjectSpace>(mesh, screen, shade, shade_position, style,
-                                               object_base, frame, depth_buffer, stats);
-    };
-    if (!lazy && shade_position.lit_in_object_space()) draw(std::false_type{}, std::true_type{});
-    else if (!lazy) draw(std::false_type{}, std::false_type{});
-    else if (shade_position.lit_in_object_space()) draw(std::true_type{}, std::true_type{});
-    else draw(std::true_type{}, std::false_type{});
-    stats.shades_reused = reused ? 1 : 0;
-    return stats;
-  }
-  std::array<ScreenVertex, kMaxFillCorners> corners;
-  std::array<ClipVertex, kMaxFillCorners> clip_a, clip_b;
-  // Copies of the arrays' addresses: fill_convex, opaque here, could otherwise have changed
-  // the vectors, which would be read again for every polygon.
-  const uint32_t* const mesh_corners = mesh.corners.data();
-  const ScreenVertex* const screen = work.screen.data();
-  const uint8_t* const outside = work.outside.data();
-  // Whether the corners need shades beyond those work.screen carries (none flat, or the
-  // eager Gouraud shades): the lazy ones, or those taken per corner.
-  const bool shade_corners = lazy || shade_per_corner;
-  for (const Polygon& polygon : mesh.polygons) {
-    const uint32_t* index = mesh_corners + polygon.first;
-    const int n_in = static_cast<int>(polygon.count);
-    uint8_t any_out = 0;
-    if (!all_inside) {
-      uint8_t all_out = 0xff;
-      for (int k = 0; k < n_in; ++k) {
-        any_out |= outside[index[k]];
-        all_out &= outside[index[k]];
-      }
-      if (all_out != 0) {  // wholly outside one plane
-        ++stats.clipped_away;
-        continue;
-      }
+  auto run = [&]<bool kAllInside>() {
+    switch (source) {
+      case CornerShades::Flat: return polygon_loop<kAllInside, CornerShades::Flat>(in, style, stats);
+      case CornerShades::Carried: return polygon_loop<kAllInside, CornerShades::Carried>(in, style, stats);
+      case CornerShades::Patched: return polygon_loop<kAllInside, CornerShades::Patched>(in, style, stats);
+      case CornerShades::Lazy: return polygon_loop<kAllInside, CornerShades::Lazy>(in, style, stats);
+      case CornerShades::LazyInline: return polygon_loop<kAllInside, CornerShades::LazyInline>(in, style, stats);
+      case CornerShades::PerCorner: return polygon_loop<kAllInside, CornerShades::PerCorner>(in, style, stats);
     }
-    int n = n_in;
-    if (any_out == 0) {
-      bool unknown = false;  // (the kernel leaves shades unknown for the loop above only)
-      if (!copy_front_face(screen, index, n, corners.data(), unknown)) {
-        ++stats.culled;
-        continue;
-      }
-      if (shade_corners) {
-        if (lazy) {
-          for (int k = 0; k < n; ++k) corners[k].shade = lazy_shade(shade, index[k], shade_position);
-        } else {
-          corner_shades(index, n);
-          for (int k = 0; k < n; ++k) corners[k].shade = shade_of[k];
-        }
-      }
-    } else {
-      if (gouraud) corner_shades(index, n);
-      for (int k = 0; k < n; ++k) clip_a[k] = {work.view[index[k]], gouraud ? shade_of[k] : 0};
-      ClipVertex* in = clip_a.data();
-      ClipVertex* out = clip_b.data();
-      for (int i = 0; i < kClipPlanes && n >= 3; ++i) {
-        if (!(any_out & (1 << i))) continue;
-        n = clip_against(1 << i, in, n, out, camera);
-        std::swap(in, out);
-      }
-      if (n < 3) {
-        ++stats.clipped_away;
-        continue;
-      }
-      for (int k = 0; k < n; ++k) {
-        corners[k] = project(in[k].p, camera);
-        corners[k].shade = in[k].shade;
-      }
-      if (signed_area2(corners.data(), n) <= 0) {
-        ++stats.culled;
-        continue;
-      }
-    }
-    if (!gouraud) {
-      const Vec3Q12 l = lighting.per_polygon || lighting.per_vertex ? centroid_light(index, n_in)
-                                                                    : lighting.uniform;
-      const int64_t n_dot_l = dot_q24(lighting_normal(r, polygon.normal, quality.normal_mode), l);
-      style.flat_shade = static_cast<uint8_t>(flat_shade(n_dot_l, params.ambient));
-      if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, params.ambient, quality.shade_bits);
-    }
-    assert(polygon.ramp == kObjectRamp || polygon.ramp < kRamps);
-    if (polygon.ramp != style_ramp) {  // most polygons share their neighbour's ramp
-      style_ramp = polygon.ramp;
-      style.base = style_ramp == kObjectRamp ? object_base : palette_index(style_ramp, 0);
-    }
-    if (fill_convex(corners.data(), n, style, frame, depth_buffer)) stats.covered = true;
-    ++stats.drawn;
-  }
+  };
+  if (all_inside) run.template operator()<true>();
+  else run.template operator()<false>();
   stats.shades_reused = reused ? 1 : 0;
   return stats;
 }

@@ -276,9 +276,10 @@ template <class L, Shading kShading, bool kDepthTest>
   // the top-left rule so that inside is >= 0: the bias is 0 on a left or top edge (or no
   // edge: dY = dX = 0), -1 on the others, the sign of dY 2^32 - dX. The constants are 0 on
   // the edges from and to corner 0, minus the fan triangles' areas on the others.
-  auto bias = [](int32_t dx, int32_t dy) {
-    return static_cast<int32_t>(((int64_t{dy} << 32) - dx) >> 63);
-  };
+  // (By compares, not as ((dY << 32) - dX) >> 63: GCC reads an int32 spilled by a 4-byte
+  // store back with an 8-byte load for that shift, which no store forwards: a stall of some
+  // 15 cycles a polygon, a third of a tiny one's time.)
+  auto bias = [](int32_t dx, int32_t dy) { return -static_cast<int32_t>((dy < 0) | ((dy == 0) & (dx > 0))); };
   const int32_t dx1 = x2 - x1, dy1 = y2 - y1, dx2 = x3 - x2, dy2 = y3 - y2;
   const int32_t b0 = bias(x1, y1), b3 = bias(-x3, -y3);
   const int32_t k1 = bias(dx1, dy1) - static_cast<int32_t>(c.area1);

@@ -59,6 +59,10 @@ struct PointShadeJob {
   int32_t* out;
 };
 
+// fill_convex's signature (raster.hpp).
+using FillFunction = bool (*)(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
+                              DepthBuffer* depth);
+
 struct Kernels {
   const char* name;  // "portable", "sse2", "avx2", "avx512"
   int lanes;         // of the fill's pixel loops
@@ -68,11 +72,13 @@ struct Kernels {
   // Indexed [gouraud][depth test][dither].
   bool (*walk[2][2][2])(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
                         DepthBuffer* depth, int top, int bottom, int row_begin, int row_end);
-  // A triangle or quad by the box or tiny path: false, with nothing drawn, when it takes
-  // neither (too large, not convex and clockwise, planes too steep): the caller walks it.
+  // A triangle or quad by the box or tiny path, which never covers the frame (false); one
+  // that takes neither (too large, not convex and clockwise, planes too steep) is handed to
+  // `otherwise` (fill.cpp's walker), whose report it returns. (A tail call, not a result to
+  // test: a tiny polygon costs some 20 ns, and a call and return around the kernel 1.5.)
   // Indexed [gouraud][depth test].
-  bool (*box[2][2])(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
-                    DepthBuffer* depth);
+  bool (*box[2][2])(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth,
+                    FillFunction otherwise);
   // The least and greatest x, y, shade and depth over v[0..count), count >= 1.
   void (*corners_box)(const ScreenVertex* v, size_t count, int32_t low[4], int32_t high[4]);
 

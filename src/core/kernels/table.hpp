@@ -20,8 +20,9 @@ bool walk_kernel(const ScreenVertex* v, int count, const FillStyle& style, Frame
 
 template <class L, Shading kShading, bool kDepthTest>
 [[gnu::flatten]] bool box_kernel(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
-                                 DepthBuffer* depth) {
-  return fill_box_or_tiny<L, kShading, kDepthTest>(v, count, style, frame, depth);
+                                 DepthBuffer* depth, FillFunction otherwise) {
+  if (fill_box_or_tiny<L, kShading, kDepthTest>(v, count, style, frame, depth)) return false;
+  return otherwise(v, count, style, frame, depth);
 }
 
 void corners_box_kernel(const ScreenVertex* v, size_t count, int32_t low[4], int32_t high[4]) {

@@ -99,8 +99,12 @@ bool convex_front(const ScreenVertex* v, int count) {
 }
 
 // fill_convex by the edge walker: every polygon the box and tiny paths do not take.
-[[gnu::noinline]] bool fill_walked(const kernels::Kernels& k, const ScreenVertex* v, int count,
-                                  const FillStyle& style, Frame& frame, DepthBuffer* depth) {
+}  // namespace
+
+namespace raster {
+
+bool fill_walked_with(const kernels::Kernels& k, const ScreenVertex* v, int count, const FillStyle& style,
+                      Frame& frame, DepthBuffer* depth) {
   int top = 0, bottom = 0, leftmost = 0, rightmost = 0;
   const int sub = style.subpixel_bits;
   assert(sub >= kMinSubpixelBits && sub <= kMaxSubpixelBits);
@@ -147,27 +151,28 @@ bool convex_front(const ScreenVertex* v, int count) {
   return whole_frame && finished;
 }
 
-}  // namespace
-
-namespace raster {
-
-bool fill_convex_with(const kernels::Kernels& k, const ScreenVertex* v, int count, const FillStyle& style,
-                      Frame& frame, DepthBuffer* depth) {
+bool fill_convex_with(const kernels::Kernels& k, kernels::FillFunction walked, const ScreenVertex* v, int count,
+                      const FillStyle& style, Frame& frame, DepthBuffer* depth) {
   assert(count >= 3 && count <= kMaxFillCorners);
   if (count <= 4 && style.box_paths && !style.dither &&
-      (style.shading == Shading::Flat || style.gouraud_rule == GouraudRule::Fan)) {
-    // (A polygon of the box paths never covers the frame: the report is false.)
-    const auto box = k.box[style.shading == Shading::Gouraud][depth != nullptr];
-    if (box(v, count, style, frame, depth)) return false;
-  }
-  return fill_walked(k, v, count, style, frame, depth);
+      (style.shading == Shading::Flat || style.gouraud_rule == GouraudRule::Fan))
+    return k.box[style.shading == Shading::Gouraud][depth != nullptr](v, count, style, frame, depth, walked);
+  return walked(v, count, style, frame, depth);
 }
 
 }  // namespace raster
 
+namespace {
+// The walker's path with the chosen kernels' rows.
+[[gnu::noinline]] bool walk_chosen(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
+                                  DepthBuffer* depth) {
+  return raster::fill_walked_with(kernels::kernels(), v, count, style, frame, depth);
+}
+}  // namespace
+
 bool fill_convex(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
                  DepthBuffer* depth) {
-  return raster::fill_convex_with(kernels::kernels(), v, count, style, frame, depth);
+  return raster::fill_convex_with(kernels::kernels(), walk_chosen, v, count, style, frame, depth);
 }
 
 void mark_depth_box(const ScreenVertex* v, size_t count, int subpixel_bits, DepthBuffer& depth) {

@@ -134,13 +134,13 @@ void reference_tiny(const ScreenVertex* v, int count, const FanCorners& c, const
 }
 
 bool reference_box_or_tiny(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
-                           DepthBuffer* depth) {
+                           DepthBuffer* depth, kernels::FillFunction otherwise) {
   BoxChoice choice;
   const BoxPath path = depth != nullptr ? choose_box_path<true>(v, count, style, depth, choice)
                                         : choose_box_path<false>(v, count, style, depth, choice);
   if (path == BoxPath::Tiny) reference_tiny(v, count, choice.c, style, frame, depth, choice.box, choice.p.z_low, choice.p.z_high);
   if (path == BoxPath::Box) reference_box(choice.p, style, frame, depth);
-  return path != BoxPath::Walker;
+  return path == BoxPath::Walker ? otherwise(v, count, style, frame, depth) : false;
 }
 
 kernels::Kernels make_reference() {
@@ -162,9 +162,15 @@ const kernels::Kernels& reference_kernels() {
   return k;
 }
 
+namespace {
+bool walk_reference(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame, DepthBuffer* depth) {
+  return fill_walked_with(reference_kernels(), v, count, style, frame, depth);
+}
+}  // namespace
+
 bool fill_convex_reference(const ScreenVertex* v, int count, const FillStyle& style, Frame& frame,
                            DepthBuffer* depth) {
-  return fill_convex_with(reference_kernels(), v, count, style, frame, depth);
+  return fill_convex_with(reference_kernels(), walk_reference, v, count, style, frame, depth);
 }
 
 }  // namespace mode13::raster

@@ -8,8 +8,12 @@
 namespace mode13::raster {
 
 // fill_convex (raster.hpp) with the pixel loops of k: the same path choice, set-up and
-// whole-frame report, whichever loops draw.
-bool fill_convex_with(const kernels::Kernels& k, const ScreenVertex* v, int count, const FillStyle& style,
+// whole-frame report, whichever loops draw; `walked` takes the polygons the box paths do not
+// (fill_walked_with the same k).
+bool fill_convex_with(const kernels::Kernels& k, kernels::FillFunction walked, const ScreenVertex* v, int count,
+                      const FillStyle& style, Frame& frame, DepthBuffer* depth);
+// fill_convex's edge walker path, with k's rows: whole, or as its fan's triangles.
+bool fill_walked_with(const kernels::Kernels& k, const ScreenVertex* v, int count, const FillStyle& style,
                       Frame& frame, DepthBuffer* depth);
 
 // The reference's pixel loops (reference.cpp) in a table's fill entries: one pixel at a
