@@ -47,14 +47,19 @@ struct Mat3 {
 // sine_bits reads the sine table at that many bits of entries per turn (Quality).
 Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits = kSineTableBits);
 
-// M v for a position (Q12 x Q16 products in 64 bits, rounded to Q16). Inline: the vertex
-// stage calls it for every position of every frame.
+// Row k of M times (x, y, z), and column k (row k of M^T), in 64 bits, not rounded: Q12 times
+// the vector's units. Every product of a matrix and a vector in the core is one of these sums,
+// rounded to the vector's units (shift_round by kQ12Bits), or a vectorised copy of it.
+constexpr int64_t row_times(const Mat3& m, int k, int64_t x, int64_t y, int64_t z) {
+  return m.m[k][0].raw() * x + m.m[k][1].raw() * y + m.m[k][2].raw() * z;
+}
+constexpr int64_t column_times(const Mat3& m, int k, int64_t x, int64_t y, int64_t z) {
+  return m.m[0][k].raw() * x + m.m[1][k].raw() * y + m.m[2][k].raw() * z;
+}
+
+// M v for a position (Q12 x Q16 products in 64 bits, rounded to Q16).
 inline Vec3Pos rotate(const Mat3& m, Vec3Pos v) {
-  auto row = [&](int r) {
-    const int64_t sum = int64_t{m.m[r][0].raw()} * v.x + int64_t{m.m[r][1].raw()} * v.y +
-                        int64_t{m.m[r][2].raw()} * v.z;
-    return static_cast<int32_t>(shift_round(sum, kQ12Bits));
-  };
+  auto row = [&](int k) { return static_cast<int32_t>(shift_round(row_times(m, k, v.x, v.y, v.z), kQ12Bits)); };
   return {row(0), row(1), row(2)};
 }
 // M v for a unit vector, rounded to Q12.

@@ -18,7 +18,7 @@ namespace {
 // R^T d, rounded: a vector of view space (the mesh's pos_bits) turned into object space.
 void to_object_space(const Mat3& r, const int64_t d[3], int64_t out[3]) {
   for (int c = 0; c < 3; ++c)
-    out[c] = shift_round(r.m[0][c].raw() * d[0] + r.m[1][c].raw() * d[1] + r.m[2][c].raw() * d[2], kQ12Bits);
+    out[c] = shift_round(column_times(r, c, d[0], d[1], d[2]), kQ12Bits);
 }
 
 using detail::Lighting;

@@ -37,31 +37,22 @@ Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits) {
 }
 
 Vec3Q12 rotate(const Mat3& m, Vec3Q12 v) {
-  auto row = [&](int r) {
-    return Q12::from_raw(static_cast<int32_t>(shift_round(
-        int64_t{m.m[r][0].raw()} * v.x.raw() + int64_t{m.m[r][1].raw()} * v.y.raw() +
-            int64_t{m.m[r][2].raw()} * v.z.raw(),
-        kQ12Bits)));
+  auto row = [&](int k) {
+    return Q12::from_raw(static_cast<int32_t>(shift_round(row_times(m, k, v.x.raw(), v.y.raw(), v.z.raw()), kQ12Bits)));
   };
   return {row(0), row(1), row(2)};
 }
 
 Vec3Q12 rotate_inverse(const Mat3& m, Vec3Q12 v) {
-  auto column = [&](int c) {
-    return Q12::from_raw(static_cast<int32_t>(shift_round(
-        int64_t{m.m[0][c].raw()} * v.x.raw() + int64_t{m.m[1][c].raw()} * v.y.raw() +
-            int64_t{m.m[2][c].raw()} * v.z.raw(),
-        kQ12Bits)));
+  auto column = [&](int k) {
+    return Q12::from_raw(
+        static_cast<int32_t>(shift_round(column_times(m, k, v.x.raw(), v.y.raw(), v.z.raw()), kQ12Bits)));
   };
   return {column(0), column(1), column(2)};
 }
 
 Vec3Pos rotate_inverse(const Mat3& m, Vec3Pos v) {
-  auto column = [&](int c) {
-    int64_t sum = int64_t{m.m[0][c].raw()} * v.x + int64_t{m.m[1][c].raw()} * v.y +
-                  int64_t{m.m[2][c].raw()} * v.z;
-    return static_cast<int32_t>(shift_round(sum, kQ12Bits));
-  };
+  auto column = [&](int k) { return static_cast<int32_t>(shift_round(column_times(m, k, v.x, v.y, v.z), kQ12Bits)); };
   return {column(0), column(1), column(2)};
 }
 

@@ -44,13 +44,9 @@ struct PlainRotation {
   PlainRotation(const Mat3& r, Vec3Pos origin)
       : r(r), bias{rotation_bias(origin.x), rotation_bias(origin.y), rotation_bias(origin.z)} {}
   void operator()(const Vec3Pos& p, int64_t& x, int64_t& y, int64_t& z) const {
-    auto row = [&](int k) {
-      return (int64_t{r.m[k][0].raw()} * p.x + int64_t{r.m[k][1].raw()} * p.y +
-              int64_t{r.m[k][2].raw()} * p.z + bias[k]) >> kQ12Bits;
-    };
-    x = row(0);
-    y = row(1);
-    z = row(2);
+    x = (row_times(r, 0, p.x, p.y, p.z) + bias[0]) >> kQ12Bits;
+    y = (row_times(r, 1, p.x, p.y, p.z) + bias[1]) >> kQ12Bits;
+    z = (row_times(r, 2, p.x, p.y, p.z) + bias[2]) >> kQ12Bits;
   }
   // A copy of our own: the stores to work (int32, as the entries are) could otherwise
   // alias the matrix, and its entries would be read again for every position.

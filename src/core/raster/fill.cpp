@@ -105,7 +105,7 @@ namespace raster {
 
 bool fill_walked_with(const kernels::Kernels& k, const ScreenVertex* v, int count, const FillStyle& style,
                       Frame& frame, DepthBuffer* depth) {
-  int top = 0, bottom = 0, leftmost = 0, rightmost = 0;
+  int top = 0, bottom = 0;
   const int sub = style.subpixel_bits;
   assert(sub >= kMinSubpixelBits && sub <= kMaxSubpixelBits);
   assert(style.shade_bits >= kMinShadeBits && style.shade_bits <= kMaxShadeBits);
@@ -115,23 +115,19 @@ bool fill_walked_with(const kernels::Kernels& k, const ScreenVertex* v, int coun
     assert(v[i].y > -limit && v[i].y < limit);
     if (v[i].y < v[top].y) top = i;
     if (v[i].y > v[bottom].y) bottom = i;
-    if (v[i].x < v[leftmost].x) leftmost = i;
-    if (v[i].x > v[rightmost].x) rightmost = i;
   }
-  const int row_begin =
-      static_cast<int>(std::max<int64_t>(first_centre_at_or_after(v[top].y, sub), 0));
-  const int row_end = static_cast<int>(
-      std::min<int64_t>(first_centre_at_or_after(v[bottom].y, sub), kFrameHeight));
-  if (row_begin >= row_end) return false;
-  // Nor a column (small polygons often fall between pixel centres): the same rule sideways,
-  // a centre on the rightmost corner or edge being outside as on a right edge.
-  const int64_t column_begin = std::max<int64_t>(first_centre_at_or_after(v[leftmost].x, sub), 0);
-  const int64_t column_end = std::min<int64_t>(first_centre_at_or_after(v[rightmost].x, sub), kFrameWidth);
-  if (column_begin >= column_end) return false;
+  // The box of pixel centres; none inside when it is empty either way (small polygons often
+  // fall between pixel centres).
+  raster::Corner low, high;
+  raster::corners_box(v, static_cast<size_t>(count), low, high);
+  const raster::CentreBox box = raster::centre_box(low, high, sub);
+  const int row_begin = box.row_begin, row_end = box.row_end;
+  const int column_begin = box.column_begin, column_end = box.column_end;
+  if (row_begin >= row_end || column_begin >= column_end) return false;
   const bool whole_frame = row_begin == 0 && row_end == kFrameHeight && column_begin == 0 &&
                            column_end == kFrameWidth && covers_frame(v, count, sub, depth != nullptr);
   if (depth != nullptr && !style.depth_marked)
-    depth->mark(static_cast<int>(column_begin), static_cast<int>(column_end), row_begin, row_end);
+    depth->mark(column_begin, column_end, row_begin, row_end);
 
   const bool gouraud = style.shading == Shading::Gouraud;
   const bool fan = gouraud && style.gouraud_rule == GouraudRule::Fan;
