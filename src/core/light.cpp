@@ -253,7 +253,10 @@ VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat
       shade_positions(mesh, params, r, lighting, mesh.positions.data(), shades->data(), eye);
     }
   }
-  return {shades->data(), lazy};
+  const UnknownShades unknown = lazy ? UnknownShades::Lazy
+                               : lighting.per_vertex ? UnknownShades::FacingAway  // (the kernels')
+                                                     : UnknownShades::None;
+  return {shades->data(), unknown};
 }
 
 }  // namespace detail

@@ -366,7 +366,7 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   bool reused = false;
   if (gouraud && !shade_per_corner)
     shades = vertex_shades(mesh, params, r, lighting, all_inside, work, cache, reused);
-  const bool lazy = shades.lazy;
+  const bool lazy = shades.unknown == UnknownShades::Lazy;
   const bool eager = gouraud && !shade_per_corner && !lazy;
   // The view-space positions are read by the clips and by a light in view space only.
   const bool keep_view = !all_inside || !object_space;
@@ -390,13 +390,14 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
 
   const PolygonInputs in{mesh, params, r, lighting, camera, work, shades.shade, shade_position,
                          object_space, palette_index(params.ramp, 0), frame, depth_buffer};
-  // The corners' shades, by the light stage's contract (vertex_shades, stages.hpp).
-  const CornerShades source = !gouraud                               ? CornerShades::Flat
-                              : shade_per_corner                     ? CornerShades::PerCorner
-                              : lazy && shade_position.lit_in_object_space() ? CornerShades::LazyInline
-                              : lazy                                 ? CornerShades::Lazy
-                              : shade_position.lit_in_object_space() ? CornerShades::Patched
-                                                                     : CornerShades::Carried;
+  // The corners' shades, as the light stage left them (VertexShades, stages.hpp).
+  const bool inline_light = shade_position.lit_in_object_space();
+  const CornerShades source = !gouraud                                         ? CornerShades::Flat
+                              : shade_per_corner                               ? CornerShades::PerCorner
+                              : shades.unknown == UnknownShades::Lazy          ? (inline_light ? CornerShades::LazyInline
+                                                                                               : CornerShades::Lazy)
+                              : shades.unknown == UnknownShades::FacingAway    ? CornerShades::Patched
+                                                                               : CornerShades::Carried;
   DrawStats stats;
   auto run = [&]<bool kAllInside>() {
     switch (source) {

@@ -197,18 +197,23 @@ struct PositionShader {
   ShadeRule gouraud;
 };
 
-// The Gouraud shades of the positions: in work.vertex_shade, or, with a cache and the
-// light in object space, kept in the cache and recomputed only when its key changes
-// (reused tells which). With a light per position (a square root each) they are computed
-// lazily, position by position as drawn polygons ask for them (shade[i] is kShadeUnknown
-// until then), so that the positions only culled faces use are never lit; else all at once,
-// where the AVX-512 kernel still leaves kShadeUnknown for each group of eight positions whose
-// normals all face away from the eye (light.cpp), and the polygon loop lights the few of
-// them a front face has.
+// The light stage's Gouraud shades, one per position: in work.vertex_shade, or, with a cache
+// and the light in object space, kept in the cache and recomputed only when its key changes
+// (reused tells which). Every shade is known, except as `unknown` says; a shade not known
+// is kShadeUnknown, and the polygon loop (pipeline.cpp), the one stage that reads these,
+// lights it with a PositionShader when a front face asks for it:
+//   None        all known.
+//   Lazy        none known yet: a light per position (a square root each), lit as front faces
+//               ask, so that the positions only back faces use are never lit.
+//   FacingAway  lit all at once by the kernels (Kernels::shade_points: where the whole mesh
+//               in lanes costs less than half of it one by one, for an object inside every
+//               plane), save groups of positions whose normals all face away from the eye:
+//               on a smooth mesh about two groups in five, which only back faces use.
 inline constexpr int32_t kShadeUnknown = -1;  // below every shade (ambient and light >= 0)
+enum class UnknownShades { None, Lazy, FacingAway };
 struct VertexShades {
   int32_t* shade = nullptr;
-  bool lazy = false;
+  UnknownShades unknown = UnknownShades::None;
 };
 VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
                            const Lighting& lighting, bool all_inside, Workspace& work,
