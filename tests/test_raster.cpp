@@ -515,13 +515,13 @@ std::vector<int> coverage_with(const std::vector<ScreenVertex>& v, FillStyle sty
 }
 }  // namespace
 
-// The small-polygon path (edge functions over the bounding box) draws exactly the pixels the
+// The box paths (edge functions over the bounding box: box and tiny) draw exactly the pixels the
 // edge walker draws: random small triangles and quads of every size up to the path's limit
 // and beyond, at every sub-pixel precision, on and off the screen's edges, with corners
 // snapped to the pixel-centre lattice (every tie) now and then, slightly non-convex and
 // degenerate ones (a repeated corner, three in a line) included, flat and Gouraud, with and
 // without the depth test.
-TEST(Raster, TheSmallPolygonPathCoversExactlyWhatTheWalkerCovers) {
+TEST(Raster, TheBoxPathsCoverExactlyWhatTheWalkerCovers) {
   std::mt19937 rng(1414);
   std::uniform_real_distribution<double> u(0, 1);
   int compared = 0, drawn = 0;

@@ -128,8 +128,9 @@ namespace {
                                                    ScreenVertex* corners, bool& unknown) {
   using raster::Corner;
   if (n == 4) {
-    const Corner a = raster::load_corner(screen[index[0]]), b = raster::load_corner(screen[index[1]]);
-    const Corner c = raster::load_corner(screen[index[2]]), d = raster::load_corner(screen[index[3]]);
+    Corner a, b, c, d;
+    raster::load_corner(screen[index[0]], a), raster::load_corner(screen[index[1]], b);
+    raster::load_corner(screen[index[2]], c), raster::load_corner(screen[index[3]], d);
     const Corner e = c - a, f = d - b;  // (x, y, ...) each
     if (int64_t{e[1]} * f[0] - int64_t{e[0]} * f[1] <= 0) return false;
     raster::store_corner(corners[0], a);

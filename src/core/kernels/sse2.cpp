@@ -2,10 +2,10 @@
 // unpacked, sign masks by movmskps); the vertex stage and shades as the portable copy.
 // Compiled wherever the compiler targets SSE2 (x86-64; the browser build, where SSE2 is
 // WebAssembly SIMD); elsewhere this file is empty and dispatch.cpp knows no such set.
+#if defined(__SSE2__)
 #include "kernels/table.hpp"
 #include "kernels/vertices.hpp"
 
-#if defined(__SSE2__)
 namespace mode13::kernels {
 namespace {
 

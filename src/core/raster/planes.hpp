@@ -36,11 +36,9 @@ typedef int32_t Corner __attribute__((vector_size(16)));
 typedef uint32_t CornerU __attribute__((vector_size(16)));
 static_assert(sizeof(ScreenVertex) == sizeof(Corner) && offsetof(ScreenVertex, y) == 4);
 
-[[gnu::always_inline]] inline Corner load_corner(const ScreenVertex& v) {
-  Corner c;
-  std::memcpy(&c, &v, sizeof c);
-  return c;
-}
+// (Vectors go by reference: returned by value they would change the ABI where the target
+// has no vector registers, i686, which GCC warns of.)
+[[gnu::always_inline]] inline void load_corner(const ScreenVertex& v, Corner& c) { std::memcpy(&c, &v, sizeof c); }
 
 [[gnu::always_inline]] inline void store_corner(ScreenVertex& to, const Corner& c) {
   std::memcpy(static_cast<void*>(&to), &c, sizeof c);
@@ -49,9 +47,12 @@ static_assert(sizeof(ScreenVertex) == sizeof(Corner) && offsetof(ScreenVertex, y
 // The least and greatest of each field over corners v[0..count) (locals: the outputs could
 // alias the corners).
 [[gnu::always_inline]] inline void corners_box(const ScreenVertex* v, size_t count, Corner& low, Corner& high) {
-  Corner least = load_corner(v[0]), most = least;
+  Corner least, most;
+  load_corner(v[0], least);
+  most = least;
   for (size_t i = 1; i < count; ++i) {
-    const Corner c = load_corner(v[i]);
+    Corner c;
+    load_corner(v[i], c);
     least = c < least ? c : least;
     most = c > most ? c : most;
   }
@@ -62,8 +63,8 @@ static_assert(sizeof(ScreenVertex) == sizeof(Corner) && offsetof(ScreenVertex, y
 // corner 0 twice): what the box and tiny paths ask of every polygon, without a loop.
 [[gnu::always_inline]] inline void corners_box(const ScreenVertex* v, int count, Corner& low, Corner& high) {
   assert(count == 3 || count == 4);
-  const Corner c0 = load_corner(v[0]), c1 = load_corner(v[1]), c2 = load_corner(v[2]);
-  const Corner c3 = load_corner(v[count == 4 ? 3 : 0]);
+  Corner c0, c1, c2, c3;
+  load_corner(v[0], c0), load_corner(v[1], c1), load_corner(v[2], c2), load_corner(v[count == 4 ? 3 : 0], c3);
   const Corner low01 = c0 < c1 ? c0 : c1, low23 = c2 < c3 ? c2 : c3;
   const Corner high01 = c0 > c1 ? c0 : c1, high23 = c2 > c3 ? c2 : c3;
   low = low01 < low23 ? low01 : low23, high = high01 > high23 ? high01 : high23;
@@ -185,10 +186,10 @@ struct DepthPlane {
   }
 };
 
-// A small polygon (fill_convex takes this path for a convex triangle or quad whose corners
-// span at most kBoxPixels pixels each way, without dithering): coverage by integer edge
-// functions over its bounding box of pixel centres, kLanes pixels of a row at a time, and
-// shade and depth as planes with constant steps per pixel and per row (no division per
+// The box path (fill_convex takes it for a convex triangle or quad whose corners span less
+// than kBoxPixels pixels each way, without dithering): coverage by integer edge functions
+// over its bounding box of pixel centres, a group of lanes of a row at a time, and shade and
+// depth as planes with constant steps per pixel and per row (no division per
 // row). Coverage is the edge-and-span fill's, pixel for pixel: F(P) = dY (Px - ax) - dX
 // (Py - ay) of each edge a -> b at the pixel centre P is the same exact number whose sign
 // the edge walker finds by its rational column (raster.hpp's fill rule), with a centre on a
@@ -326,13 +327,13 @@ inline bool set_up_box(const ScreenVertex* v, int count, const FanCorners& c, co
 // Tiny polygons, whose bounding box holds at most kTinyCentres pixel centres (the heavy
 // meshes' usual one to four pixels): there the planes' set-up would cost more than the
 // pixels. The box path's edge functions at every centre of the box at once, the box's
-// centres laid out row after row in kTinyCentres lanes (kLanes at a time), which gives the
+// centres laid out row after row in kTinyCentres lanes (a group of lanes at a time), which gives the
 // centres inside as a bit mask; then each drawn pixel's shade and depth from its barycentric
 // weights, which are those edge functions: value = v0 + ((v1 - v0) E_20 + (v2 - v0) E_01) /
 // -area1 in the fan triangle (0, 1, 2), and (v2 - v0) E_30 - (v3 - v0) E_20 over -area2 in
 // (0, 2, 3); the diagonal's centres (E_20 = 0) go to (0, 1, 2), as on the box path. The
 // weights are exact, so the value is the plane's at the centre truncated once. Ranges as the
-// small path's (every lane's centre lies within kTinyCentres pixels of the box): |E| < 2^30,
+// box path's (every lane's centre lies within kTinyCentres pixels of the box): |E| < 2^30,
 // shades and keys within 2^30, numerators below 2^62. Coverage is exact integer arithmetic,
 // so every copy draws the same.
 constexpr int kTinyCentres = 16;
