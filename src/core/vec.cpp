@@ -1,3 +1,9 @@
+// The vector maths vec.hpp declares. In: angles (Angle), Q12 matrices and vectors, positions.
+// Out: the rotation Rx(pitch) Ry(yaw) Rz(roll) with each entry one product of the sine
+// table's values rounded once; M v and M^T v as vec.hpp's row_times / column_times rounded to
+// the vector's units; normalize_q12, each component 4096 c / length rounded to nearest (the
+// vector scaled to 29 bits, length its integer square root), by one square root and one
+// reciprocal. Shared with the loader and the reference renderer.
 #include "mode13/vec.hpp"
 
 #include <cassert>
