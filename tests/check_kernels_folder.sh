@@ -28,7 +28,8 @@ for object in "$@"; do
     *) continue ;;
   esac
   checked=$((checked + 1))
-  if weak=$(nm -C --defined-only "$object" | grep -E ' [WVw] '); then
+  # (DW.ref.__gxx_personality_v0, the unwinder's pointer to its personality routine, is data.)
+  if weak=$(nm -C --defined-only "$object" | grep -E ' [WVw] ' | grep -v ' DW\.ref\.'); then
     echo "$object defines weak symbols (inline functions left out of line):"
     echo "$weak"
     status=1
