@@ -148,21 +148,21 @@ template <class L, Shading kShading, bool kDepthTest>
   const int x_start = std::min(p.column_begin, kFrameWidth - groups * kLanes);
   U32 lane;
   for (int k = 0; k < kLanes; ++k) lane[k] = static_cast<uint32_t>(k + x_start - p.column_begin);
-  // A value's lanes at the first group, and its step from one group to the next.
-  auto at = [&](int32_t v, int32_t step) { return static_cast<uint32_t>(v) + lane * static_cast<uint32_t>(step); };
-  auto group = [](int32_t step) { return U32{} + static_cast<uint32_t>(step) * kLanes; };
-  U32 e0 = at(p.e[0], p.e_x[0]), e1 = at(p.e[1], p.e_x[1]);
-  U32 e2 = at(p.e[2], p.e_x[2]), e3 = at(p.e[3], p.e_x[3]);
-  const U32 g0 = group(p.e_x[0]), g1 = group(p.e_x[1]);
-  const U32 g2 = group(p.e_x[2]), g3 = group(p.e_x[3]);
+  // A value's lanes at the first group, and its step from one group to the next (into the
+  // vector given: see fill_tiny on vectors by value).
+  auto at = [&](int32_t v, int32_t step, U32& out) { out = static_cast<uint32_t>(v) + lane * static_cast<uint32_t>(step); };
+  auto group = [](int32_t step, U32& out) { out = U32{} + static_cast<uint32_t>(step) * kLanes; };
+  U32 e0, e1, e2, e3, g0, g1, g2, g3;
+  at(p.e[0], p.e_x[0], e0), at(p.e[1], p.e_x[1], e1), at(p.e[2], p.e_x[2], e2), at(p.e[3], p.e_x[3], e3);
+  group(p.e_x[0], g0), group(p.e_x[1], g1), group(p.e_x[2], g2), group(p.e_x[3], g3);
   U32 diag{}, s0{}, s1{}, z{}, g_diag{}, g_s0{}, g_s1{}, g_z{};
   I32 z_low{}, z_high{};
   if constexpr (kShading == Shading::Gouraud) {
-    diag = at(p.d, p.d_x), s0 = at(p.s[0], p.s_x[0]), s1 = at(p.s[1], p.s_x[1]);
-    g_diag = group(p.d_x), g_s0 = group(p.s_x[0]), g_s1 = group(p.s_x[1]);
+    at(p.d, p.d_x, diag), at(p.s[0], p.s_x[0], s0), at(p.s[1], p.s_x[1], s1);
+    group(p.d_x, g_diag), group(p.s_x[0], g_s0), group(p.s_x[1], g_s1);
   }
   if constexpr (kDepthTest) {
-    z = at(p.z, p.z_x), g_z = group(p.z_x);
+    at(p.z, p.z_x, z), group(p.z_x, g_z);
     z_low = I32{} + p.z_low, z_high = I32{} + p.z_high;
   }
   const int shade_bits = style.shade_bits;
@@ -305,10 +305,13 @@ template <class L, Shading kShading, bool kDepthTest>
     std::memcpy(&col, lane_column + j * kLanes, sizeof col);
     std::memcpy(&row, lane_row + j * kLanes, sizeof row);
     const U32 px = (col << sub) + static_cast<uint32_t>(ox), py = (row << sub) + static_cast<uint32_t>(oy);
-    auto edge = [&](int32_t dx, int32_t dy) { return px * static_cast<uint32_t>(dy) - py * static_cast<uint32_t>(dx); };
-    const U32 e01 = edge(x1, y1), e30 = edge(-x3, -y3), e20 = edge(-x2, -y2);
-    const U32 any = (e01 + static_cast<uint32_t>(b0)) | (edge(dx1, dy1) + static_cast<uint32_t>(k1)) |
-                    (edge(dx2, dy2) + static_cast<uint32_t>(k2)) | (e30 + static_cast<uint32_t>(b3));
+    // (Vectors go by reference: returned by value they would change the ABI on a target
+    // without vector registers, i686, which GCC warns of.)
+    auto edge = [&](int32_t dx, int32_t dy, U32& e) { e = px * static_cast<uint32_t>(dy) - py * static_cast<uint32_t>(dx); };
+    U32 e01, e12, e23, e30, e20;
+    edge(x1, y1, e01), edge(dx1, dy1, e12), edge(dx2, dy2, e23), edge(-x3, -y3, e30), edge(-x2, -y2, e20);
+    const U32 any = (e01 + static_cast<uint32_t>(b0)) | (e12 + static_cast<uint32_t>(k1)) |
+                    (e23 + static_cast<uint32_t>(k2)) | (e30 + static_cast<uint32_t>(b3));
     const U32 in_second = (reinterpret_cast<U32>(reinterpret_cast<I32>(e20) < 0) | to_second) & to_first;
     const U32 wb = (e30 & in_second) | (e20 & ~in_second), wc = ((U32{} - e20) & in_second) | (e01 & ~in_second);
     std::memcpy(weight_b + j * kLanes, &wb, sizeof wb);
