@@ -1,3 +1,9 @@
+// The vector maths vec.hpp declares. In: angles (Angle), Q12 matrices and vectors, positions.
+// Out: the rotation Rx(pitch) Ry(yaw) Rz(roll) with each entry one product of the sine
+// table's values rounded once; M v and M^T v as vec.hpp's row_times / column_times rounded to
+// the vector's units; normalize_q12, each component 4096 c / length rounded to nearest (the
+// vector scaled to 29 bits, length its integer square root), by one square root and one
+// reciprocal. Shared with the loader and the reference renderer.
 #include "mode13/vec.hpp"
 
 #include <cassert>
@@ -37,31 +43,22 @@ Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits) {
 }
 
 Vec3Q12 rotate(const Mat3& m, Vec3Q12 v) {
-  auto row = [&](int r) {
-    return Q12::from_raw(static_cast<int32_t>(shift_round(
-        int64_t{m.m[r][0].raw()} * v.x.raw() + int64_t{m.m[r][1].raw()} * v.y.raw() +
-            int64_t{m.m[r][2].raw()} * v.z.raw(),
-        kQ12Bits)));
+  auto row = [&](int k) {
+    return Q12::from_raw(static_cast<int32_t>(shift_round(row_times(m, k, v.x.raw(), v.y.raw(), v.z.raw()), kQ12Bits)));
   };
   return {row(0), row(1), row(2)};
 }
 
 Vec3Q12 rotate_inverse(const Mat3& m, Vec3Q12 v) {
-  auto column = [&](int c) {
-    return Q12::from_raw(static_cast<int32_t>(shift_round(
-        int64_t{m.m[0][c].raw()} * v.x.raw() + int64_t{m.m[1][c].raw()} * v.y.raw() +
-            int64_t{m.m[2][c].raw()} * v.z.raw(),
-        kQ12Bits)));
+  auto column = [&](int k) {
+    return Q12::from_raw(
+        static_cast<int32_t>(shift_round(column_times(m, k, v.x.raw(), v.y.raw(), v.z.raw()), kQ12Bits)));
   };
   return {column(0), column(1), column(2)};
 }
 
 Vec3Pos rotate_inverse(const Mat3& m, Vec3Pos v) {
-  auto column = [&](int c) {
-    int64_t sum = int64_t{m.m[0][c].raw()} * v.x + int64_t{m.m[1][c].raw()} * v.y +
-                  int64_t{m.m[2][c].raw()} * v.z;
-    return static_cast<int32_t>(shift_round(sum, kQ12Bits));
-  };
+  auto column = [&](int k) { return static_cast<int32_t>(shift_round(column_times(m, k, v.x, v.y, v.z), kQ12Bits)); };
   return {column(0), column(1), column(2)};
 }
 
