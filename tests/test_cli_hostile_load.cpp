@@ -54,7 +54,8 @@ TEST(CliHostileLoad, DeeplyNestedTomlExitsOneNamingItsLine) {
     EXPECT_EQ(r.status, 1) << args[2] << "\n" << r.err.substr(0, 300);
     EXPECT_TRUE(contains(r.err, ": tables and arrays nested 5000")) << r.err.substr(0, 300);
     EXPECT_TRUE(contains(r.err, " deep (expected a TOML")) << r.err.substr(0, 300);
-    EXPECT_TRUE(contains(r.err, (args[2] == dotted || args[3] == dotted ? dotted + ":2:" : headers + ":1:")))
+    const bool is_dotted = std::find(args.begin(), args.end(), dotted) != args.end();
+    EXPECT_TRUE(contains(r.err, (is_dotted ? dotted + ":2:" : headers + ":1:")))
         << r.err.substr(0, 300);
     EXPECT_LT(r.err.size(), 300u);
   }
