@@ -9,6 +9,7 @@ set(mode13_core_sources
   src/core/cull.cpp
   src/core/raster.cpp
   src/core/pipeline.cpp
+  src/core/checks.cpp
   src/core/scene.cpp)
 set(mode13_load_sources
   src/load/files.cpp

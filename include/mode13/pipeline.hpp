@@ -29,9 +29,11 @@
 //                     light's vector is taken, whether normals are turned, dithering. The
 //                     mesh's positions carry Mesh::pos_bits; the near plane is converted to
 //                     them, and the light and the object's distance (kPosBits) as well.
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <thread>
 #include <vector>
 
 #include "mode13/frame.hpp"
@@ -116,34 +118,65 @@ struct ShadeCache {
                                 // the normal faces away from the eye, lit if one asks)
 };
 
-// Per-frame scratch space, kept between frames so that a frame allocates nothing.
+// The thread a Workspace belongs to: the first that draws with it. Another thread drawing
+// with it throws std::logic_error (at the draw's entry, before anything is written), until
+// release() hands it on. A copy belongs to no thread yet.
+class ThreadOwner {
+ public:
+  ThreadOwner() = default;
+  ThreadOwner(const ThreadOwner&) noexcept {}
+  ThreadOwner& operator=(const ThreadOwner&) noexcept {
+    release();
+    return *this;
+  }
+  // Makes the calling thread the owner if there is none; throws std::logic_error naming
+  // `call` when another thread owns it.
+  void claim(const char* call);
+  void release() { owner_.store(std::thread::id{}, std::memory_order_relaxed); }
+  bool owned_here() const { return owner_.load(std::memory_order_relaxed) == std::this_thread::get_id(); }
+
+ private:
+  std::atomic<std::thread::id> owner_{};
+};
+
+// Per-frame scratch space, kept between frames so that a frame allocates nothing. It
+// belongs to one thread (ThreadOwner): each thread that draws keeps its own.
 struct Workspace {
   std::vector<Vec3Pos> view;            // view-space positions, when the frame needs them
                                         // (clips, or a light in view space)
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
-  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits; -1: not lit yet (light.cpp)
+  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits; -1: not lit yet
   std::vector<uint8_t> outside;         // clip planes each position is outside of
   std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
   bool last_frame_covered = false;      // render_scene's last frame (SceneSkips::background)
+  ThreadOwner thread;                   // the thread it belongs to (draw_mesh, render_scene)
 };
 
 // Preconditions. Every entry point below that takes a mesh and DrawParams (draw_mesh,
 // render_frame, render_scene, object_bounds, light_per_object, gouraud_vertex_shades) calls
 // check_draw_params and throws std::invalid_argument, naming the problem, when:
-//   ambient or ramp is outside 0..15; a sun's direction is not of unit length (within 1/64;
-//   a zero direction included); a point light sits at the object's centre; the mesh is drawn
-//   Gouraud without one vertex normal per position (PrepareOptions::vertex_normals);
-//   scene_in_range fails; a Quality field or Mesh::pos_bits is outside its range.
-// The mesh's own structure (corner counts and indices, polygon ramps) is a precondition
-// checked by assert in draw_mesh (O(corners), so not per frame in a release build); call
-// check_mesh once on a mesh you built yourself. A mesh with no positions or polygons draws
-// nothing. A default Frame, DepthBuffer and Workspace are ready to use.
+//   the mesh fails require_checked_mesh; ambient or ramp is outside 0..15; a sun's direction
+//   is not of unit length (within 1/64; a zero direction included); a point light sits at
+//   the object's centre; the mesh is drawn Gouraud without one vertex normal per position
+//   (PrepareOptions::vertex_normals); scene_in_range fails; a Quality field (named in the
+//   message), an enum or Mesh::pos_bits is outside its range.
+// A mesh with no positions or polygons draws nothing. A default Frame, DepthBuffer and
+// Workspace are ready to use; a Workspace drawn with by a second thread is std::logic_error.
 void check_draw_params(const Mesh& mesh, const DrawParams& params);
 
-// Throws std::invalid_argument unless every polygon has 3..kMaxPolygonCorners corners inside
-// Mesh::corners, every corner names a position, every polygon's ramp is 0..15 or kObjectRamp,
-// vertex_normals is empty or one per position, and radius >= 0.
+// Throws std::invalid_argument, naming the polygon or position, unless: pos_bits is
+// kMinPosBits..kMaxPosBits; every position component is within kMaxCoord (16384 units, in
+// the mesh's pos_bits) and every position within `radius` of the origin; every polygon has
+// 3..kMaxPolygonCorners corners inside Mesh::corners, each naming a position; every
+// polygon's ramp is 0..15 or kObjectRamp; vertex_normals is empty or one per position; and
+// every normal's components are within 4096 (1 + 1/64).
 void check_mesh(const Mesh& mesh);
+// The same, and records the mesh as checked (Mesh::checked), so that draws take it at once.
+void check_mesh(Mesh& mesh);
+
+// O(1) for a mesh whose Mesh::checked matches it; check_mesh in full otherwise. Every draw
+// calls it (check_draw_params).
+void require_checked_mesh(const Mesh& mesh);
 
 bool uses_depth_test(const Mesh& mesh, const DrawParams& params);
 
@@ -161,7 +194,7 @@ Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode);
 // LightMode::Auto with the point light at least auto_light_distance(mesh) from the object's
 // centre (as carried into the normals' space). Then, and only then, is the one vector within
 // half a shade of the per-position one at every position and polygon centroid of the
-// object (light.cpp has the proof); otherwise Auto takes it per position (Gouraud) or
+// object (docs/architecture.md, "The light's Auto bound"); otherwise Auto takes it per position (Gouraud) or
 // per polygon centroid (flat), as LightMode::PerVertex does.
 bool light_per_object(const Mesh& mesh, const DrawParams& params);
 
@@ -177,8 +210,8 @@ std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& p
 // The scene's one range limit: mesh.radius + |p| <= kMaxCoord (16384 units) for every
 // component p of object_position(params). Then every view-space component is below
 // kMaxCoord (1 + 2^-10) < 2^31, which is what the
-// ranges of pipeline.cpp assume. draw_mesh asserts it; load_scene_mesh enforces it with a
-// LoadError. (Positions are bounded by the same kMaxCoord per component at load.)
+// ranges of the pipeline assume. check_draw_params enforces it; load_scene_mesh with a
+// LoadError. (Positions are bounded by the same kMaxCoord per component: check_mesh.)
 bool scene_in_range(const Mesh& mesh, const DrawParams& params);
 
 // Draws the mesh over what the frame holds (check_draw_params). Clears nothing: a caller with

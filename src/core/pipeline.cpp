@@ -37,7 +37,16 @@ static_assert(Quality{}.subpixel_bits == kSubpixelBits && Quality{}.shade_bits =
 static_assert(kMaxSubpixelBits <= kFocalBits && kMaxPosBits <= kPosBits);
 
 void check_draw_params(const Mesh& mesh, const DrawParams& params) {
+  require_checked_mesh(mesh);
   auto fail = [](const std::string& what) { throw std::invalid_argument("DrawParams: " + what); };
+  auto in_range = [&fail](const char* field, int value, int low, int high) {
+    if (value < low || value > high)
+      fail(std::string(field) + " " + std::to_string(value) + " is outside " + std::to_string(low) +
+           ".." + std::to_string(high));
+  };
+  in_range("shading", static_cast<int>(params.shading), 0, static_cast<int>(Shading::Gouraud));
+  in_range("depth_test", static_cast<int>(params.depth_test), 0, static_cast<int>(DepthTest::Off));
+  in_range("light.kind", static_cast<int>(params.light.kind), 0, static_cast<int>(LightKind::Sun));
   if (params.ambient < 0 || params.ambient > kMaxShade)
     fail("ambient " + std::to_string(params.ambient) + " is outside 0..15");
   if (params.ramp < 0 || params.ramp >= kRamps)
@@ -59,33 +68,18 @@ void check_draw_params(const Mesh& mesh, const DrawParams& params) {
     fail("a mesh drawn Gouraud needs one vertex normal per position "
          "(PrepareOptions::vertex_normals)");
   const Quality& q = params.quality;
-  if (q.subpixel_bits < kMinSubpixelBits || q.subpixel_bits > kMaxSubpixelBits ||
-      q.shade_bits < kMinShadeBits || q.shade_bits > kMaxShadeBits ||
-      q.sine_bits < kMinSineBits || q.sine_bits > kSineTableBits)
-    fail("a Quality field is outside its range (quality.hpp)");
+  in_range("Quality::subpixel_bits", q.subpixel_bits, kMinSubpixelBits, kMaxSubpixelBits);
+  in_range("Quality::shade_bits", q.shade_bits, kMinShadeBits, kMaxShadeBits);
+  in_range("Quality::sine_bits", q.sine_bits, kMinSineBits, kSineTableBits);
+  in_range("Quality::light_mode", static_cast<int>(q.light_mode), 0, static_cast<int>(LightMode::Auto));
+  in_range("Quality::normal_mode", static_cast<int>(q.normal_mode), 0,
+           static_cast<int>(NormalMode::RotateAndRenormalize));
+  in_range("Quality::gouraud_rule", static_cast<int>(q.gouraud_rule), 0,
+           static_cast<int>(GouraudRule::EdgeAndSpan));
   if (mesh.pos_bits < kMinPosBits || mesh.pos_bits > kMaxPosBits)
     fail("Mesh::pos_bits " + std::to_string(mesh.pos_bits) + " is outside 8..16");
   if (!scene_in_range(mesh, params))
     fail("the object lies beyond the scene's range (scene_in_range: radius + |position| <= 16384)");
-}
-
-void check_mesh(const Mesh& mesh) {
-  auto fail = [](const std::string& what) { throw std::invalid_argument("Mesh: " + what); };
-  if (mesh.radius < 0) fail("negative radius");
-  if (!mesh.vertex_normals.empty() && mesh.vertex_normals.size() != mesh.positions.size())
-    fail("vertex_normals must be empty or one per position");
-  for (size_t k = 0; k < mesh.polygons.size(); ++k) {
-    const Polygon& polygon = mesh.polygons[k];
-    auto name = [k] { return "polygon " + std::to_string(k); };  // built only to fail
-    if (polygon.count < 3 || polygon.count > kMaxPolygonCorners)
-      fail(name() + " has " + std::to_string(polygon.count) + " corners (3..64)");
-    if (polygon.first > mesh.corners.size() || polygon.count > mesh.corners.size() - polygon.first)
-      fail(name() + "'s corners run past Mesh::corners");
-    for (uint32_t c = polygon.first; c < polygon.first + polygon.count; ++c)
-      if (mesh.corners[c] >= mesh.positions.size()) fail(name() + " names a missing position");
-    if (polygon.ramp >= kRamps && polygon.ramp != kObjectRamp)
-      fail(name() + "'s ramp " + std::to_string(polygon.ramp) + " is outside 0..15");
-  }
 }
 
 bool scene_in_range(const Mesh& mesh, const DrawParams& params) {
@@ -110,6 +104,7 @@ bool uses_depth_test(const Mesh& mesh, const DrawParams& params) {
 
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work) {
+  work.thread.claim("draw_mesh");
   assert(detail::mesh_is_valid(mesh));
   // check_draw_params: in object_bounds.
   // An object whose bounding sphere is inside every clip plane needs no clip test (the

@@ -49,6 +49,7 @@ DrawStats draw_scene(std::span<const SceneItem> items, Frame& frame, DepthBuffer
 
 DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Frame& frame,
                        DepthBuffer& depth, Workspace& work, const SceneSkips& skips) {
+  work.thread.claim("render_scene");
   for (const SceneItem& item : items) {
     if (item.mesh == nullptr) throw std::invalid_argument("SceneItem: no mesh");
     assert(detail::mesh_is_valid(*item.mesh));

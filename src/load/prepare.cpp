@@ -13,6 +13,7 @@
 
 #include "edge_counts.hpp"
 #include "mode13/fixed.hpp"
+#include "mode13/pipeline.hpp"  // check_mesh
 #include "mode13/quality.hpp"
 
 namespace mode13 {
@@ -220,6 +221,7 @@ Mesh prepare_mesh(const MeshData& data, PrepareOptions options) {
     }
   }
   mesh.closed_convex = !data.polygons.empty() && is_closed_convex(data, normals);
+  check_mesh(mesh);  // records it as checked: draws then take it at once (Mesh::checked)
   return mesh;
 }
 
