@@ -278,6 +278,7 @@ struct Demo {
       case Key::Right: adjust([](SceneOptions& s) { s.light[0] += kLightStep; }); break;
       case Key::Up: adjust([](SceneOptions& s) { s.light[1] += kLightStep; }); break;
       case Key::Down: adjust([](SceneOptions& s) { s.light[1] -= kLightStep; }); break;
+      default: break;  // the demo's other keys come as text (on_text)
     }
   }
 

@@ -12,7 +12,9 @@
 #include <GL/osmesa.h>
 #include <dlfcn.h>
 
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mode13/platform/offscreen.hpp"
@@ -22,12 +24,13 @@ namespace {
 
 constexpr const char* kOsmesaLibrary = "libOSMesa.so.8";
 
-// The four OSMesa calls the target needs, resolved from the library handle.
+// The OSMesa calls the target needs, resolved from the library handle.
 struct Osmesa {
   void* handle = nullptr;
   decltype(&::OSMesaCreateContextAttribs) CreateContextAttribs = nullptr;
   decltype(&::OSMesaDestroyContext) DestroyContext = nullptr;
   decltype(&::OSMesaMakeCurrent) MakeCurrent = nullptr;
+  decltype(&::OSMesaGetCurrentContext) GetCurrentContext = nullptr;
   decltype(&::OSMesaGetProcAddress) GetProcAddress = nullptr;
 };
 
@@ -48,6 +51,7 @@ Osmesa open_osmesa() {
   resolve(o.handle, o.CreateContextAttribs, "OSMesaCreateContextAttribs");
   resolve(o.handle, o.DestroyContext, "OSMesaDestroyContext");
   resolve(o.handle, o.MakeCurrent, "OSMesaMakeCurrent");
+  resolve(o.handle, o.GetCurrentContext, "OSMesaGetCurrentContext");
   resolve(o.handle, o.GetProcAddress, "OSMesaGetProcAddress");
   return o;
 }
@@ -59,9 +63,17 @@ struct Offscreen::Impl {
   OSMesaContext context = nullptr;
   int width = 0, height = 0;
   std::vector<unsigned char> buffer;  // RGBA, OSMesa's colour buffer
+  GlContext gl;  // what presenters draw through; lost when the target goes
 };
 
 Offscreen::Offscreen(int width, int height, int depth_bits) : impl_(std::make_unique<Impl>()) {
+  for (const auto& [name, value] : {std::pair{"width", width}, std::pair{"height", height}})
+    if (value < 1 || value > kMaxOffscreenSide)
+      throw std::invalid_argument("Offscreen: " + std::string(name) + " " + std::to_string(value) +
+                                  " is outside 1.." + std::to_string(kMaxOffscreenSide));
+  if (depth_bits < 0 || depth_bits > 32)
+    throw std::invalid_argument("Offscreen: depth_bits " + std::to_string(depth_bits) +
+                                " is outside 0..32");
   Impl& m = *impl_;
   m.osmesa = open_osmesa();
   // A GL 2.1 compatibility context: the presenter's GLSL 1.20 needs no more.
@@ -82,9 +94,17 @@ Offscreen::Offscreen(int width, int height, int depth_bits) : impl_(std::make_un
     throw GlError("OSMesa could not make a " + std::to_string(width) + "x" +
                   std::to_string(height) + " buffer current");
   }
+  auto get = m.osmesa.GetProcAddress;
+  auto current = m.osmesa.GetCurrentContext;
+  OSMesaContext context = m.context;
+  m.gl = GlContext::make(
+      "offscreen target", [get](const char* name) { return reinterpret_cast<GlProc>(get(name)); },
+      [current, context] { return current() == context; },
+      [width, height](int& w, int& h) { w = width, h = height; });
 }
 
 Offscreen::~Offscreen() {
+  impl_->gl.lose();
   impl_->osmesa.DestroyContext(impl_->context);
   // libOSMesa stays loaded: unloading a GL driver mid-process is asking for trouble (it
   // registers atexit handlers and thread-local state).
@@ -93,9 +113,12 @@ Offscreen::~Offscreen() {
 int Offscreen::width() const { return impl_->width; }
 int Offscreen::height() const { return impl_->height; }
 
-GlGetProc Offscreen::get_proc() const {
-  auto get = impl_->osmesa.GetProcAddress;
-  return [get](const char* name) { return reinterpret_cast<GlProc>(get(name)); };
+GlContext Offscreen::get_proc() const { return impl_->gl; }
+
+void Offscreen::make_current() {
+  Impl& m = *impl_;
+  if (!m.osmesa.MakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width, m.height))
+    throw GlError("OSMesa could not make the offscreen context current");
 }
 
 }  // namespace mode13::platform

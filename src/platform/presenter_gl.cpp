@@ -17,22 +17,58 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <stdexcept>
 
 #include "mode13/present.hpp"
 
 namespace mode13 {
 
-Rect letterbox(int width, int height, Aspect aspect) {
-  // The image is k units of (aw x ah) pixels: exactly the aspect, as large as fits.
-  const int aw = aspect == Aspect::Display4x3 ? 4 : 16;
-  const int ah = aspect == Aspect::Display4x3 ? 3 : 10;
-  const int k = std::max(0, std::min(width / aw, height / ah));
-  Rect r;
-  r.width = k * aw;
-  r.height = k * ah;
-  r.x = (width - r.width) / 2;
-  r.y = (height - r.height) / 2;
-  return r;
+struct GlContext::State {
+  std::string name;
+  GlGetProc get_proc;
+  IsCurrent is_current;
+  Size size;
+  bool alive = true;
+};
+
+GlContext GlContext::make(std::string name, GlGetProc get_proc, IsCurrent is_current, Size size) {
+  if (!get_proc || !is_current || !size)
+    throw std::invalid_argument("GlContext::make: get_proc, is_current and size are all needed");
+  GlContext c;
+  c.state_ = std::make_shared<State>(
+      State{std::move(name), std::move(get_proc), std::move(is_current), std::move(size), true});
+  return c;
+}
+
+GlProc GlContext::operator()(const char* name) const {
+  if (!alive()) throw std::logic_error("GL entry point " + std::string(name) + " asked of a lost context");
+  return state_->get_proc(name);
+}
+
+void GlContext::lose() const {
+  if (state_) state_->alive = false;
+}
+bool GlContext::alive() const { return state_ && state_->alive; }
+bool GlContext::current() const { return alive() && state_->is_current(); }
+void GlContext::size(int& width, int& height) const {
+  width = height = 0;
+  if (alive()) state_->size(width, height);
+}
+const std::string& GlContext::name() const {
+  static const std::string none = "GL context";
+  return state_ ? state_->name : none;
+}
+
+void GlContext::require(const char* call) const {
+  if (!state_)
+    throw std::logic_error(std::string(call) + ": no GL context (a default GlContext; take one "
+                           "from Window::get_proc() or Offscreen::get_proc())");
+  if (!state_->alive)
+    throw std::logic_error(std::string(call) + ": its " + state_->name +
+                           " was destroyed (destroy the Presenter before its target)");
+  if (!state_->is_current())
+    throw std::logic_error(std::string(call) + ": its " + state_->name +
+                           "'s GL context is not current on this thread (make_current())");
 }
 
 Palette index_palette() {
@@ -199,6 +235,7 @@ void main() {
 }  // namespace
 
 struct Presenter::Impl {
+  GlContext context;
   Gl gl;
   GLuint program = 0;
   GLuint frame_texture = 0, quad = 0;
@@ -232,9 +269,11 @@ struct Presenter::Impl {
   }
 };
 
-Presenter::Presenter(const GlGetProc& get_proc) : impl_(std::make_unique<Impl>()) {
+Presenter::Presenter(const GlContext& context) : impl_(std::make_unique<Impl>()) {
+  context.require("Presenter");
   Impl& m = *impl_;
-  m.gl = load_gl(get_proc);
+  m.context = context;
+  m.gl = load_gl([&context](const char* name) { return context(name); });
   Gl& gl = m.gl;
   if (!gl.GetString(GL_VERSION)) throw GlError("no current OpenGL context");
 
@@ -286,6 +325,8 @@ Presenter::Presenter(const GlGetProc& get_proc) : impl_(std::make_unique<Impl>()
 }
 
 Presenter::~Presenter() {
+  // A lost context took the objects with it; one current elsewhere keeps them until it goes.
+  if (!impl_->context.current()) return;
   Gl& gl = impl_->gl;
   gl.DeleteBuffers(1, &impl_->quad);
   gl.DeleteTextures(1, &impl_->frame_texture);
@@ -301,8 +342,28 @@ void Presenter::set_palette(const Palette& palette) {
   impl_->uploaded = false;
 }
 
+namespace {
+
+// Throws std::invalid_argument naming `call` unless 0 <= width, height (least: 1 when
+// `least_one`) and both fit the context's framebuffer.
+void check_size(const GlContext& context, const char* call, int width, int height, bool least_one) {
+  int have_w = 0, have_h = 0;
+  context.size(have_w, have_h);
+  const int least = least_one ? 1 : 0;
+  if (width < least || height < least || width > have_w || height > have_h)
+    throw std::invalid_argument(std::string(call) + ": " + std::to_string(width) + "x" +
+                                std::to_string(height) + " does not fit the " + context.name() +
+                                "'s " + std::to_string(have_w) + "x" + std::to_string(have_h) +
+                                " framebuffer (each side " + std::to_string(least) + ".." +
+                                "its size)");
+}
+
+}  // namespace
+
 Rect Presenter::draw(const Frame& frame, int width, int height, Aspect aspect) {
   Impl& m = *impl_;
+  m.context.require("Presenter::draw");
+  check_size(m.context, "Presenter::draw", width, height, false);
   Gl& gl = m.gl;
   const Rect r = letterbox(width, height, aspect);
   gl.Viewport(0, 0, width, height);
@@ -330,9 +391,14 @@ Rect Presenter::draw(const Frame& frame, int width, int height, Aspect aspect) {
   return r;
 }
 
-void Presenter::finish() { impl_->gl.Finish(); }
+void Presenter::finish() {
+  impl_->context.require("Presenter::finish");
+  impl_->gl.Finish();
+}
 
 RgbImage Presenter::read_rgb(int width, int height) {
+  impl_->context.require("Presenter::read_rgb");
+  check_size(impl_->context, "Presenter::read_rgb", width, height, true);
   Gl& gl = impl_->gl;
   RgbImage image;
   image.width = width;
@@ -357,6 +423,7 @@ RgbImage Presenter::read_rgb(int width, int height) {
 }
 
 std::string Presenter::renderer() const {
+  impl_->context.require("Presenter::renderer");
   const Gl& gl = impl_->gl;
   const auto* r = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
   const auto* v = reinterpret_cast<const char*>(gl.GetString(GL_VERSION));

@@ -8,7 +8,9 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <stdexcept>
 #include <string>
 
 #include "mode13/platform/window.hpp"
@@ -20,13 +22,63 @@ std::string g_last_error;  // GLFW reports errors through a plain function: no u
 
 void on_error(int, const char* description) { g_last_error = description ? description : "?"; }
 
+// GLFW's key code for each Key, in the enum's order.
+constexpr std::array<int, kKeyCount> kGlfwKeys = {
+    GLFW_KEY_ESCAPE, GLFW_KEY_F11, GLFW_KEY_ENTER, GLFW_KEY_LEFT, GLFW_KEY_RIGHT, GLFW_KEY_UP,
+    GLFW_KEY_DOWN, GLFW_KEY_SPACE, GLFW_KEY_TAB, GLFW_KEY_BACKSPACE, GLFW_KEY_PAGE_UP,
+    GLFW_KEY_PAGE_DOWN, GLFW_KEY_HOME, GLFW_KEY_END, GLFW_KEY_F1, GLFW_KEY_F2, GLFW_KEY_F3,
+    GLFW_KEY_F4, GLFW_KEY_F5, GLFW_KEY_F6, GLFW_KEY_F7, GLFW_KEY_F8, GLFW_KEY_F9, GLFW_KEY_F10,
+    GLFW_KEY_F12, GLFW_KEY_A, GLFW_KEY_B, GLFW_KEY_C, GLFW_KEY_D, GLFW_KEY_E, GLFW_KEY_F,
+    GLFW_KEY_G, GLFW_KEY_H, GLFW_KEY_I, GLFW_KEY_J, GLFW_KEY_K, GLFW_KEY_L, GLFW_KEY_M,
+    GLFW_KEY_N, GLFW_KEY_O, GLFW_KEY_P, GLFW_KEY_Q, GLFW_KEY_R, GLFW_KEY_S, GLFW_KEY_T,
+    GLFW_KEY_U, GLFW_KEY_V, GLFW_KEY_W, GLFW_KEY_X, GLFW_KEY_Y, GLFW_KEY_Z, GLFW_KEY_0,
+    GLFW_KEY_1, GLFW_KEY_2, GLFW_KEY_3, GLFW_KEY_4, GLFW_KEY_5, GLFW_KEY_6, GLFW_KEY_7,
+    GLFW_KEY_8, GLFW_KEY_9, GLFW_KEY_LEFT_SHIFT, GLFW_KEY_LEFT_CONTROL, GLFW_KEY_LEFT_ALT};
+
+// The Key of a GLFW key code (both sides of a modifier, the keypad's Enter), or -1.
+int key_of(int glfw_key) {
+  switch (glfw_key) {
+    case GLFW_KEY_KP_ENTER: return static_cast<int>(Key::Enter);
+    case GLFW_KEY_RIGHT_SHIFT: return static_cast<int>(Key::Shift);
+    case GLFW_KEY_RIGHT_CONTROL: return static_cast<int>(Key::Control);
+    case GLFW_KEY_RIGHT_ALT: return static_cast<int>(Key::Alt);
+    default: break;
+  }
+  for (int k = 0; k < kKeyCount; ++k)
+    if (kGlfwKeys[k] == glfw_key) return k;
+  return -1;
+}
+
+constexpr std::array<const char*, kKeyCount> kKeyNames = {
+    "Escape", "F11", "Enter", "Left", "Right", "Up", "Down", "Space", "Tab", "Backspace",
+    "PageUp", "PageDown", "Home", "End", "F1", "F2", "F3", "F4", "F5", "F6", "F7", "F8", "F9",
+    "F10", "F12", "A", "B", "C", "D", "E", "F", "G", "H", "I", "J", "K", "L", "M", "N", "O",
+    "P", "Q", "R", "S", "T", "U", "V", "W", "X", "Y", "Z", "0", "1", "2", "3", "4", "5", "6",
+    "7", "8", "9", "Shift", "Control", "Alt"};
+
+int key_index(Key key, const char* call) {
+  const int k = static_cast<int>(key);
+  if (k < 0 || k >= kKeyCount)
+    throw std::invalid_argument(std::string(call) + ": Key " + std::to_string(k) +
+                                " is not a key (0.." + std::to_string(kKeyCount - 1) + ")");
+  return k;
+}
+
 }  // namespace
+
+const char* key_name(Key key) { return kKeyNames[key_index(key, "key_name")]; }
 
 struct Window::Impl {
   GLFWwindow* window = nullptr;
   bool dragging = false;
   double last_x = 0, last_y = 0;
   int windowed_x = 0, windowed_y = 0, windowed_w = 0, windowed_h = 0;
+  // Keys held (each side of a modifier on its own) and keys gone down during the last poll.
+  std::array<uint8_t, kKeyCount> held{};
+  std::array<bool, kKeyCount> pressed{};
+  GlContext gl;  // what presenters draw through; lost when the window goes
+
+  void begin_poll() { pressed.fill(false); }
 };
 
 Window::Window() : impl_(std::make_unique<Impl>()) {}
@@ -70,21 +122,29 @@ std::unique_ptr<Window> Window::open(const std::string& title, int width, int he
   glfwMakeContextCurrent(w);
   glfwSwapInterval(1);  // vsync
 
-  glfwSetKeyCallback(w, [](GLFWwindow* gw, int key, int, int action, int mods) {
+  self->impl_->gl = GlContext::make(
+      "window", [](const char* name) { return reinterpret_cast<GlProc>(glfwGetProcAddress(name)); },
+      [w] { return glfwGetCurrentContext() == w; },
+      [w](int& fw, int& fh) { glfwGetFramebufferSize(w, &fw, &fh); });
+
+  glfwSetKeyCallback(w, [](GLFWwindow* gw, int glfw_key, int, int action, int mods) {
     auto* win = static_cast<Window*>(glfwGetWindowUserPointer(gw));
-    if (action == GLFW_RELEASE || !win->events.key) return;
-    const bool alt = (mods & GLFW_MOD_ALT) != 0;
-    switch (key) {
-      case GLFW_KEY_ESCAPE: win->events.key(Key::Escape, alt); break;
-      case GLFW_KEY_F11: win->events.key(Key::F11, alt); break;
-      case GLFW_KEY_ENTER:
-      case GLFW_KEY_KP_ENTER: win->events.key(Key::Enter, alt); break;
-      case GLFW_KEY_LEFT: win->events.key(Key::Left, alt); break;
-      case GLFW_KEY_RIGHT: win->events.key(Key::Right, alt); break;
-      case GLFW_KEY_UP: win->events.key(Key::Up, alt); break;
-      case GLFW_KEY_DOWN: win->events.key(Key::Down, alt); break;
-      default: break;
+    const int k = key_of(glfw_key);
+    if (k < 0) return;
+    Impl& m = *win->impl_;
+    // A modifier is held while either side is: count the sides down.
+    const bool sided = glfw_key == GLFW_KEY_LEFT_SHIFT || glfw_key == GLFW_KEY_RIGHT_SHIFT ||
+                       glfw_key == GLFW_KEY_LEFT_CONTROL || glfw_key == GLFW_KEY_RIGHT_CONTROL ||
+                       glfw_key == GLFW_KEY_LEFT_ALT || glfw_key == GLFW_KEY_RIGHT_ALT ||
+                       glfw_key == GLFW_KEY_ENTER || glfw_key == GLFW_KEY_KP_ENTER;
+    if (action == GLFW_PRESS) {
+      m.held[k] = sided ? static_cast<uint8_t>(std::min(m.held[k] + 1, 2)) : 1;
+      m.pressed[k] = true;
+    } else if (action == GLFW_RELEASE) {
+      m.held[k] = m.held[k] > 0 ? static_cast<uint8_t>(m.held[k] - 1) : 0;
+      return;
     }
+    if (win->events.key) win->events.key(static_cast<Key>(k), (mods & GLFW_MOD_ALT) != 0);
   });
   glfwSetCharCallback(w, [](GLFWwindow* gw, unsigned codepoint) {
     auto* win = static_cast<Window*>(glfwGetWindowUserPointer(gw));
@@ -126,6 +186,7 @@ std::unique_ptr<Window> Window::open(const std::string& title, int width, int he
 }
 
 Window::~Window() {
+  impl_->gl.lose();
   glfwDestroyWindow(impl_->window);
   glfwTerminate();
 }
@@ -161,13 +222,26 @@ void Window::framebuffer_size(int& width, int& height) const {
   glfwGetFramebufferSize(impl_->window, &width, &height);
 }
 
-GlGetProc Window::get_proc() const {
-  return [](const char* name) { return reinterpret_cast<GlProc>(glfwGetProcAddress(name)); };
-}
+GlContext Window::get_proc() const { return impl_->gl; }
+void Window::make_current() { glfwMakeContextCurrent(impl_->window); }
 
 void Window::swap_buffers() { glfwSwapBuffers(impl_->window); }
-void Window::poll_events() { glfwPollEvents(); }
-void Window::wait_events(double timeout) { glfwWaitEventsTimeout(timeout); }
+void Window::poll_events() {
+  impl_->begin_poll();
+  glfwPollEvents();
+}
+void Window::wait_events(double timeout) {
+  if (!(timeout >= 0 && timeout <= 1e6))
+    throw std::invalid_argument("Window::wait_events: timeout " + std::to_string(timeout) +
+                                " s is outside 0..1e6");
+  impl_->begin_poll();
+  glfwWaitEventsTimeout(timeout);
+}
 double Window::time() const { return glfwGetTime(); }
+
+bool Window::key_down(Key key) const { return impl_->held[key_index(key, "Window::key_down")] > 0; }
+bool Window::key_pressed(Key key) const {
+  return impl_->pressed[key_index(key, "Window::key_pressed")];
+}
 
 }  // namespace mode13::platform
