@@ -84,6 +84,12 @@ add_dependencies(test_scene mode13)
 mode13_test(test_materials test_materials.cpp)
 target_link_libraries(test_materials PRIVATE mode13_reference)
 
+# Issue 26: every misuse of the library a demo maker met, an exception naming the problem
+# (or a defined result): unchecked meshes, a Workspace shared by threads, the presenter
+# and its context, offscreen, GIF and PNG sizes, text far off the frame.
+mode13_test(test_misuse test_misuse.cpp)
+target_link_libraries(test_misuse PRIVATE mode13_platform GIF::GIF)
+
 # Issue 13: the library as others use it. The consumer project (tests/consumer/) built
 # against a scratch install with find_package and with pkg-config; the Debian package built,
 # inspected, unpacked and run. Each configures and builds outside this build tree.

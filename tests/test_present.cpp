@@ -189,8 +189,8 @@ TEST(Gif, WritesFramesThatGiflibDecodesIndexForIndex) {
   }
   {
     platform::GifWriter gif(40, 30, palette, 2);
-    gif.add_frame(a.data());
-    gif.add_frame(b.data());
+    gif.add_frame(a);
+    gif.add_frame(b);
     gif.write(dir / "t.gif");
   }
   int error = 0;
@@ -222,8 +222,8 @@ TEST(Gif, AFrameMayCarryItsOwnPalette) {
   for (size_t i = 0; i < a.size(); ++i) a[i] = static_cast<uint8_t>(i * 2);
   {
     platform::GifWriter gif(16, 8, palette, 4);
-    gif.add_frame(a.data());
-    gif.add_frame(a.data(), other);
+    gif.add_frame(a);
+    gif.add_frame(a, other);
     gif.write(dir / "t.gif");
   }
   int error = 0;

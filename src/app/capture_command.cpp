@@ -127,7 +127,7 @@ Command add_capture_command(CLI::App& app) {
         read_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - drawn).count());
         if (gif) {
           for (size_t p = 0; p < indices.size(); ++p) indices[p] = image.rgb[3 * p];
-          writer->add_frame(indices.data());
+          writer->add_frame(indices);
         } else {
           write_png_rgb((std::filesystem::path(s.out) / frame_name(i)).string(), image.rgb.data(), width, height);
         }

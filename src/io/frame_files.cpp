@@ -1,6 +1,8 @@
 // frame_files.cpp — a frame to a PNG through its palette, and to a raw index file: one copy
 // for the native build (write_png_rgb by libpng, image_io.cpp) and the browser's
 // (image_io_web.cpp).
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "mode13/files.hpp"
@@ -17,6 +19,32 @@ void write_png(const std::string& path, const Frame& frame, const Palette& palet
     rgb[3 * i + 2] = c.b;
   }
   write_png_rgb(path, rgb.data(), kFrameWidth, kFrameHeight);
+}
+
+void write_png(const std::string& path, const Frame& frame, const Palette& palette, int width,
+               int height) {
+  const std::vector<uint8_t> indices = scale_frame(frame, width, height, "write_png");
+  std::vector<uint8_t> rgb(indices.size() * 3);
+  for (size_t i = 0; i < indices.size(); ++i) {
+    const Rgb c = palette.colors[indices[i]];
+    rgb[3 * i + 0] = c.r;
+    rgb[3 * i + 1] = c.g;
+    rgb[3 * i + 2] = c.b;
+  }
+  write_png_rgb(path, rgb.data(), width, height);
+}
+
+void write_png_rgb(const std::string& path, std::span<const uint8_t> rgb, int width, int height) {
+  if (width < 1 || height < 1 || width > kMaxImageSide || height > kMaxImageSide)
+    throw std::invalid_argument("write_png_rgb: an image of " + std::to_string(width) + "x" +
+                                std::to_string(height) + " (each side must be 1.." +
+                                std::to_string(kMaxImageSide) + ")");
+  const size_t want = static_cast<size_t>(width) * height * 3;
+  if (rgb.size() != want)
+    throw std::invalid_argument("write_png_rgb: " + std::to_string(rgb.size()) + " bytes for a " +
+                                std::to_string(width) + "x" + std::to_string(height) +
+                                " RGB image, which takes " + std::to_string(want));
+  write_png_rgb(path, rgb.data(), width, height);
 }
 
 void write_indices(const std::string& path, const Frame& frame) {

@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstring>
+#include <stdexcept>
+#include <utility>
 
 #include "mode13/files.hpp"
 
@@ -14,6 +16,7 @@ struct GifWriter::Impl {
   GifFileType* gif = nullptr;
   std::string bytes;
   int width = 0, height = 0, delay_cs = 0;
+  int frames = 0;
   bool closed = false;
 
   static int output(GifFileType* gif, const GifByteType* data, int length) {
@@ -26,8 +29,30 @@ struct GifWriter::Impl {
   }
 };
 
+namespace {
+
+int side_of(Aspect aspect, int scale, bool width) {
+  if (scale < 1 || scale > kMaxImageSide / kFrameWidth)
+    throw std::invalid_argument("GifWriter: scale " + std::to_string(scale) + " is outside 1.." +
+                                std::to_string(kMaxImageSide / kFrameWidth));
+  if (width) return kFrameWidth * scale;
+  return aspect == Aspect::Display4x3 ? kFrameWidth * scale * 3 / 4 : kFrameHeight * scale;
+}
+
+}  // namespace
+
+GifWriter::GifWriter(Aspect aspect, int scale, const Palette& palette, int delay_cs)
+    : GifWriter(side_of(aspect, scale, true), side_of(aspect, scale, false), palette, delay_cs) {}
+
 GifWriter::GifWriter(int width, int height, const Palette& palette, int delay_cs)
     : impl_(std::make_unique<Impl>()) {
+  for (const auto& [name, value] : {std::pair{"width", width}, std::pair{"height", height}})
+    if (value < 1 || value > kMaxImageSide)
+      throw std::invalid_argument("GifWriter: " + std::string(name) + " " + std::to_string(value) +
+                                  " is outside 1.." + std::to_string(kMaxImageSide));
+  if (delay_cs < 0 || delay_cs > 65535)
+    throw std::invalid_argument("GifWriter: delay_cs " + std::to_string(delay_cs) +
+                                " is outside 0..65535 (hundredths of a second)");
   Impl& m = *impl_;
   m.width = width;
   m.height = height;
@@ -60,14 +85,30 @@ GifWriter::~GifWriter() {
   }
 }
 
-void GifWriter::add_frame(const uint8_t* indices) { add_frame_with(indices, nullptr); }
+int GifWriter::width() const { return impl_->width; }
+int GifWriter::height() const { return impl_->height; }
+int GifWriter::frames() const { return impl_->frames; }
 
-void GifWriter::add_frame(const uint8_t* indices, const Palette& palette) {
+void GifWriter::add_frame(const Frame& frame) {
+  add_frame_with(scale_frame(frame, impl_->width, impl_->height, "GifWriter::add_frame"), nullptr);
+}
+void GifWriter::add_frame(const Frame& frame, const Palette& palette) {
+  add_frame_with(scale_frame(frame, impl_->width, impl_->height, "GifWriter::add_frame"), &palette);
+}
+void GifWriter::add_frame(std::span<const uint8_t> indices) { add_frame_with(indices, nullptr); }
+void GifWriter::add_frame(std::span<const uint8_t> indices, const Palette& palette) {
   add_frame_with(indices, &palette);
 }
 
-void GifWriter::add_frame_with(const uint8_t* indices, const Palette* palette) {
+void GifWriter::add_frame_with(std::span<const uint8_t> indices, const Palette* palette) {
   Impl& m = *impl_;
+  if (m.closed) throw std::logic_error("GifWriter::add_frame: the GIF was already written");
+  const size_t want = static_cast<size_t>(m.width) * m.height;
+  if (indices.size() != want)
+    throw std::invalid_argument("GifWriter::add_frame: " + std::to_string(indices.size()) +
+                                " indices for a " + std::to_string(m.width) + "x" +
+                                std::to_string(m.height) + " GIF, which takes " +
+                                std::to_string(want));
   GraphicsControlBlock control{};
   control.DisposalMode = DISPOSE_DO_NOT;
   control.DelayTime = m.delay_cs;
@@ -88,13 +129,17 @@ void GifWriter::add_frame_with(const uint8_t* indices, const Palette* palette) {
   if (put != GIF_OK) m.fail("image descriptor", m.gif->Error);
   for (int y = 0; y < m.height; ++y) {
     // giflib takes a non-const row but does not write to it.
-    auto* row = const_cast<GifPixelType*>(indices + static_cast<size_t>(y) * m.width);
+    auto* row = const_cast<GifPixelType*>(indices.data() + static_cast<size_t>(y) * m.width);
     if (EGifPutLine(m.gif, row, m.width) != GIF_OK) m.fail("image data", m.gif->Error);
   }
+  ++m.frames;
 }
 
 void GifWriter::write(const std::string& path) {
   Impl& m = *impl_;
+  if (m.closed) throw std::logic_error("GifWriter::write: the GIF was already written");
+  if (m.frames == 0)
+    throw std::logic_error("GifWriter::write: no frames (a GIF needs at least one): " + path);
   int error = 0;
   m.closed = true;
   if (EGifCloseFile(m.gif, &error) != GIF_OK) m.fail("cannot finish", error);
