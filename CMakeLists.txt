@@ -60,6 +60,11 @@ target_link_libraries(mode13_load PUBLIC mode13_core)
 # embedded at configure time as a string literal in a generated header (CMake re-runs when
 # the file changes).
 target_link_libraries(mode13_load PRIVATE tomlplusplus::tomlplusplus)
+# data_dir() (data.hpp) of a program built in this build tree: the build's copy of the
+# run-time files. The installed package sets the installed folder instead
+# (cmake/mode13Config.cmake.in).
+target_compile_definitions(mode13_load INTERFACE
+  $<BUILD_INTERFACE:MODE13_DATA_DIR="${CMAKE_CURRENT_BINARY_DIR}/share/mode13">)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS assets/palettes/default.toml)
 file(READ assets/palettes/default.toml MODE13_DEFAULT_PALETTE_SPEC)
 configure_file(cmake/default_palette_spec.hpp.in

@@ -23,7 +23,10 @@ set(mode13_load_sources
   src/load/live_palette.cpp
   src/load/scene.cpp
   src/load/scene_file.cpp
-  src/load/materials.cpp)
+  src/load/materials.cpp
+  src/load/units.cpp
+  src/load/demo.cpp
+  src/load/data_dir.cpp)
 # A frame to PNG and raw indices, over each build's own write_png_rgb.
 set(mode13_frame_file_sources src/io/frame_files.cpp)
 set(mode13_reference_sources

@@ -89,6 +89,10 @@ target_link_libraries(test_materials PRIVATE mode13_reference)
 # and its context, offscreen, GIF and PNG sizes, text far off the frame.
 mode13_test(test_misuse test_misuse.cpp)
 target_link_libraries(test_misuse PRIVATE mode13_platform GIF::GIF)
+# The library in units: strong types, scenes in units drawing the command line's frames,
+# models with their materials, misuse named, the data folder.
+mode13_test(test_units test_units.cpp)
+add_dependencies(test_units mode13 mode13_data)
 
 # Issue 13: the library as others use it. The consumer project (tests/consumer/) built
 # against a scratch install with find_package and with pkg-config; the Debian package built,

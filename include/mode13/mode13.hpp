@@ -1,18 +1,20 @@
 #pragma once
 // mode13/mode13.hpp — every public header of the engine in one include.
-//   mode13::core       fixed.hpp angle.hpp vec.hpp frame.hpp mesh.hpp quality.hpp raster.hpp
-//                      pipeline.hpp (the per-frame pipeline, integer only)
-//   mode13::load       mesh_data.hpp files.hpp obj.hpp materials.hpp shapes.hpp prepare.hpp
-//                      palette.hpp palette_effects.hpp ramp_spec.hpp live_palette.hpp
-//                      scene.hpp scene_file.hpp
+//   mode13::core       fixed.hpp angle.hpp vec.hpp frame.hpp aspect.hpp mesh.hpp quality.hpp
+//                      raster.hpp pipeline.hpp (the per-frame pipeline, integer only)
+//   mode13::load       units.hpp demo.hpp data.hpp (the library in units: models, scenes,
+//                      the renderer, the data folder); mesh_data.hpp files.hpp obj.hpp
+//                      materials.hpp shapes.hpp prepare.hpp palette.hpp palette_effects.hpp
+//                      ramp_spec.hpp live_palette.hpp scene.hpp scene_file.hpp
 //   mode13::io         image_io.hpp (PNG and raw frames)
 //   mode13::reference  reference.hpp error_metrics.hpp measure.hpp (double precision)
-//   mode13::platform   present.hpp platform/window.hpp platform/offscreen.hpp platform/gif.hpp
-//                      platform/overlay.hpp (absent from a build without the platform layer)
+//   mode13::platform   present.hpp platform/window.hpp platform/offscreen.hpp
+//                      platform/gif.hpp platform/overlay.hpp (absent from a build without the platform layer)
 // Link the targets whose headers you use; docs/guide.md describes each.
 #include "mode13/version.hpp"
 
 #include "mode13/angle.hpp"
+#include "mode13/aspect.hpp"
 #include "mode13/fixed.hpp"
 #include "mode13/frame.hpp"
 #include "mode13/mesh.hpp"
@@ -21,6 +23,8 @@
 #include "mode13/raster.hpp"
 #include "mode13/vec.hpp"
 
+#include "mode13/data.hpp"
+#include "mode13/demo.hpp"
 #include "mode13/files.hpp"
 #include "mode13/live_palette.hpp"
 #include "mode13/materials.hpp"
@@ -33,6 +37,7 @@
 #include "mode13/scene.hpp"
 #include "mode13/scene_file.hpp"
 #include "mode13/shapes.hpp"
+#include "mode13/units.hpp"
 
 #include "mode13/image_io.hpp"
 
