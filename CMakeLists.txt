@@ -101,7 +101,8 @@ if(MODE13_BUILD_PLATFORM)
   mode13_library(platform ${mode13_presenter_sources}
     src/platform/offscreen_osmesa.cpp
     src/platform/llvmpipe_timer.cpp
-    src/platform/gif.cpp)
+    src/platform/gif.cpp
+    src/platform/loop.cpp)
   target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
   list(APPEND mode13_exported platform)
 endif()

@@ -1,18 +1,18 @@
 // own_loop: your own main loop in the engine's window. Two objects move on paths (an OBJ
 // mesh and a built-in shape), a point light circles them, Enter switches flat and Gouraud
-// shading, and a line of text is drawn with the overlay's font. Escape or closing the
-// window ends it.
+// shading, and a line of text is drawn with the overlay's font. The loop runs at 70 frames
+// a second (mode 13h's rate), whatever the display's; Escape or closing the window ends it.
 //   own_loop MESH.obj [--frames N]     (--frames: end by itself after N frames)
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <memory>
-#include <string>
 
 #include <mode13/mode13.hpp>
 
 using namespace mode13;
+using namespace mode13::literals;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -21,14 +21,12 @@ int main(int argc, char** argv) {
   }
   const int frames = argc > 3 && std::strcmp(argv[2], "--frames") == 0 ? std::atoi(argv[3]) : -1;
 
-  // Initialise. Meshes are loaded once; LoadError names file:line when a file is bad.
-  Mesh obj, cube;
+  // Initialise. Models are loaded once, their materials mapped to the scene's palette;
+  // LoadError names file:line when a file is bad.
+  Scene scene;
   try {
-    Warnings warnings;
-    MeshData data = load_obj(argv[1], warnings);
-    fit_unit(data);  // centred, radius 1
-    obj = prepare_mesh(data);
-    cube = prepare_mesh(make_cube());
+    scene.add(load_mesh(argv[1], scene.palette), {-1.3_units, 0_units, -5_units});
+    scene.add(shape_model("cube"), {1.4_units, 0_units, -5.5_units}).ramp = 5;
   } catch (const LoadError& e) {
     std::fprintf(stderr, "own_loop: %s\n", e.what());
     return 1;
@@ -40,52 +38,43 @@ int main(int argc, char** argv) {
     return 1;
   }
   Presenter presenter(window->get_proc());  // GL: the window's context
-  const Palette palette = default_palette();
-  presenter.set_palette(palette);
+  presenter.set_palette(scene.palette);
+  platform::MainLoop loop(*window);  // 70 frames a second; Escape closes the window
+  Renderer renderer;                 // the frame, its depth buffer and scratch space
 
   Shading shading = Shading::Gouraud;
-  window->events.key = [&](platform::Key key, bool) {
-    if (key == platform::Key::Enter)
+  int drawn = 0;
+  const auto began = std::chrono::steady_clock::now();
+  while (drawn != frames && loop.next()) {
+    // Update: what the frame shows is a function of the clock's frame number alone.
+    if (loop.key_pressed(platform::Key::Enter)) {
       shading = shading == Shading::Gouraud ? Shading::Flat : Shading::Gouraud;
-    if (key == platform::Key::Escape) window->close();
-  };
-
-  auto frame = std::make_unique<Frame>();
-  auto depth = std::make_unique<DepthBuffer>();
-  Workspace work;
-  int i = 0;
-  for (; !window->should_close() && i != frames; ++i) {
-    // Update: positions in units (pos_from_units), angles in degrees (angle_from_degrees).
-    const double t = i / 60.0;  // seconds at 60 frames a second
-    SceneItem items[2] = {{&obj, {}}, {&cube, {}}};
-    items[0].params.position =
-        Vec3Pos{pos_from_units(-1.3 + 0.4 * std::sin(t)), pos_from_units(0.3 * std::cos(2 * t)),
-                pos_from_units(-5)};
-    items[0].params.yaw = angle_from_degrees(40 * t);
-    items[1].params.position =
-        Vec3Pos{pos_from_units(1.4), pos_from_units(0.8 * std::sin(1.5 * t)), pos_from_units(-5.5)};
-    items[1].params.pitch = angle_from_degrees(25 * t);
-    items[1].params.yaw = angle_from_degrees(60 * t);
-    items[1].params.ramp = 5;
-    for (SceneItem& item : items) {
-      item.params.shading = shading;
-      item.params.light.kind = LightKind::Point;  // circling the pair, above them
-      item.params.light.position = {pos_from_units(3 * std::cos(t)), pos_from_units(1.5),
-                                    pos_from_units(-5 + 3 * std::sin(t))};
+      std::printf("own_loop: shading %s\n", shading == Shading::Flat ? "flat" : "Gouraud");
     }
+    const double t = static_cast<double>(loop.frame()) * loop.step_seconds();  // seconds
+    Object& mesh = scene.objects[0];
+    mesh.place = {Units(-1.3 + 0.4 * std::sin(t)), Units(0.3 * std::cos(2 * t)), -5_units};
+    mesh.yaw = Degrees(40 * t);
+    Object& cube = scene.objects[1];
+    cube.place.y = Units(0.8 * std::sin(1.5 * t));
+    cube.pitch = Degrees(25 * t);
+    cube.yaw = Degrees(60 * t);
+    for (Object& o : scene.objects) o.shading = shading;
+    scene.light = point_light({Units(3 * std::cos(t)), 1.5_units, Units(-5 + 3 * std::sin(t))});
 
     // Draw: the scene into the index frame, text over it, the frame into the window.
-    render_scene(items, /*background=*/0, *frame, *depth, work);
-    platform::draw_text(*frame, 4, 4,
+    renderer.draw(scene);
+    platform::draw_text(renderer.frame(), 4, 4,
                         shading == Shading::Gouraud ? "Gouraud (Enter: flat)" : "flat (Enter: Gouraud)",
                         palette_index(0, 15), palette_index(0, 0));
     int width = 0, height = 0;
     window->framebuffer_size(width, height);
-    presenter.draw(*frame, width, height, Aspect::Display4x3);
+    presenter.draw(renderer.frame(), width, height, Aspect::Display4x3);
     window->swap_buffers();
-    window->poll_events();
+    ++drawn;
   }
-  // Close: the window and its context go with their objects (presenter first).
-  std::printf("own_loop: %d frames\n", i);
+  // Close: the window and its context go with their objects.
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  std::printf("own_loop: %d frames in %.2f s\n", drawn, seconds);
   return 0;
 }

@@ -6,7 +6,9 @@
 #       passes on the stored frame, which is `mode13 render`'s of the same scene, and fails
 #       (exit 1) on a copy with one byte changed
 #   check_examples.sh own_loop OWN_LOOP MESH.obj
-#       in an Xvfb of its own, the window loop ends by itself after --frames 30
+#       in an Xvfb of its own, the window loop ends by itself after --frames 35, no faster
+#       than 70 frames a second (the main loop's limiter: 35 frames take at least 34/70 s);
+#       Enter typed into the window (xdotool, when installed) switches it to flat shading
 set -euo pipefail
 example=${1:?usage: see the comment at the top}
 case $example in
@@ -32,9 +34,22 @@ case $example in
     echo "ci_check: passes the stored frame, fails a changed one" ;;
   own_loop)
     exe=$2 mesh=$3
-    out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" "$mesh" --frames 30)
+    out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" "$mesh" --frames 35)
     echo "$out"
-    [[ $out == *"own_loop: 30 frames"* ]] || { echo "FAIL: own_loop did not draw its 30 frames"; exit 1; }
+    [[ $out == *"own_loop: 35 frames in "* ]] || { echo "FAIL: own_loop did not draw its 35 frames"; exit 1; }
+    seconds=${out##*frames in }
+    seconds=${seconds% s}
+    awk -v s="$seconds" 'BEGIN { exit !(s >= 34 / 70) }' ||
+      { echo "FAIL: 35 frames in $seconds s, faster than 70 a second"; exit 1; }
+    if command -v xdotool >/dev/null; then
+      # shellcheck disable=SC2016
+      out=$(xvfb-run -a -s "-screen 0 1280x1024x24" bash -c '
+        "$0" "$1" --frames 210 & pid=$!
+        xdotool search --sync --name "^mode13: own loop$" sleep 0.5 key --window %1 Return >/dev/null
+        wait $pid' "$exe" "$mesh")
+      echo "$out"
+      [[ $out == *"own_loop: shading flat"* ]] || { echo "FAIL: Enter did not switch the shading"; exit 1; }
+    fi
     ;;
   *) echo "unknown example $example"; exit 2 ;;
 esac

@@ -362,5 +362,28 @@ TEST(DrawText, FarOffTheFrameDrawsNothingAndNeverOverflows) {
                                                    {"shadow 300"}));
 }
 
+TEST(FixedStep, CountsFramesAtTheRateAndDropsAStallsTime) {
+  platform::FixedStep clock;  // 70 a second
+  EXPECT_EQ(clock.rate(), 70);
+  const double t0 = 10, dt = 1.0 / 70;
+  EXPECT_EQ(clock.advance(t0), 1);
+  EXPECT_EQ(clock.frame(), 0);
+  EXPECT_EQ(clock.advance(t0), 0);
+  EXPECT_EQ(clock.advance(t0 + dt * 0.99), 0);
+  EXPECT_EQ(clock.advance(t0 + dt * 1.01), 1);
+  EXPECT_EQ(clock.frame(), 1);
+  EXPECT_EQ(clock.advance(t0 + dt * 5.5), 4);
+  EXPECT_EQ(clock.frame(), 5);
+  EXPECT_NEAR(clock.next_due(), t0 + 6 * dt, 1e-9);
+  // A stall of 90 s: at most 7 frames at once, and the pace goes on from there.
+  EXPECT_EQ(clock.advance(100), 7);
+  EXPECT_EQ(clock.frame(), 12);
+  EXPECT_EQ(clock.advance(100 + dt * 0.5), 0);
+  EXPECT_EQ(clock.advance(100 + dt * 1.01), 1);
+  EXPECT_TRUE(throws_naming<std::invalid_argument>([] { platform::FixedStep bad(0); }, {"rate_hz 0"}));
+  EXPECT_TRUE(throws_naming<std::invalid_argument>([] { platform::FixedStep bad(70, 0); }, {"max_steps 0"}));
+  EXPECT_THROW(clock.advance(NAN), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace mode13

@@ -8,7 +8,7 @@
 //                      ramp_spec.hpp live_palette.hpp scene.hpp scene_file.hpp
 //   mode13::io         image_io.hpp (PNG and raw frames)
 //   mode13::reference  reference.hpp error_metrics.hpp measure.hpp (double precision)
-//   mode13::platform   present.hpp platform/window.hpp platform/offscreen.hpp
+//   mode13::platform   present.hpp platform/window.hpp platform/loop.hpp platform/offscreen.hpp
 //                      platform/gif.hpp platform/overlay.hpp (absent from a build without the platform layer)
 // Link the targets whose headers you use; docs/guide.md describes each.
 #include "mode13/version.hpp"
@@ -47,6 +47,7 @@
 
 #if __has_include("mode13/present.hpp")
 #include "mode13/platform/gif.hpp"
+#include "mode13/platform/loop.hpp"
 #include "mode13/platform/offscreen.hpp"
 #include "mode13/platform/overlay.hpp"
 #include "mode13/platform/window.hpp"
