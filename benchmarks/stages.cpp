@@ -1,5 +1,5 @@
 // benchmarks/stages.cpp — the pipeline's stages one at a time, with Google Benchmark, on
-// the standard torus (DESIGN.md) at yaw 30, pitch 20: transform, cull, light, polygon setup,
+// the standard torus (docs/design.md) at yaw 30, pitch 20: transform, cull, light, polygon setup,
 // flat fill, Gouraud fill, clear, present (the frame expanded through the palette to RGB,
 // as a presenter or PNG writer does). Whole frames are `mode13 bench`'s job.
 #include <benchmark/benchmark.h>

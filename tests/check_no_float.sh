@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Disassembles the per-frame pipeline library and fails on any x87, SSE or AVX
-# floating-point instruction: the pipeline is integer-only (DESIGN.md).
+# floating-point instruction: the pipeline is integer-only (docs/design.md).
 set -euo pipefail
 lib=${1:?usage: check_no_float.sh libmode13_core.a}
 listing=$(objdump -d --no-show-raw-insn "$lib")

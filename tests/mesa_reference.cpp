@@ -68,7 +68,7 @@ void load_perspective(double fovy_degrees, double aspect, double near, double fa
   glLoadMatrixd(m);
 }
 
-// Vertex normals of DESIGN.md: the mean of the unit face normals of every polygon that uses
+// Vertex normals of docs/design.md: the mean of the unit face normals of every polygon that uses
 // the position, renormalised.
 std::vector<Vec3d> vertex_normals(const MeshData& mesh) {
   std::vector<Vec3d> sum(mesh.positions.size(), Vec3d{0, 0, 0});

@@ -2,7 +2,7 @@
 // tests/mesa_reference.hpp — an independent reference: the same scene drawn by Mesa's
 // fixed-function OpenGL through OSMesa (offscreen, no window, no libGL).
 //
-// CONVENTIONS (DESIGN.md, "Coordinates and camera" and "Lighting")
+// CONVENTIONS (docs/design.md, "Coordinates and camera" and "Lighting")
 //   Camera      glTranslated(0, 0, -distance); glRotated(pitch, 1,0,0);
 //               glRotated(yaw, 0,1,0); glRotated(roll, 0,0,1) — degrees; projection
 //               gluPerspective(60, 4/3, 0.05, 100) into a 320x200 viewport, built by hand.
@@ -34,7 +34,7 @@ struct MesaScene {
   // rotated by this many (>= 0) places before drawing (flat faces keep the seed's normal of the
   // unrotated first three corners).
   int fan_start = 0;
-  // GL interpolates the Gouraud colour perspective-correctly; DESIGN.md's Gouraud runs
+  // GL interpolates the Gouraud colour perspective-correctly; docs/design.md's Gouraud runs
   // linearly along the edges and spans on the screen. With screen_linear the harness reads
   // back GL's own modelview and projection matrices, applies them and the perspective
   // division itself, and hands GL each corner as (x/w, y/w, z/w, 1) with its normal turned

@@ -2,7 +2,7 @@
 // OpenGL through OSMesa (tests/mesa_reference.hpp), on meshes no one tuned for.
 //
 // First the harness itself is checked on an answer known in closed form (a square under
-// the DESIGN.md camera); then each mesh is drawn flat and Gouraud in several poses by both
+// the docs/design.md camera); then each mesh is drawn flat and Gouraud in several poses by both
 // renderers and compared pixel by pixel:
 //   coverage mismatch  pixels covered by exactly one of the two / pixels covered by either;
 //   shade error        |mode13 shade - Mesa's continuous shade| over pixels both cover:
@@ -44,7 +44,7 @@ constexpr double kMaxMeanShadeError = 0.35;
 constexpr double kMinWithinOneShade = 0.99;
 
 // ---------------------------------------------------------------------------------------
-// The DESIGN.md camera in double precision, for the harness's self-test.
+// The docs/design.md camera in double precision, for the harness's self-test.
 
 struct Pose {
   double yaw = 0, pitch = 0, roll = 0;  // degrees
@@ -110,7 +110,7 @@ TEST(MesaHarness, RendererIsOsmesa) {
 }
 
 // A square facing the camera (and then turned): the covered pixels are those whose centre
-// lies inside the projection of DESIGN.md (exactly, but for centres within 1/50 px of an
+// lies inside the projection of docs/design.md (exactly, but for centres within 1/50 px of an
 // edge, where Mesa's sub-pixel snapping decides), its covered rectangle is that of the
 // formulas to +-1 px, and the shade is ambient + 15 (R n).l.
 TEST(MesaHarness, SquareMatchesTheDesignCamera) {
@@ -125,7 +125,7 @@ TEST(MesaHarness, SquareMatchesTheDesignCamera) {
       {{30, 0, 0, 3}, {1, 0, 1}, 0},     // yaw turns +z towards +x
       {{0, 30, 0, 3}, {0, -1, 1}, 0},    // pitch turns +z towards -y
       {{0, 0, 40, 2.5}, {0, 0, 1}, 5},   // roll: the square's corners turn counter-clockwise
-      {{25, -20, 60, 4}, {-1, 1, 1}, 3},  // all three, in the order of DESIGN.md
+      {{25, -20, 60, 4}, {-1, 1, 1}, 3},  // all three, in the order of docs/design.md
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(::testing::Message() << "yaw " << c.pose.yaw << " pitch " << c.pose.pitch
@@ -264,7 +264,7 @@ TEST(MesaHarness, ScreenLinearKeepsCoverageAndLighting) {
 // Flat shading is defined per polygon, so both renderers must agree pixel for pixel (but
 // for rounding), and are compared as they are. Gouraud across a polygon of more than three
 // corners is not unique: mode13 interpolates along the edges and across each span
-// (DESIGN.md), GL fans the polygon from its first corner and interpolates each triangle
+// (docs/design.md), GL fans the polygon from its first corner and interpolates each triangle
 // perspective-correctly, and on a large polygon whose corners differ by several shades the
 // two part by more than a shade (a quad with corner shades 15, 5, 0, 5 is 6.25 at its
 // centre by spans, 7.5 or 5 by either diagonal). Which Gouraud check applies where:
@@ -282,7 +282,7 @@ TEST(MesaHarness, ScreenLinearKeepsCoverageAndLighting) {
 // Near-plane scenes (the camera 0.02 off the surface, so that the near plane z = -0.05
 // cuts polygons in view; both renderers clip in 3D) assert flat only. Their literal
 // Gouraud is printed "(info)": a polygon a few hundredths from the camera spans a large
-// range of depth, across which mode13's screen-linear Gouraud (DESIGN.md) and Mesa's
+// range of depth, across which mode13's screen-linear Gouraud (docs/design.md) and Mesa's
 // perspective-correct one part by design, and the triangulated and envelope checks cannot
 // run there (screen_linear needs every corner in front of the near plane).
 
@@ -442,7 +442,7 @@ MesaScene mesa_scene(const MeshData& mesh, bool gouraud, const Scene& s, bool sc
 }
 
 // The pose that puts the camera at the object-space point `eye`, looking at the object's
-// origin (which the transform of DESIGN.md always puts on the view axis), after turning the
+// origin (which the transform of docs/design.md always puts on the view axis), after turning the
 // object by `roll`: distance |eye|, and yaw and pitch that carry eye (rolled) onto +z.
 Pose camera_at(const Vec3d& eye, double roll) {
   Pose pose;

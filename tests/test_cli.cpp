@@ -139,7 +139,7 @@ TEST(Cli, TheAssetsDrawWhatTheBuiltInShapesDraw) {
   for (const std::string shape : {"torus", "sphere", "cube"}) {
     std::vector<std::string> from_file = {"render", "--mesh", "assets/" + shape + ".obj",
                                           "--yaw", "33", "--pitch", "21", "--indices", dir / "a.raw"};
-    if (shape == "torus") from_file.push_back("--no-fit");  // DESIGN.md's size, not fitted
+    if (shape == "torus") from_file.push_back("--no-fit");  // docs/design.md's size, not fitted
     ASSERT_EQ(run_mode13(from_file).status, 0) << shape;
     ASSERT_EQ(run_mode13({"render", "--shape", shape, "--yaw", "33", "--pitch", "21",
                           "--indices", dir / "b.raw"}).status, 0);

@@ -1,4 +1,4 @@
-// The front end: projection against DESIGN.md's formulas, culling, the shade formula and
+// The front end: projection against docs/design.md's formulas, culling, the shade formula and
 // its clamps, near-plane and guard-band clipping against ray casting, and the depth test
 // being unnecessary for closed convex meshes.
 #include <gtest/gtest.h>
@@ -303,7 +303,7 @@ TEST(Pipeline, TheFanRuleDrawsTheSamePixelsAsEdgeAndSpan) {
         differ += fan.frame->pixels[k] != edge_span.frame->pixels[k];
       }
       // (The cube's faces are single large quads whose corner shades are far from a plane:
-      // there the two rules differ by more than a level, as DESIGN.md allows.)
+      // there the two rules differ by more than a level, as docs/design.md allows.)
       if (std::string(shape) != "cube") {
         EXPECT_LE(far * 1000, drawn * 3) << shape << " pose " << i;
       }

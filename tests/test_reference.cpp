@@ -4,7 +4,7 @@
 // tight: Mesa snaps corners to its sub-pixel grid and interpolates in float, nothing more.
 //   flat      the mesh as it is.
 //   Gouraud   the mesh cut into triangles, Mesa made screen-linear (MesaScene::screen_linear):
-//             on a triangle every interpolation rule is the same plane, so DESIGN.md's
+//             on a triangle every interpolation rule is the same plane, so docs/design.md's
 //             edges-and-spans and GL's must agree.
 // Printed figures: coverage mismatch and shade error mean / p99 / max over pixels both cover.
 #include <gtest/gtest.h>

@@ -12,7 +12,7 @@
 //   Error   sin_fine: table rounding 2^-21, interpolation (2 pi / 4096)^2 / 8 = 2.9e-7 and
 //           the lookup's own rounding 2^-21: |error| <= 1.25e-6 (0.005 Q12 units). sin
 //           (Q12) adds its rounding: |error| <= 0.51 Q12 units against 4096 sin(x).
-//           tests/test_angle.cpp holds both bounds.
+//           The test suite holds both bounds (docs/development.md).
 #include <array>
 #include <cstdint>
 

@@ -1,5 +1,5 @@
 #pragma once
-// mode13/materials.hpp — an OBJ file's materials to the palette's ramps (DESIGN.md, Palette
+// mode13/materials.hpp — an OBJ file's materials to the palette's ramps (docs/design.md, Palette
 // and frame). Load time only: floating point is allowed.
 //
 // CONVENTIONS

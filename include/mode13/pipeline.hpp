@@ -194,8 +194,8 @@ Vec3Q12 lighting_normal(const Mat3& r, Vec3Q12 n, NormalMode mode);
 // LightMode::Auto with the point light at least auto_light_distance(mesh) from the object's
 // centre (as carried into the normals' space). Then, and only then, is the one vector within
 // half a shade of the per-position one at every position and polygon centroid of the
-// object (docs/architecture.md, "The light's Auto bound"); otherwise Auto takes it per position (Gouraud) or
-// per polygon centroid (flat), as LightMode::PerVertex does.
+// object (docs/architecture.md, "The light's Auto bound"); otherwise Auto takes it per
+// position (Gouraud) or per polygon centroid (flat), as LightMode::PerVertex does.
 bool light_per_object(const Mesh& mesh, const DrawParams& params);
 
 // LightMode::Auto's least light distance for one vector per object, the mesh's pos_bits:

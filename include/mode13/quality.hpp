@@ -22,13 +22,14 @@
 //                   polygon), Auto (default) as PerVertex unless the light is so far from
 //                   the object (distance >= kAutoLightRatio x its radius, with margins) that
 //                   the per-object vector is provably within half a shade of the per-position
-//                   one everywhere on it: then as PerObject (light.cpp, auto_per_object).
+//                   one everywhere on it: then as PerObject (docs/architecture.md, "The
+//                   light's Auto bound").
 //                   A sun is the same vector everywhere, so it ignores this.
 //   normal_mode     LightInObjectSpace: the light is turned into object space by R^T and no
 //                   normal is rotated (default). RotateNormals: each normal is turned into
 //                   view space by R (Q12, rounded). RotateAndRenormalize: and rescaled to
 //                   length 4096.
-//   gouraud_rule    how Gouraud shades a polygon of more than three corners (DESIGN.md):
+//   gouraud_rule    how Gouraud shades a polygon of more than three corners (docs/design.md):
 //                   Fan (default), GL's fan of triangles from the first corner, each shaded by
 //                   the plane through its corners' shades; EdgeAndSpan, the seed's rule, the
 //                   shade stepped along the edges and then across each span (the engine's
@@ -53,7 +54,8 @@ enum class LightMode : uint8_t { PerObject, PerPolygon, PerVertex, Auto };
 
 // LightMode::Auto takes one vector per object when the light is at least this many object
 // radii (widened for rounding) from the object's centre: 15 x 1.0002 / 32 < 0.47 shade of
-// geometry, and the rest of half a shade for rounding (light.cpp).
+// geometry, and the rest of half a shade for rounding (docs/architecture.md, "The light's
+// Auto bound").
 inline constexpr int kAutoLightRatio = 32;
 enum class NormalMode : uint8_t { LightInObjectSpace, RotateNormals, RotateAndRenormalize };
 enum class GouraudRule : uint8_t { Fan, EdgeAndSpan };

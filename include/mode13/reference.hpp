@@ -1,8 +1,8 @@
 #pragma once
-// mode13/reference.hpp — the yardstick: DESIGN.md's renderer in double precision (library
+// mode13/reference.hpp — the yardstick: docs/design.md's renderer in double precision (library
 // mode13_reference, outside the integer core; floating point throughout).
 //
-// CONVENTIONS (DESIGN.md, made exact)
+// CONVENTIONS (docs/design.md, made exact)
 //   Transform   v_view = T(0, 0, -distance) Rx(pitch) Ry(yaw) Rz(roll) v, in double, from
 //               the double mesh (no fixed-point positions, no sine table).
 //   Projection  x_s = 160 + f_x x / -z, y_s = 100 - f_y y / -z, f_y = 100 / tan 30 deg,
@@ -17,7 +17,7 @@
 //               shading model can do, against which Quality::light_mode is measured.
 //   Shade       ambient + 15 max(0, n.l), clamped to 15, kept continuous (never rounded);
 //               Gouraud: at each corner, then interpolated along the edges to the row's pixel
-//               centre and across the span (DESIGN.md; not GL's perspective-correct fan).
+//               centre and across the span (docs/design.md; not GL's perspective-correct fan).
 //   Coverage    a pixel is covered when its centre (i + 1/2, j + 1/2) is inside the projected
 //               polygon by exact edge functions; a centre exactly on an edge belongs to a
 //               left edge (running down the screen in corner order) or a top edge (running

@@ -1,5 +1,5 @@
 #pragma once
-// mode13/scene.hpp — the scene options of the command line (DESIGN.md), in the user's units
+// mode13/scene.hpp — the scene options of the command line (docs/design.md), in the user's units
 // (degrees, doubles), and their conversion to the pipeline's DrawParams. Load time only.
 #include <optional>
 #include <string>
@@ -42,7 +42,7 @@ struct SceneOptions {
   int pos_bits = kPosBits;        // the mesh's position fraction bits (PrepareOptions)
 };
 
-// The spin animation of DESIGN.md: frame i is at yaw + 0.7 i and pitch + 0.45 i degrees.
+// The spin animation of docs/design.md: frame i is at yaw + 0.7 i and pitch + 0.45 i degrees.
 inline constexpr double kSpinYawPerFrame = 0.7;
 inline constexpr double kSpinPitchPerFrame = 0.45;
 

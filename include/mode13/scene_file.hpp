@@ -3,7 +3,7 @@
 // background, in TOML (docs/scenes.md). Load time only: floating point is allowed.
 //
 // CONVENTIONS
-//   The camera is DESIGN.md's: at the origin looking down -z, x right, y up. Positions are
+//   The camera is docs/design.md's: at the origin looking down -z, x right, y up. Positions are
 //   the objects' centres in view space, in units; angles are degrees, the spin in degrees
 //   per frame: frame i of an object is at angles + i * spin (yaw, pitch, roll).
 //   Mesh and palette paths are relative to the scene file's folder.

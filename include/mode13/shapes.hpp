@@ -8,8 +8,8 @@
 //   sphere  a UV sphere of radius 1 about the y axis: 32 segments x 16 rings, triangles at
 //           the two poles, quads elsewhere.
 //   cube    corners at (+-1, +-1, +-1) / sqrt(3): the farthest vertex is at distance 1.
-// The sphere and cube are already fitted (DESIGN.md), so `--mesh assets/sphere.obj` draws
-// exactly what `--shape sphere` does. The torus keeps the size DESIGN.md gives it, which
+// The sphere and cube are already fitted (docs/design.md), so `--mesh assets/sphere.obj` draws
+// exactly what `--shape sphere` does. The torus keeps the size docs/design.md gives it, which
 // fitting would change (its farthest vertex is at 1.4): `--mesh assets/torus.obj --no-fit`
 // is the same as `--shape torus`.
 #include <string_view>

@@ -4,11 +4,11 @@
 // CONVENTIONS
 //   Positions  Vec3Pos: signed 32-bit components with kPosBits = 16 fraction bits
 //              (kPosOne = 1.0), object and view space alike. View space: x right, y up,
-//              camera at the origin looking down -z (DESIGN.md). A mesh of radius 1 at
+//              camera at the origin looking down -z (docs/design.md). A mesh of radius 1 at
 //              distance 2..10 keeps 16 bits below a unit: 1/65536 of a unit is 1/600 of a
 //              pixel at distance 2. |component| <= kMaxCoord (enforced at the scene
 //              boundary) keeps every product of the pipeline inside 64 bits and every
-//              screen coordinate inside 31 bits (see pipeline.cpp).
+//              screen coordinate inside 31 bits (docs/limits.md).
 //   Unit       Vec3Q12: Q12 components, length 4096 (1.0) within a few units.
 //   Mat3       Q12 entries, row-major: v' = M v.
 #include <cstdint>
@@ -43,7 +43,7 @@ struct Mat3 {
 };
 
 // R = Rx(pitch) * Ry(yaw) * Rz(roll), right-hand rule about each axis (glRotate's order in
-// DESIGN.md). Each entry is one product of table sines and cosines rounded once.
+// docs/design.md). Each entry is one product of table sines and cosines rounded once.
 // sine_bits reads the sine table at that many bits of entries per turn (Quality).
 Mat3 rotation(Angle pitch, Angle yaw, Angle roll, int sine_bits = kSineTableBits);
 

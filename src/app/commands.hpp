@@ -32,7 +32,7 @@ std::string data_dir();
 // exit 1; options that cannot be used together (std::invalid_argument) exit 2.
 int run_reporting(const std::string& command, const std::function<int()>& body);
 
-// The scene options of DESIGN.md, shared by every subcommand that draws.
+// The scene options of docs/design.md, shared by every subcommand that draws.
 void add_scene_options(CLI::App& command, SceneOptions& options);
 
 // --scene FILE.toml (scene_file.hpp), excluding every option of add_scene_options (call it
@@ -105,7 +105,7 @@ Command add_demo_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_palette_command(CLI::App& app);
 
-// The spin's pace in real time: the demo advances this many spin frames (DESIGN.md) a
+// The spin's pace in real time: the demo advances this many spin frames (docs/design.md) a
 // second, and a captured GIF shows each frame for 1/50 s, so both turn at the same speed.
 inline constexpr int kSpinFramesPerSecond = 50;
 inline constexpr int kGifDelayCs = 100 / kSpinFramesPerSecond;

@@ -4,7 +4,7 @@
 //
 // Per frame the app turns degrees into the pipeline's DrawParams (draw_params, load-level
 // code with doubles) and the integer core draws; the spin follows the clock, not the frame
-// count: kSpinFramesPerSecond spin frames (DESIGN.md's 0.7 and 0.45 degrees) a second.
+// count: kSpinFramesPerSecond spin frames (docs/design.md's 0.7 and 0.45 degrees) a second.
 //
 // With a scene file (--scene) it shows the file through FrameSource: the light, ambient,
 // drag and F (shading) apply to every object; shapes (1-3) and OBJ drop are off.

@@ -6,11 +6,11 @@
 // CONVENTIONS
 //   One thread: LP_NUM_THREADS=0 is set before the context is made (llvmpipe reads it then),
 //   so rasterisation runs on the calling thread as mode13's does.
-//   Scene: DESIGN.md's camera (glTranslate(0,0,-distance), glRotate pitch, yaw, roll;
+//   Scene: docs/design.md's camera (glTranslate(0,0,-distance), glRotate pitch, yaw, roll;
 //   gluPerspective(60, 4/3, 0.05, 100) in a 320x200 viewport), back faces culled, a depth
 //   test, one light (a sun: w = 0; a point light: w = 1, GL's own per-vertex vector),
 //   ambient/15 as the light model's ambient. Gouraud draws shared vertices with the
-//   DESIGN.md vertex normals, flat draws each polygon's corners with its face normal
+//   docs/design.md vertex normals, flat draws each polygon's corners with its face normal
 //   (GL_FLAT). Polygons go as triangle fans in one vertex buffer and one index buffer.
 //   GL comes from OSMesaGetProcAddress (offscreen.hpp): the executable links no libGL.
 #include <memory>

@@ -59,7 +59,7 @@ ReferenceScene Yardstick::reference_scene(const Vec3d& pose, bool fan) const {
 }
 
 // The reference of pose i under the setting's Gouraud rule: each rule is measured against
-// its own exact version (DESIGN.md: both are valid Gouraud; the two agree on triangles).
+// its own exact version (docs/design.md: both are valid Gouraud; the two agree on triangles).
 const ReferenceFrame& Yardstick::reference(size_t pose, GouraudRule rule) {
   if (rule == GouraudRule::EdgeAndSpan || scene_.shading != Shading::Gouraud) return reference_[pose];
   if (reference_fan_.empty()) {

@@ -1,4 +1,4 @@
-// The double-precision reference renderer (reference.hpp): DESIGN.md without fixed point.
+// The double-precision reference renderer (reference.hpp): docs/design.md without fixed point.
 #include "mode13/reference.hpp"
 
 #include <algorithm>
@@ -184,7 +184,7 @@ ReferenceFrame render_reference(const ReferenceScene& scene) {
     const int col_end = std::min(kFrameWidth, static_cast<int>(std::ceil(right + 0.5)));
     for (int row = row_begin; row < row_end; ++row) {
       const double yc = row + 0.5;
-      // DESIGN.md's Gouraud: the shade along the left and right edges at this row's centre.
+      // docs/design.md's Gouraud: the shade along the left and right edges at this row's centre.
       double xl = 0, sl = 0, xr = 0, sr = 0;
       bool have_left = false, have_right = false;
       if (gouraud) {
