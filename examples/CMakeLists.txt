@@ -1,9 +1,18 @@
-# The examples: one file, one idea each (raylib's examples). Built by the default build, run
-# by the test suite (tests/CMakeLists.txt). A program of your own links the same targets
-# from an installed mode13: find_package(mode13) and mode13::io, mode13::platform, ...
+# The examples: one file, one idea each (raylib's examples). Built by mode13's own build and
+# run by its test suite (tests/CMakeLists.txt); installed with mode13-dev in
+# share/doc/mode13-dev/examples, where this file builds them against the installed package:
+#   cmake -S /usr/share/doc/mode13-dev/examples -B build && cmake --build build
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.25)
+  project(mode13_examples LANGUAGES CXX)
+  find_package(mode13 0.1 REQUIRED)
+endif()
+
 function(mode13_example name)
   add_executable(${name} ${name}.cpp)
-  mode13_target_defaults(${name})
+  if(COMMAND mode13_target_defaults)  # inside mode13's build: its warnings
+    mode13_target_defaults(${name})
+  endif()
   target_link_libraries(${name} PRIVATE ${ARGN})
 endfunction()
 

@@ -28,9 +28,20 @@ std::string find_data_path(const char* configured, std::string_view name);
 #if defined(MODE13_DATA_DIR)
 constexpr const char* kConfiguredDataDir = MODE13_DATA_DIR;
 #elif defined(MODE13_DATA_DIR_PATH)
+// The words are macro-expanded on the way: the GNU dialects' own `linux`, `unix` and `i386`
+// (a Debian path holds x86_64-linux-gnu) are set aside meanwhile.
 #define MODE13_STRINGIFY_PATH(...) #__VA_ARGS__
 #define MODE13_EXPAND_PATH(...) MODE13_STRINGIFY_PATH(__VA_ARGS__)
+#pragma push_macro("linux")
+#pragma push_macro("unix")
+#pragma push_macro("i386")
+#undef linux
+#undef unix
+#undef i386
 constexpr const char* kConfiguredDataDir = MODE13_EXPAND_PATH(MODE13_DATA_DIR_PATH);
+#pragma pop_macro("i386")
+#pragma pop_macro("unix")
+#pragma pop_macro("linux")
 #else
 constexpr const char* kConfiguredDataDir = "";
 #endif

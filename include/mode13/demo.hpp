@@ -17,6 +17,7 @@
 //             out of range — an ambient, a ramp, a background index, a place too far, a
 //             point light at an object's centre, an object without a model — is
 //             std::invalid_argument naming the object ("object 2: ...") and the value.
+#include <deque>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -55,7 +56,7 @@ class Model {
   // What loading warned about (file:line each): polygons split, dropped or reversed.
   const Warnings& warnings() const;
 
-  struct Data;  // what copies share (demo.cpp)
+  struct Data;  // what copies share
 
  private:
   explicit Model(std::shared_ptr<const Data> data) : data_(std::move(data)) {}
@@ -96,9 +97,10 @@ struct Scene {
   SceneLight light = sun(-1, 1, 1);
   int ambient = 3;     // 0..15
   int background = 0;  // 0..255, a palette index
-  std::vector<Object> objects;
+  std::deque<Object> objects;  // a deque: adding one keeps every reference to the others
 
-  // Appends an object and returns it, to set its angles or ramp.
+  // Appends an object and returns it, to set its angles or ramp (the reference stays good
+  // while the object is in the scene).
   Object& add(Model model, Position place);
 };
 
