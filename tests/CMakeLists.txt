@@ -89,6 +89,13 @@ target_link_libraries(test_materials PRIVATE mode13_reference)
 # and its context, offscreen, GIF and PNG sizes, text far off the frame.
 mode13_test(test_misuse test_misuse.cpp)
 target_link_libraries(test_misuse PRIVATE mode13_platform GIF::GIF)
+find_program(MODE13_XVFB_RUN xvfb-run)
+if(MODE13_XVFB_RUN)
+  add_test(NAME window_presenter_lifetime
+           COMMAND ${MODE13_XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:test_misuse>
+                   --gtest_filter=WindowContext.*)
+  set_tests_properties(window_presenter_lifetime PROPERTIES FAIL_REGULAR_EXPRESSION "SKIPPED")
+endif()
 # The library in units: strong types, scenes in units drawing the command line's frames,
 # models with their materials, misuse named, the data folder.
 mode13_test(test_units test_units.cpp)

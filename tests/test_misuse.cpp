@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <climits>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -202,6 +203,26 @@ TEST(PresenterContext, DrawingAfterTheTargetIsGoneThrowsAndTheDestructorIsSafe) 
   SUCCEED();
 }
 
+// The same for the window (run with a display by the ctest entry window_presenter_lifetime,
+// under xvfb-run; skipped without one): destroying the window before the Presenter was a
+// SIGSEGV through a freed GL pointer.
+TEST(WindowContext, DrawingAfterTheWindowIsGoneThrowsAndTheDestructorIsSafe) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no display";
+  std::string no_display;
+  auto window = platform::Window::open("mode13: lifetime", 640, 480, no_display);
+  ASSERT_NE(window, nullptr) << no_display;
+  auto presenter = std::make_unique<Presenter>(window->get_proc());
+  auto frame = std::make_unique<Frame>();
+  int width = 0, height = 0;
+  window->framebuffer_size(width, height);
+  presenter->draw(*frame, width, height, Aspect::Display4x3);
+  window.reset();
+  EXPECT_TRUE(throws_naming<std::logic_error>([&] { presenter->draw(*frame, width, height, Aspect::Display4x3); },
+                                              {"Presenter::draw", "window was destroyed"}));
+  presenter.reset();
+  SUCCEED();
+}
+
 TEST(PresenterContext, AContextNotCurrentThrowsUntilMadeCurrentAgain) {
   platform::Offscreen a(320, 200);
   Presenter presenter(a.get_proc());
@@ -240,6 +261,9 @@ TEST(Offscreen, SizesOutsideTheRangeThrowNamingTheSide) {
   EXPECT_TRUE(throws_naming<std::invalid_argument>([] { platform::Offscreen bad(10, 0); }, {"height 0"}));
   EXPECT_TRUE(throws_naming<std::invalid_argument>([] { platform::Offscreen bad(10, 10, 33); },
                                                    {"depth_bits 33"}));
+  std::string no_display;  // refused before any display is asked for
+  EXPECT_TRUE(throws_naming<std::invalid_argument>(
+      [&] { platform::Window::open("bad", -5, 10, no_display); }, {"Window::open", "width -5"}));
 }
 
 // The GIF at `path`, decoded; its frames' indices and sizes.

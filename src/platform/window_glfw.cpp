@@ -12,6 +12,7 @@
 #include <cctype>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "mode13/platform/window.hpp"
 
@@ -85,6 +86,10 @@ Window::Window() : impl_(std::make_unique<Impl>()) {}
 
 std::unique_ptr<Window> Window::open(const std::string& title, int width, int height,
                                      std::string& error) {
+  for (const auto& [name, value] : {std::pair{"width", width}, std::pair{"height", height}})
+    if (value < 1 || value > kMaxImageSide)
+      throw std::invalid_argument("Window::open: " + std::string(name) + " " + std::to_string(value) +
+                                  " is outside 1.." + std::to_string(kMaxImageSide));
   glfwSetErrorCallback(on_error);
   if (!glfwInit()) {
     error = g_last_error.empty() ? "no display" : g_last_error;

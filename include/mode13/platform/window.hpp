@@ -42,7 +42,7 @@ class Window {
  public:
   // Opens a window of about width x height (shrunk to fit the screen), its context current
   // on this thread. Returns null with `error` set when there is no display to open it on.
-  // Throws GlError for anything else.
+  // std::invalid_argument for a side outside 1..kMaxImageSide; GlError for anything else.
   static std::unique_ptr<Window> open(const std::string& title, int width, int height,
                                       std::string& error);
   ~Window();
