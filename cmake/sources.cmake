@@ -12,6 +12,9 @@ set(mode13_core_sources
   src/core/checks.cpp
   src/core/scene.cpp)
 set(mode13_load_sources
+  src/load/units.cpp
+  src/load/demo.cpp
+  src/load/data_dir.cpp
   src/load/files.cpp
   src/load/obj.cpp
   src/load/clean.cpp
@@ -23,10 +26,7 @@ set(mode13_load_sources
   src/load/live_palette.cpp
   src/load/scene.cpp
   src/load/scene_file.cpp
-  src/load/materials.cpp
-  src/load/units.cpp
-  src/load/demo.cpp
-  src/load/data_dir.cpp)
+  src/load/materials.cpp)
 # A frame to PNG and raw indices, over each build's own write_png_rgb.
 set(mode13_frame_file_sources src/io/frame_files.cpp)
 set(mode13_reference_sources
