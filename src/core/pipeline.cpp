@@ -105,7 +105,6 @@ bool uses_depth_test(const Mesh& mesh, const DrawParams& params) {
 DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
                     DepthBuffer& depth, Workspace& work) {
   work.thread.claim("draw_mesh");
-  assert(detail::mesh_is_valid(mesh));
   // check_draw_params: in object_bounds.
   // An object whose bounding sphere is inside every clip plane needs no clip test (the
   // standard torus, most objects); the frame and the stats are the same either way.
@@ -270,15 +269,6 @@ template <bool kLazy, bool kObjectSpace>
 #endif
 
 }  // namespace
-
-bool mesh_is_valid(const Mesh& mesh) {
-  try {
-    check_mesh(mesh);
-    return true;
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
-}
 
 DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& frame,
                             DepthBuffer& depth, Workspace& work, bool all_inside,

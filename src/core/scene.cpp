@@ -52,7 +52,6 @@ DrawStats render_scene(std::span<const SceneItem> items, uint8_t background, Fra
   work.thread.claim("render_scene");
   for (const SceneItem& item : items) {
     if (item.mesh == nullptr) throw std::invalid_argument("SceneItem: no mesh");
-    assert(detail::mesh_is_valid(*item.mesh));
     check_draw_params(*item.mesh, item.params);
   }
   const bool skip_clear = skips.background && work.last_frame_covered;

@@ -273,9 +273,6 @@ int clip_against(int plane, const ClipVertex* in, int count, ClipVertex* out, co
 
 // --- pipeline.cpp
 
-// check_mesh as a bool, for assert.
-bool mesh_is_valid(const Mesh& mesh);
-
 // draw_mesh; with all_inside (object_bounds is Inside) the per-position clip tests are
 // skipped, since every one would find the position inside; with a cache, the Gouraud shades
 // are kept there and reused while their key holds (SceneSkips::relight).
