@@ -10,7 +10,8 @@ set(mode13_core_sources
   src/core/raster.cpp
   src/core/pipeline.cpp
   src/core/checks.cpp
-  src/core/scene.cpp)
+  src/core/scene.cpp
+  src/core/track.cpp)
 set(mode13_load_sources
   src/load/units.cpp
   src/load/demo.cpp
@@ -26,6 +27,10 @@ set(mode13_load_sources
   src/load/live_palette.cpp
   src/load/scene.cpp
   src/load/scene_file.cpp
+  src/load/timeline.cpp
+  src/load/rocket.cpp
+  src/load/toml_support.cpp
+  src/load/warnings.cpp
   src/load/materials.cpp)
 # A frame to PNG and raw indices, over each build's own write_png_rgb.
 set(mode13_frame_file_sources src/io/frame_files.cpp)

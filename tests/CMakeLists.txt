@@ -22,13 +22,14 @@ endfunction()
 
 mode13_test(test_core test_fixed.cpp test_angle.cpp test_vec.cpp test_raster.cpp
             test_pipeline.cpp test_library.cpp)
-mode13_test(test_load test_obj.cpp test_prepare.cpp test_shapes.cpp)
-mode13_test(test_palette_io test_palette.cpp test_image_io.cpp)
+mode13_test(test_load test_obj.cpp test_prepare.cpp test_shapes.cpp test_hostile_load.cpp)
+target_include_directories(test_load PRIVATE ${PROJECT_SOURCE_DIR}/src/load)  # toml_support.hpp
+mode13_test(test_palette_io test_palette.cpp test_image_io.cpp test_files.cpp)
 # Issue 6: numerical stress (guarded frames, limits, grazing, slivers, 10^6 frames), and
 # the fuzzers' corpora and crash regressions replayed through the fuzz targets' bodies.
 mode13_test(test_stress test_stress.cpp test_fuzz_corpus.cpp ${PROJECT_SOURCE_DIR}/fuzz/targets.cpp)
 target_include_directories(test_stress PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
-mode13_test(test_cli test_cli.cpp test_cli_hostile.cpp test_golden.cpp)
+mode13_test(test_cli test_cli.cpp test_cli_hostile.cpp test_cli_hostile_load.cpp test_golden.cpp)
 add_dependencies(test_cli mode13)
 
 # Accuracy against Mesa's fixed-function renderer through OSMesa. Links OSMesa only, never
@@ -76,7 +77,7 @@ add_dependencies(test_ramp_spec mode13)
 # Issue 7: scene files (parsing, messages), frames of several objects sharing one depth
 # buffer, and `mode13 render --scene` end to end against `mode13 render`; the light skips
 # (LightMode::Auto's bound, SceneSkips::relight).
-mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp)
+mode13_test(test_scene test_scene_file.cpp test_light_skips.cpp test_timeline.cpp)
 add_dependencies(test_scene mode13)
 
 # Issue 12: colour per polygon — materials to ramps, palettes from a model's materials, and

@@ -36,6 +36,14 @@ inline double length(const Vec3d& a) { return std::sqrt(dot(a, a)); }
 // comfortably inside 32 bits and memory. files.hpp derives its file size limits from them.
 inline constexpr size_t kMaxPositions = 1'000'000;
 inline constexpr size_t kMaxPolygons = 1'000'000;
+// What a file may hold besides, checked as it is read so that no file within its size limit
+// takes more memory or time than these allow (docs/limits.md): the corners of all polygons
+// together; the corners of one face (more are dropped with a warning: splitting a non-convex
+// face is quadratic in its corners); the materials of all libraries and the libraries.
+inline constexpr size_t kMaxCorners = 16 * kMaxPolygons;
+inline constexpr size_t kMaxFaceCorners = 4096;
+inline constexpr size_t kMaxMaterials = 16384;
+inline constexpr size_t kMaxMaterialLibraries = 64;
 
 inline constexpr int32_t kNoMaterial = -1;
 
@@ -68,6 +76,13 @@ struct LoadError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What loading repaired or could not use, one line each ("file:line: what"), in order.
 using Warnings = std::vector<std::string>;
+
+// The warnings as a user is shown them: of each kind in each file (the same text but for
+// its line, numbers and `quoted` names) the first kShownWarnings, then one line saying how
+// many more there are and on which lines. Each warning as it is where its kind has no more.
+inline constexpr size_t kShownWarnings = 3;
+Warnings grouped_warnings(const Warnings& warnings);
 
 }  // namespace mode13

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string_view>
 
 #include "mode13/platform/gif.hpp"
 #include "mode13/platform/offscreen.hpp"
@@ -27,12 +28,23 @@ bool ends_with_gif(const std::string& path) {
 // The presenter's exact-scaling limit (presenter_gl.cpp).
 constexpr int kMaxCaptureSide = 4096;
 
+// One side of a size: decimal digits only (no sign, space or exponent), at most five of
+// them, so that no value can wrap; 1..kMaxCaptureSide.
+bool parse_side(std::string_view text, int& side) {
+  if (text.empty() || text.size() > 5) return false;
+  side = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return false;
+    side = side * 10 + (c - '0');
+  }
+  return side >= 1 && side <= kMaxCaptureSide;
+}
+
 // "WxH" with 1 <= W, H <= kMaxCaptureSide.
 bool parse_size(const std::string& text, int& width, int& height) {
-  char x = 0;
-  char rest = 0;
-  return std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) == 3 && x == 'x' &&
-         width >= 1 && height >= 1 && width <= kMaxCaptureSide && height <= kMaxCaptureSide;
+  const size_t x = text.find('x');
+  return x != std::string::npos && parse_side(std::string_view(text).substr(0, x), width) &&
+         parse_side(std::string_view(text).substr(x + 1), height);
 }
 
 long median(std::vector<double> values) {
@@ -48,6 +60,48 @@ std::string frame_name(int i) {
 
 }  // namespace
 
+// `capture --demo`: the demo at `fps` frames a second (frame k shows the demo's frame
+// k * rate / fps), each drawn, presented or reused as DemoPlayer::show says.
+void capture_demo(const std::string& path, const std::string& out, int width, int height, Aspect aspect, int fps,
+                  bool explain) {
+  Warnings warnings;
+  DemoPlayer player(path, warnings);
+  print_warnings(warnings);
+  const Demo& demo = player.demo();
+  const bool gif = ends_with_gif(out);
+  if (fps == 0) fps = gif ? 25 : demo.clock.rate;
+  platform::Offscreen target(width, height);
+  Presenter presenter(target.get_proc());
+  if (gif) presenter.set_palette(index_palette());  // a GIF takes the indices, each frame its palette
+  std::unique_ptr<platform::GifWriter> writer;
+  if (gif) writer = std::make_unique<platform::GifWriter>(width, height, player.palette(), 100 / fps);
+  OutputFiles outputs;
+  if (!gif) outputs.make_folder(out);
+  const int64_t count = (demo.frames * fps + demo.clock.rate - 1) / demo.clock.rate;
+  std::vector<uint8_t> indices(static_cast<size_t>(width) * height);
+  RgbImage image;
+  for (int64_t k = 0; k < count; ++k) {
+    const DemoPlayer::Step step = player.show(k * demo.clock.rate / fps);
+    if (k == 0 || step != DemoPlayer::Step::Skipped) {
+      if (!gif) presenter.set_palette(player.palette());
+      presenter.draw(player.frame(), width, height, aspect);
+      presenter.finish();
+      image = presenter.read_rgb(width, height);
+    }
+    if (gif) {
+      for (size_t p = 0; p < indices.size(); ++p) indices[p] = image.rgb[3 * p];
+      writer->add_frame(indices, player.palette());
+    } else {
+      outputs.add((std::filesystem::path(out) / frame_name(static_cast<int>(k))).string(),
+                  encode_png_rgb(image.rgb.data(), width, height));
+    }
+  }
+  if (gif) writer->write(out);
+  outputs.commit();
+  if (explain) std::cout << player.explain();
+  std::cout << "wrote " << count << (count == 1 ? " frame" : " frames") << " to " << out << '\n';
+}
+
 Command add_capture_command(CLI::App& app) {
   struct State {
     SceneOptions scene;
@@ -58,6 +112,8 @@ Command add_capture_command(CLI::App& app) {
     Aspect aspect = Aspect::Display4x3;
     bool timing = false;
     SkipOptions skips;
+    std::string demo;
+    int fps = 0;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand(
@@ -67,7 +123,8 @@ Command add_capture_command(CLI::App& app) {
   c->add_option("--frames", state->frames, "frames of the spin (default: 1)")
       ->check(CLI::Range(1, 100000));
   c->add_option("--out", state->out, "FILE.gif for one animated GIF, else a folder for frame-0000.png, ...")
-      ->required();
+      ->required()
+      ->check(not_empty());
   c->add_option("--size", state->size, "output size WxH (default: 640x480)")
       ->check(CLI::Validator(
           [](std::string& t) {
@@ -82,6 +139,14 @@ Command add_capture_command(CLI::App& app) {
           std::map<std::string, Aspect>{{"4:3", Aspect::Display4x3}, {"square", Aspect::Square}}));
   c->add_flag("--timing", state->timing, "print the median times of present (draw calls, glFinish) and read-back");
   add_skip_options(*c, state->skips);
+  CLI::Option* demo = c->add_option("--demo", state->demo, "TOML demo file to capture whole (docs/demos.md)")->check(not_empty());
+  for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
+                           "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene", "--frames", "--no-skips",
+                           "--timing"})
+    demo->excludes(c->get_option(name));
+  c->add_option("--fps", state->fps, "with --demo: frames a second captured (default: 25 for a GIF, else the demo's rate)")
+      ->check(CLI::Range(1, 100))
+      ->needs(demo);
 
   return [state] {
     State& s = *state;
@@ -89,24 +154,26 @@ Command add_capture_command(CLI::App& app) {
     parse_size(s.size, width, height);
     const bool gif = ends_with_gif(s.out);
     return run_reporting("capture", [&] {
+      if (!s.demo.empty()) {
+        capture_demo(s.demo, s.out, width, height, s.aspect, s.fps, s.skips.explain);
+        return kExitOk;
+      }
+      // Whatever can fail on bad input or a missing GL fails before any output exists.
       Warnings warnings;
       FrameSource source(s.scene, s.scene_file, warnings);
       print_warnings(warnings);
       apply_skip_options(source, s.skips);
       const Palette& palette = source.palette();
-      if (!gif) {
-        std::error_code e;
-        std::filesystem::create_directories(s.out, e);
-        if (!std::filesystem::is_directory(s.out))
-          throw IoError(s.out + ": cannot make the folder" + (e ? ": " + e.message() : ""));
-      }
-
       platform::Offscreen target(width, height);
       Presenter presenter(target.get_proc());
       // A GIF takes the indices: present through the identity palette, read red back.
       presenter.set_palette(gif ? index_palette() : palette);
       std::unique_ptr<platform::GifWriter> writer;
       if (gif) writer = std::make_unique<platform::GifWriter>(width, height, palette, kGifDelayCs);
+      // The frames' PNGs are put in place together once all are written; a failure removes
+      // them, and the folder if this made it.
+      OutputFiles outputs;
+      if (!gif) outputs.make_folder(s.out);
 
       auto frame = std::make_unique<Frame>();
       auto depth = std::make_unique<DepthBuffer>();
@@ -129,10 +196,12 @@ Command add_capture_command(CLI::App& app) {
           for (size_t p = 0; p < indices.size(); ++p) indices[p] = image.rgb[3 * p];
           writer->add_frame(indices);
         } else {
-          write_png_rgb((std::filesystem::path(s.out) / frame_name(i)).string(), image.rgb.data(), width, height);
+          outputs.add((std::filesystem::path(s.out) / frame_name(i)).string(),
+                      encode_png_rgb(image.rgb.data(), width, height));
         }
       }
       if (gif) writer->write(s.out);
+      outputs.commit();
       std::cout << "wrote " << s.frames << (s.frames == 1 ? " frame" : " frames") << " to " << s.out
                 << '\n';
       if (s.timing) {

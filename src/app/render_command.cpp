@@ -24,6 +24,13 @@ const CLI::Validator kVec3{[](std::string& text) {
                            },
                            "X,Y,Z"};
 
+// A bound as the help shows it: whole numbers without an exponent.
+std::string bound_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, std::fabs(v) < 1e15 && v == std::floor(v) ? "%.0f" : "%g", v);
+  return text;
+}
+
 // Where the object's light vector is taken, and why (Quality::light_mode; LightMode::Auto's
 // bound: pipeline.hpp, light_per_object).
 std::string light_choice(const Mesh& mesh, const DrawParams& params) {
@@ -63,24 +70,39 @@ uint64_t frame_hash(const Frame& frame) {
 }  // namespace
 
 void print_warnings(const Warnings& warnings) {
-  for (const std::string& w : warnings) std::cerr << "mode13: warning: " << w << '\n';
+  for (const std::string& w : grouped_warnings(warnings)) std::cerr << "mode13: warning: " << w << '\n';
+}
+
+CLI::Validator finite_range(double low, double high) {
+  const std::string range = bound_text(low) + ".." + bound_text(high);
+  return CLI::Validator(
+      [low, high, range](std::string& text) {
+        double v = 0;
+        if (CLI::detail::lexical_cast(text, v) && v >= low && v <= high) return std::string{};  // false for NaN
+        return "expected a number in " + range + ", got '" + text + "'";
+      },
+      "NUMBER in " + range);
+}
+
+CLI::Validator not_empty() {
+  return CLI::Validator([](std::string& text) { return text.empty() ? "empty path" : std::string{}; }, "");
 }
 
 void add_scene_options(CLI::App& c, SceneOptions& o) {
   // Files are not checked here: a missing or unreadable file is bad input (exit 1, named by
   // the loader), not bad usage.
-  auto* mesh = c.add_option("--mesh", o.mesh_path, "Wavefront OBJ file to draw");
+  auto* mesh = c.add_option("--mesh", o.mesh_path, "Wavefront OBJ file to draw")->check(not_empty());
   c.add_option("--shape", o.shape, "built-in shape (default: torus)")
       ->check(CLI::IsMember({"torus", "sphere", "cube"}))
       ->excludes(mesh);
   c.add_option("--shading", o.shading, "flat or gouraud (default: gouraud)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, Shading>{{"flat", Shading::Flat}, {"gouraud", Shading::Gouraud}}));
-  c.add_option("--yaw", o.yaw, "turn about y, degrees")->check(CLI::Range(-1e6, 1e6));
-  c.add_option("--pitch", o.pitch, "turn about x, degrees")->check(CLI::Range(-1e6, 1e6));
-  c.add_option("--roll", o.roll, "turn about z, degrees")->check(CLI::Range(-1e6, 1e6));
+  c.add_option("--yaw", o.yaw, "turn about y, degrees")->check(finite_range(-1e6, 1e6));
+  c.add_option("--pitch", o.pitch, "turn about x, degrees")->check(finite_range(-1e6, 1e6));
+  c.add_option("--roll", o.roll, "turn about z, degrees")->check(finite_range(-1e6, 1e6));
   c.add_option("--distance", o.distance, "object centre's distance from the camera (default: 3)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(finite_range(0.0, 10000.0));
   auto* light = c.add_option_function<std::string>(
                      "--light",
                      [&o](const std::string& t) {
@@ -120,13 +142,15 @@ void add_scene_options(CLI::App& c, SceneOptions& o) {
                                                         : "expected NAME=RAMP, got '" + text + "'";
           },
           "NAME=RAMP"));
-  c.add_option("--palette", o.palette_path, "palette file: .gpl, JASC .pal, or a .toml ramp spec");
+  c.add_option("--palette", o.palette_path, "palette file: .gpl, JASC .pal, or a .toml ramp spec")
+      ->check(not_empty());
   c.add_flag("--no-fit{false}", o.fit, "keep the OBJ file's coordinates (no centring or scaling)");
 }
 
 void add_scene_file_option(CLI::App& c, std::string& path, bool positional) {
   CLI::Option* scene = c.add_option(positional ? "scene,--scene" : "--scene", path,
-                                    "TOML scene file: several objects, a light (docs/scenes.md)");
+                                    "TOML scene file: several objects, a light (docs/scenes.md)")
+                          ->check(not_empty());
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance",
                            "--light", "--sun", "--ambient", "--ramp", "--material", "--palette", "--no-fit"})
     scene->excludes(c.get_option(name));
@@ -145,7 +169,9 @@ FrameSource::FrameSource(const SceneOptions& options, const std::string& scene_p
     scene_items(file_, meshes_, 0);  // a bad light fails here, before anything is drawn
   } else {
     palette_ = load_scene_palette(options);
-    meshes_.push_back(load_scene_mesh(options, palette_, warnings, &material_ramps_));
+    meshes_.meshes.push_back(load_scene_mesh(options, palette_, warnings, &material_ramps_));
+    meshes_.of_object = {0};
+    draw_params(options, 0);  // a bad light fails here, before anything is drawn or written
   }
 }
 
@@ -259,6 +285,7 @@ Command add_render_command(CLI::App& app) {
     bool hash = false;
     std::string lanes = "widest";
     std::string quality;
+    RenderDemo demo;
   };
   auto state = std::make_shared<State>();
   CLI::App* c = app.add_subcommand("render", "draw frames offscreen; write the last as PNG and/or raw indices");
@@ -267,11 +294,23 @@ Command add_render_command(CLI::App& app) {
   add_skip_options(*c, state->skips);
   c->add_option("--frames", state->frames, "frames of the spin to draw; the last is written (default: 1)")
       ->check(CLI::Range(1, 10000000));
-  c->add_option("--out", state->out, "PNG file for the frame (default: mode13.png when no --indices)");
-  c->add_option("--indices", state->indices, "raw 64000-byte index frame");
+  c->add_option("--out", state->out, "PNG file for the frame (default: mode13.png when no --indices)")
+      ->check(not_empty());
+  c->add_option("--indices", state->indices, "raw 64000-byte index frame")->check(not_empty());
   c->add_flag("--hash", state->hash,
               "print each frame's hash, \"FRAME HASH\" (64-bit FNV-1a of its 64000 indices, hex); "
               "writes no PNG unless --out");
+  CLI::Option* demo = c->add_option("--demo", state->demo.path, "TOML demo file: parts, tracks, palette effects (docs/demos.md)")
+                          ->check(not_empty());
+  for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
+                           "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene", "--frames", "--no-skips"})
+    demo->excludes(c->get_option(name));
+  c->add_option("--frame", state->demo.frame, "with --demo: the frame to write (default: 0)")
+      ->check(CLI::Range(int64_t{0}, kMaxDemoFrames - 1))
+      ->needs(demo);
+  c->add_option("--hashes", state->demo.hashes, "with --demo: write every frame's \"FRAME HASH\" of a whole playback")
+      ->check(not_empty())
+      ->needs(demo);
   std::vector<std::string> settings;
   for (const Setting& setting : standard_settings()) settings.push_back(setting.name);
   c->add_option("--quality", state->quality, "one of mode13 bench's quality settings, by its name (default: default)")
@@ -292,6 +331,15 @@ Command add_render_command(CLI::App& app) {
       }
       set_span_plain(s.lanes == "plain");
       set_span_lanes(s.lanes == "8" || s.lanes == "widest" ? widest_span_lanes() : 4);
+      if (!s.demo.path.empty()) {
+        s.demo.out = s.out;
+        s.demo.indices = s.indices;
+        s.demo.hash = s.hash;
+        s.demo.explain = s.skips.explain;
+        if (s.demo.out.empty() && s.demo.indices.empty() && !s.demo.hash && s.demo.hashes.empty() && !s.demo.explain)
+          s.demo.out = "mode13.png";
+        return render_demo(s.demo);
+      }
       for (const Setting& setting : standard_settings())
         if (setting.name == s.quality) {
           s.scene.quality = setting.quality;
@@ -310,14 +358,12 @@ Command add_render_command(CLI::App& app) {
         if (s.hash) std::printf("%d %016" PRIx64 "\n", i, frame_hash(*frame));
       }
       if (s.out.empty() && s.indices.empty() && !s.hash) s.out = "mode13.png";
-      if (!s.out.empty()) {
-        write_png(s.out, *frame, palette);
-        std::cout << "wrote " << s.out << '\n';
-      }
-      if (!s.indices.empty()) {
-        write_indices(s.indices, *frame);
-        std::cout << "wrote " << s.indices << '\n';
-      }
+      OutputFiles outputs;  // the PNG and the indices together, or neither
+      if (!s.out.empty()) outputs.add(s.out, encode_png(*frame, palette));
+      if (!s.indices.empty()) outputs.add(s.indices, index_bytes(*frame));
+      outputs.commit();
+      if (!s.out.empty()) std::cout << "wrote " << s.out << '\n';
+      if (!s.indices.empty()) std::cout << "wrote " << s.indices << '\n';
       return kExitOk;
     });
   };
