@@ -10,6 +10,7 @@ set(mode13_core_sources
   src/core/raster/fill.cpp
   src/core/raster/reference.cpp
   src/core/pipeline.cpp
+  src/core/checks.cpp
   src/core/scene.cpp
   src/core/track.cpp
   src/core/kernels/portable.cpp
@@ -20,6 +21,9 @@ set(mode13_core_sources
 set(mode13_core_avx2_sources src/core/kernels/avx2.cpp)
 set(mode13_core_avx512_sources src/core/kernels/avx512.cpp)
 set(mode13_load_sources
+  src/load/units.cpp
+  src/load/demo.cpp
+  src/load/data_dir.cpp
   src/load/files.cpp
   src/load/obj.cpp
   src/load/clean.cpp

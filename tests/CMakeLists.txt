@@ -93,6 +93,23 @@ add_dependencies(test_scene mode13)
 mode13_test(test_materials test_materials.cpp)
 target_link_libraries(test_materials PRIVATE mode13_reference)
 
+# Issue 26: every misuse of the library a demo maker met, an exception naming the problem
+# (or a defined result): unchecked meshes, a Workspace shared by threads, the presenter
+# and its context, offscreen, GIF and PNG sizes, text far off the frame.
+mode13_test(test_misuse test_misuse.cpp)
+target_link_libraries(test_misuse PRIVATE mode13_platform GIF::GIF)
+find_program(MODE13_XVFB_RUN xvfb-run)
+if(MODE13_XVFB_RUN)
+  add_test(NAME window_presenter_lifetime
+           COMMAND ${MODE13_XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:test_misuse>
+                   --gtest_filter=WindowContext.*)
+  set_tests_properties(window_presenter_lifetime PROPERTIES FAIL_REGULAR_EXPRESSION "SKIPPED")
+endif()
+# The library in units: strong types, scenes in units drawing the command line's frames,
+# models with their materials, misuse named, the data folder.
+mode13_test(test_units test_units.cpp)
+add_dependencies(test_units mode13 mode13_data)
+
 # Issue 13: the library as others use it. The consumer project (tests/consumer/) built
 # against a scratch install with find_package and with pkg-config; the Debian package built,
 # inspected, unpacked and run. Each configures and builds outside this build tree.

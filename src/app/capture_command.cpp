@@ -90,7 +90,7 @@ void capture_demo(const std::string& path, const std::string& out, int width, in
     }
     if (gif) {
       for (size_t p = 0; p < indices.size(); ++p) indices[p] = image.rgb[3 * p];
-      writer->add_frame(indices.data(), player.palette());
+      writer->add_frame(indices, player.palette());
     } else {
       outputs.add((std::filesystem::path(out) / frame_name(static_cast<int>(k))).string(),
                   encode_png_rgb(image.rgb.data(), width, height));
@@ -194,7 +194,7 @@ Command add_capture_command(CLI::App& app) {
         read_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - drawn).count());
         if (gif) {
           for (size_t p = 0; p < indices.size(); ++p) indices[p] = image.rgb[3 * p];
-          writer->add_frame(indices.data());
+          writer->add_frame(indices);
         } else {
           outputs.add((std::filesystem::path(s.out) / frame_name(i)).string(),
                       encode_png_rgb(image.rgb.data(), width, height));
