@@ -638,3 +638,16 @@ TEST(Warnings, AnEmptyMaterialSlotLoadsWithOneWarning) {
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0], "m.mtl:1: `newmtl` without a name (an empty material slot): its polygons take the object's ramp");
 }
+
+TEST(SceneOptions, NonFiniteAnglesAndHugeLengthsAreNamedErrors) {
+  EXPECT_THROW(angle_from_degrees(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(angle_from_degrees(-INFINITY), std::invalid_argument);
+  EXPECT_EQ(angle_from_degrees(90).raw, 1u << 30);
+  try {
+    pos_from_units(1e300);
+    ADD_FAILURE() << "1e300 units accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_LT(std::string(e.what()).size(), 80u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("1e+300"), std::string::npos) << e.what();
+  }
+}

@@ -14,7 +14,8 @@
 
 namespace mode13 {
 
-// Degrees to a binary angle, rounded to nearest, wrapped to one turn.
+// Degrees to a binary angle, rounded to nearest, wrapped to one turn; std::invalid_argument
+// for NaN or an infinity.
 Angle angle_from_degrees(double degrees);
 
 // A length in units to kPosBits fixed point, rounded to nearest.

@@ -20,7 +20,7 @@
 //   Rounding  t in kTrackCurveBits fraction bits, floored; its curve worked out exactly
 //           and floored; the value rounded to nearest, halves up. So a track's value differs
 //           from Rocket's double by at most |v_k+1 - v_k| 2^-28 + 2^-17 (the curves' slopes are
-//           at most 2: tests/test_timeline.cpp holds it to that).
+//           at most 2; the tests hold every interpolation to it, docs/demos.md).
 #include <cstdint>
 #include <span>
 

@@ -100,10 +100,9 @@ SideBySide time_against_llvmpipe(Yardstick& yard, int runs, double min_run_ns) {
   gl_scene.ambient = scene.ambient;
   gl_scene.distance = scene.distance;
   gl_scene.poses = scene.poses;
-  // The first llvmpipe context of a process drew the heavy torus 2.5 times slower than any
-  // after it, for as long as it lived (3.5 against 1.35 ms a frame, 2026-12-21; the torus
-  // alike in both): one is made and dropped first, so that a scene is timed against
-  // llvmpipe at its best whether it comes first or not.
+  // The first llvmpipe context of a process draws the heavy torus far slower than any after
+  // it, for as long as it lives (docs/performance.md): one is made and dropped first, so
+  // that a scene is timed against llvmpipe at its best whether it comes first or not.
   static const bool warmed = [&] {
     platform::LlvmpipeTimer first(gl_scene);
     first.run(1);

@@ -11,7 +11,19 @@
 
 namespace mode13 {
 
+namespace {
+
+// A length for a message: %g's six digits, so that 1e300 is not 301 of them.
+std::string shortest_units(double units) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", units);
+  return text;
+}
+
+}  // namespace
+
 Angle angle_from_degrees(double degrees) {
+  if (!std::isfinite(degrees)) throw std::invalid_argument("angle " + std::to_string(degrees) + " degrees is not a finite number");
   const double turns = degrees / 360.0;
   const double fraction = turns - std::floor(turns);  // [0, 1)
   return Angle{static_cast<uint32_t>(static_cast<uint64_t>(std::llround(fraction * 4294967296.0)))};
@@ -19,7 +31,7 @@ Angle angle_from_degrees(double degrees) {
 
 int32_t pos_from_units(double units) {
   if (!(std::abs(units) < static_cast<double>(kMaxCoord) / kPosOne))
-    throw std::invalid_argument("length " + std::to_string(units) + " is beyond the limit of ±" +
+    throw std::invalid_argument("length " + shortest_units(units) + " is beyond the limit of ±" +
                                 std::to_string(kMaxCoord / kPosOne) + " units");
   return static_cast<int32_t>(std::lround(units * kPosOne));
 }
