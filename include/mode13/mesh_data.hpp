@@ -82,7 +82,7 @@ using Warnings = std::vector<std::string>;
 // The warnings as a user is shown them: of each kind in each file (the same text but for
 // its line, numbers and `quoted` names) the first kShownWarnings, then one line saying how
 // many more there are and on which lines. Each warning as it is where its kind has no more.
-inline constexpr size_t kShownWarnings = 3;
+inline constexpr size_t kShownWarnings = 2;
 Warnings grouped_warnings(const Warnings& warnings);
 
 }  // namespace mode13
