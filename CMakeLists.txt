@@ -106,6 +106,14 @@ if(MODE13_BUILD_PLATFORM)
     src/platform/loop.cpp)
   target_link_libraries(mode13_platform PUBLIC mode13_io glfw GIF::GIF ${CMAKE_DL_LIBS})
   list(APPEND mode13_exported platform)
+
+  # A demo's music: tracker modules played by libopenmpt (music.hpp), for the window's sound
+  # and video capture. Built with the platform layer, which is what plays or captures it.
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(libopenmpt REQUIRED IMPORTED_TARGET libopenmpt)
+  mode13_library(music src/music/music.cpp)
+  target_link_libraries(mode13_music PUBLIC mode13_load PkgConfig::libopenmpt)
+  list(APPEND mode13_exported music)
 endif()
 
 # The executable. Without the platform layer it is `mode13 render` alone (the other
@@ -118,7 +126,7 @@ mode13_target_defaults(mode13)
 if(MODE13_BUILD_PLATFORM)
   target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp src/app/demo_play.cpp
     src/app/bench_command.cpp src/app/palette_command.cpp)
-  target_link_libraries(mode13 PRIVATE mode13_platform)
+  target_link_libraries(mode13 PRIVATE mode13_platform mode13_music)
   target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
 endif()
 # mode13_reference: the bench's yardstick, and its quality settings for render --quality.

@@ -107,6 +107,9 @@ if(MODE13_XVFB_RUN)
 endif()
 # The library in units: strong types, scenes in units drawing the command line's frames,
 # models with their materials, misuse named, the data folder.
+# A demo's music (libopenmpt).
+mode13_test(test_music test_music.cpp)
+target_link_libraries(test_music PRIVATE mode13_music)
 mode13_test(test_units test_units.cpp)
 add_dependencies(test_units mode13 mode13_data)
 

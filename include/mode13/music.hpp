@@ -5,14 +5,16 @@
 // CONVENTIONS
 //   Samples  16-bit stereo, left then right, kMusicRate sample frames a second. Counts and
 //            positions are in sample frames (one left and one right value).
-//   Play     the song once through (no repeat); past its end render() gives silence, so a
-//            demo longer than its music ends in silence. Rendered from the start, the same
-//            module gives the same samples on every run (libopenmpt's mixer at its default
-//            settings).
-//   Seek     exact in position: seek(s) makes position() s. libopenmpt starts at the row
-//            before s and the samples up to s are rendered and dropped, so what follows a
-//            seek is what a playback from the start gives, unless a voice started before that
-//            row still sounds (libopenmpt cannot restore it).
+//   Play     the song once through (no repeat): length() is its duration; libopenmpt
+//            may render a short tail past it (notes still dying away), then render()
+//            gives silence, so a demo longer than its music ends in silence. Rendered from
+//            the start, the same module gives the same samples on every run (libopenmpt's
+//            mixer at its defaults, without dither).
+//   Seek     exact in position: seek(s) makes position() s. A seek forward of at most
+//            kExactSeekSamples renders the samples between and drops them, so what follows
+//            is what a playback gives. Any other seek is libopenmpt's: it starts the row
+//            that holds s with the notes it finds sounding there (not always as a playback
+//            left them), and the samples from the row's start up to s are dropped.
 //   Clock    a demo's frame for the sample position p is floor(p * rate / kMusicRate)
 //            (music_frame); a frame's first sample is the least p with that frame.
 //   Errors   not a module: LoadError "FILE: not a module libopenmpt can play (its reason)";
@@ -30,6 +32,7 @@ namespace mode13 {
 inline constexpr int kMusicRate = 48000;
 inline constexpr int kMusicChannels = 2;
 inline constexpr int64_t kMaxMusicSeconds = 3 * 3600;
+inline constexpr int64_t kExactSeekSamples = 2 * kMusicRate;
 // Module files are small: 64 MiB is far above any tracker's.
 inline constexpr size_t kMaxModuleFileBytes = size_t{64} << 20;
 

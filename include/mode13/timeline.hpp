@@ -23,6 +23,8 @@
 //            rotated), `palette:blend` (towards the demo's second palette, 0..1),
 //            `palette:fade` (towards fade_colour, 0..1), `palette:flash` (towards white,
 //            0..1), then the part's own fade in and out.
+//   Music    `music`: a module file (music.hpp) that plays from the demo's frame 0. The
+//            parser only names it; a player loads it, and its sound is then the clock.
 //   Frames   DemoFrame::geometry_same: the frame draws exactly what the frame before drew
 //            (only the palette may differ): a player presents the old indices with the new
 //            palette instead of drawing them again.
@@ -84,6 +86,8 @@ struct Demo {
   std::optional<Palette> blend_palette;  // palette:blend's target
   Rgb fade_colour{0, 0, 0};              // palette:fade's target
   bool gaps = false;
+  std::string music;                     // a module file (music.hpp), or none; its line
+  int music_line = 0;
   int64_t frames = 0;                    // the frames of the whole demo
   int camera[3] = {-1, -1, -1};          // camera:x, y, z's tracks
   int fade = -1, flash = -1, blend = -1, cycle[kRamps];  // palette:…'s tracks

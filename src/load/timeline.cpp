@@ -241,10 +241,13 @@ Demo parse_demo(std::string_view text, const std::string& name, Warnings& warnin
       rocket = &node;
     } else if (k == "rocket_tracks") {
       rocket_tracks = &node;
+    } else if (k == "music") {
+      demo.music = read.path(node, "music");
+      demo.music_line = line_of(node);
     } else {
       read.bad(node, "unknown key '" + shown(k) +
                          "' (expected rate, rows_per_second, bpm, rows_per_beat, palette, blend_palette, "
-                         "fade_colour, gaps, [[part]], [[track]], rocket or rocket_tracks)");
+                         "fade_colour, gaps, music, [[part]], [[track]], rocket or rocket_tracks)");
     }
   }
   // The clock: rows_per_second, or bpm * rows_per_beat / 60.

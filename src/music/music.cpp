@@ -1,0 +1,100 @@
+// music.cpp — Music (music.hpp) over libopenmpt's C++ interface.
+#include "mode13/music.hpp"
+
+#include <libopenmpt/libopenmpt.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "mode13/files.hpp"
+
+namespace mode13 {
+
+struct Music::Impl {
+  std::ostringstream log;  // libopenmpt's warnings, which would go to std::clog
+  openmpt::module module;
+  int64_t length = 0;
+  bool ended = false;  // the song has played through: silence from here
+
+  Impl(std::span<const uint8_t> bytes)
+      : module(bytes.data(), bytes.size(), log, {{"seek.sync_samples", "1"}, {"dither", "0"}}) {}
+};
+
+Music::Music(std::unique_ptr<Impl> impl, std::string name) : impl_(std::move(impl)), name_(std::move(name)) {}
+Music::Music(Music&&) noexcept = default;
+Music& Music::operator=(Music&&) noexcept = default;
+Music::~Music() = default;
+
+Music Music::load(const std::string& path) {
+  const std::string bytes = read_file(path, kMaxModuleFileBytes);
+  return parse({reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()}, path);
+}
+
+Music Music::parse(std::span<const uint8_t> bytes, const std::string& name) {
+  std::unique_ptr<Impl> impl;
+  try {
+    impl = std::make_unique<Impl>(bytes);
+  } catch (const std::exception& e) {  // openmpt::exception, std::bad_alloc
+    throw LoadError(name + ": not a module libopenmpt can play (" + e.what() + ")");
+  }
+  impl->module.set_repeat_count(0);
+  const double seconds = impl->module.get_duration_seconds();
+  if (!(seconds >= 0) || seconds > static_cast<double>(kMaxMusicSeconds))
+    throw LoadError(name + ": a song of " + std::to_string(seconds) + " s, where at most " +
+                    std::to_string(kMaxMusicSeconds) + " s is played");
+  impl->length = static_cast<int64_t>(std::ceil(seconds * kMusicRate));
+  return Music(std::move(impl), name);
+}
+
+std::string Music::title() const { return impl_->module.get_metadata("title"); }
+int Music::channels() const { return impl_->module.get_num_channels(); }
+int64_t Music::length() const { return impl_->length; }
+
+void Music::render(std::span<int16_t> out) {
+  if (out.size() % kMusicChannels != 0)
+    throw std::invalid_argument("Music::render: " + std::to_string(out.size()) +
+                                " values, not whole sample frames of two channels");
+  const size_t frames = out.size() / kMusicChannels;
+  size_t done = 0;
+  while (!impl_->ended && done < frames) {
+    const size_t got =
+        impl_->module.read_interleaved_stereo(kMusicRate, frames - done, out.data() + done * kMusicChannels);
+    if (got == 0) impl_->ended = true;
+    done += got;
+  }
+  std::fill(out.begin() + static_cast<ptrdiff_t>(done * kMusicChannels), out.end(), int16_t{0});
+  position_ += static_cast<int64_t>(frames);
+}
+
+void Music::seek(int64_t sample) {
+  if (sample < 0) throw std::invalid_argument("Music::seek: sample " + std::to_string(sample) + " is before the start");
+  if (sample >= impl_->length) {  // past the song: nothing left to render
+    impl_->ended = true;
+    position_ = sample;
+    return;
+  }
+  if (sample < position_ || sample - position_ > kExactSeekSamples) {
+    impl_->ended = false;
+    const double at = impl_->module.set_position_seconds(static_cast<double>(sample) / kMusicRate);
+    position_ = std::clamp(static_cast<int64_t>(std::llround(at * kMusicRate)), sample - kExactSeekSamples, sample);
+  }
+  std::vector<int16_t> dropped(static_cast<size_t>(sample - position_) * kMusicChannels);
+  render(dropped);
+}
+
+Music::Place Music::place() const {
+  return {impl_->module.get_current_order(), impl_->module.get_current_pattern(), impl_->module.get_current_row()};
+}
+
+int64_t music_frame(const DemoClock& clock, int64_t sample) {
+  return sample * clock.rate / kMusicRate;
+}
+
+int64_t frame_sample(const DemoClock& clock, int64_t frame) {
+  // The least p with p * rate / kMusicRate >= frame: ceil(frame * kMusicRate / rate).
+  return (frame * kMusicRate + clock.rate - 1) / clock.rate;
+}
+
+}  // namespace mode13
