@@ -10,6 +10,7 @@
 //   mode13::reference  reference.hpp error_metrics.hpp measure.hpp (double precision)
 //   mode13::platform   present.hpp platform/window.hpp platform/loop.hpp platform/offscreen.hpp
 //                      platform/gif.hpp platform/overlay.hpp (absent from a build without the platform layer)
+//   mode13::music      music.hpp (a demo's music: tracker modules, libopenmpt; with the platform layer)
 // Link the targets whose headers you use; docs/guide.md describes each.
 #include "mode13/version.hpp"
 
@@ -54,4 +55,7 @@
 #include "mode13/platform/overlay.hpp"
 #include "mode13/platform/window.hpp"
 #include "mode13/present.hpp"
+#endif
+#if __has_include("mode13/music.hpp") && __has_include("mode13/present.hpp")
+#include "mode13/music.hpp"
 #endif
