@@ -1,7 +1,7 @@
 // test_files.cpp — the one writer of outputs (files.hpp): what each kind of path gets (a
 // FIFO and a character device written through, a symbolic link followed, a directory, block
 // device or socket refused), the messages of paths that cannot be looked up, and
-// OutputFiles writing all or nothing.
+// OutputFiles writing all or nothing, streams too.
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -244,6 +244,55 @@ TEST(OutputFiles, FoldersItMadeAreRemovedWithItsOutputs) {
   std::filesystem::create_symlink("loop", dir / "loop");
   EXPECT_EQ(io_error_message([&] { out.make_folder(dir / "loop/sub"); }),
             dir / "loop/sub: cannot make the folder: " + std::strerror(ELOOP));
+}
+
+TEST(OutputFiles, AStreamIsWrittenPieceByPieceIntoItsTemporary) {
+  TempDir dir;
+  write_file_atomically(dir / "video.mkv", "old");
+  {  // pieces out of order, a gap, a piece rewritten (a muxer filling in a size): in place at commit
+    OutputFiles out;
+    const size_t stream = out.add_stream(dir / "video.mkv");
+    out.write_at(stream, 4, "efgh");
+    out.write_at(stream, 10, "kl");
+    out.write_at(stream, 0, "abcd");
+    out.write_at(stream, 5, "F");
+    EXPECT_EQ(read_file(dir / "video.mkv"), "old");  // not yet
+    EXPECT_EQ(dir.entries().size(), 2u);             // the target and its temporary
+    out.commit();
+  }
+  EXPECT_EQ(read_file(dir / "video.mkv"), std::string("abcdeFgh\0\0kl", 12));
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"video.mkv"});
+  {  // never committed: the temporary goes, the old file stays
+    OutputFiles out;
+    out.write_at(out.add_stream(dir / "video.mkv"), 0, "new");
+  }
+  EXPECT_EQ(read_file(dir / "video.mkv").size(), 12u);
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"video.mkv"});
+  {  // a device keeps the bytes for commit, which fails on a full one, and undoes the rest
+    OutputFiles out;
+    out.write_at(out.add_stream(dir / "video.mkv"), 0, "new");
+    out.write_at(out.add_stream("/dev/full"), 0, "bytes");
+    EXPECT_EQ(io_error_message([&] { out.commit(); }), std::string("/dev/full: cannot write: ") + std::strerror(ENOSPC));
+  }
+  EXPECT_EQ(read_file(dir / "video.mkv").size(), 12u);
+  EXPECT_EQ(dir.entries(), std::set<std::string>{"video.mkv"});
+  {  // a FIFO is given the stream's bytes, in their places, by commit
+    const std::string fifo = dir / "out.fifo";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    FifoReader reader(fifo);
+    OutputFiles out;
+    const size_t stream = out.add_stream(fifo);
+    out.write_at(stream, 3, "def");
+    out.write_at(stream, 0, "abc");
+    out.commit();
+    EXPECT_EQ(reader.bytes(), "abcdef");
+  }
+  OutputFiles out;
+  EXPECT_EQ(io_error_message([&] { out.add_stream(dir / "missing/video.mkv"); }),
+            dir / "missing/video.mkv: cannot write: " + std::strerror(ENOENT));
+  out.add(dir / "x.png", "x");
+  EXPECT_THROW(out.write_at(0, 0, "x"), std::logic_error);  // an add(), not a stream
+  EXPECT_THROW(out.write_at(7, 0, "x"), std::logic_error);
 }
 
 }  // namespace

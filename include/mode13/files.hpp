@@ -19,8 +19,11 @@
 //                           - a directory, a block device or a socket: refused.
 //                         Every write, sync and close is checked: IoError "PATH: cannot
 //                         write: reason" (a path over 400 bytes is shown cut in the middle).
+//                         An output too large to hold in memory (a video) is a stream:
+//                         add_stream, then write_at piece by piece, by the same rules.
 //   write_file_atomically one output alone, through OutputFiles.
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -66,6 +69,13 @@ class OutputFiles {
 
   // Prepares `path` to receive `bytes` (IoError for a path that cannot be written).
   void add(const std::string& path, std::string_view bytes);
+  // Prepares `path` as add() does, its bytes to come through write_at(); returns the
+  // stream's number. A regular target's temporary stays open and takes each write at once;
+  // a FIFO's or device's bytes are kept, as add() keeps them.
+  size_t add_stream(const std::string& path);
+  // Writes `bytes` at byte `offset` of stream `stream` (a muxer goes back to fill in sizes):
+  // a gap reads as zeros. IoError for a failed write, after a rollback.
+  void write_at(size_t stream, uint64_t offset, std::string_view bytes);
   // Creates the folder `path` and any missing parents now, so that outputs can be added
   // inside it (IoError "PATH: cannot make the folder: reason"); a rollback removes those
   // it created.
@@ -80,8 +90,10 @@ class OutputFiles {
     std::string temp;    // a regular target's temporary, until renamed
     bool special = false;  // a FIFO or character device: written through by commit
     std::string bytes;     // what the FIFO or device is to be given
-    int fd = -1;           // the FIFO or device while commit writes it
+    int fd = -1;           // the FIFO or device while commit writes it; a stream's temporary
+    bool stream = false;   // add_stream: bytes to come through write_at
   };
+  Pending& prepare(const std::string& path, bool stream);
   void rollback() noexcept;
   std::vector<Pending> pending_;
   std::vector<std::string> folders_;  // created by make_folder, parents first

@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdint>
@@ -194,43 +195,90 @@ void OutputFiles::rollback() noexcept {
 }
 
 // A regular target's temporary is created with O_EXCL and mode 0666 (less the umask, as for
-// any new file), written, synced and closed; a FIFO or device is only looked at (it is
-// opened by commit), so that an add() never waits and an add() undone is a check.
+// any new file); a FIFO or device is only looked at (it is opened by commit), so that an
+// add() never waits and an add() undone is a check. The caller's rollback removes what this
+// made if it throws.
+OutputFiles::Pending& OutputFiles::prepare(const std::string& path, bool stream) {
+  if (done_) throw std::logic_error(std::string("OutputFiles::") + (stream ? "add_stream" : "add") + " after commit");
+  if (path.empty()) throw IoError("cannot write: an empty path");
+  Pending p;
+  p.path = path;
+  p.stream = stream;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) fail_write(path, std::strerror(EISDIR));
+    if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode) && !S_ISCHR(st.st_mode))
+      fail_write(path, kind_of(st.st_mode) + " (expected a regular file, a FIFO or a character device)");
+  } else if (errno != ENOENT) {
+    fail_write(path, std::strerror(errno));
+  }
+  if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)) {
+    p.special = true;
+    pending_.push_back(std::move(p));
+    return pending_.back();
+  }
+  p.target = final_target(path);
+  pending_.push_back(std::move(p));
+  Pending& q = pending_.back();  // its temporary is removed by a rollback from here on
+  for (int attempt = 0; attempt < 100 && q.fd < 0; ++attempt) {
+    std::string temp = temporary_beside(q.target);
+    q.fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (q.fd >= 0) q.temp = std::move(temp);
+    if (q.fd < 0 && errno != EEXIST) fail_write(path, std::strerror(errno));
+  }
+  if (q.fd < 0) fail_write(path, "no free temporary name");
+  return q;
+}
+
 void OutputFiles::add(const std::string& path, std::string_view bytes) {
   try {
-    if (done_) throw std::logic_error("OutputFiles::add after commit");
-    if (path.empty()) throw IoError("cannot write: an empty path");
-    Pending p;
-    p.path = path;
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0) {
-      if (S_ISDIR(st.st_mode)) fail_write(path, std::strerror(EISDIR));
-      if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode) && !S_ISCHR(st.st_mode))
-        fail_write(path, kind_of(st.st_mode) + " (expected a regular file, a FIFO or a character device)");
-    } else if (errno != ENOENT) {
-      fail_write(path, std::strerror(errno));
-    }
-    if (S_ISFIFO(st.st_mode) || S_ISCHR(st.st_mode)) {
-      p.special = true;
+    Pending& p = prepare(path, false);
+    if (p.special) {
       p.bytes.assign(bytes);
-      pending_.push_back(std::move(p));
       return;
     }
-    p.target = final_target(path);
-    pending_.push_back(std::move(p));
-    Pending& q = pending_.back();  // its temporary is removed by a rollback from here on
-    int fd = -1;
-    for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-      std::string temp = temporary_beside(q.target);
-      fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-      if (fd >= 0) q.temp = std::move(temp);
-      if (fd < 0 && errno != EEXIST) fail_write(path, std::strerror(errno));
-    }
-    if (fd < 0) fail_write(path, "no free temporary name");
-    int error = write_all(fd, bytes);
-    if (error == 0 && ::fsync(fd) != 0) error = errno;
-    if (::close(fd) != 0 && error == 0) error = errno;
+    int error = write_all(p.fd, bytes);
+    if (error == 0 && ::fsync(p.fd) != 0) error = errno;
+    if (::close(p.fd) != 0 && error == 0) error = errno;
+    p.fd = -1;
     if (error != 0) fail_write(path, std::strerror(error));
+  } catch (...) {
+    rollback();
+    throw;
+  }
+}
+
+size_t OutputFiles::add_stream(const std::string& path) {
+  try {
+    prepare(path, true);
+  } catch (...) {
+    rollback();
+    throw;
+  }
+  return pending_.size() - 1;
+}
+
+void OutputFiles::write_at(size_t stream, uint64_t offset, std::string_view bytes) {
+  if (done_) throw std::logic_error("OutputFiles::write_at after commit");
+  if (stream >= pending_.size() || !pending_[stream].stream)
+    throw std::logic_error("OutputFiles::write_at: " + std::to_string(stream) + " is no stream of add_stream");
+  Pending& p = pending_[stream];
+  if (offset > static_cast<uint64_t>(INT64_MAX) - bytes.size())
+    throw std::invalid_argument("OutputFiles::write_at: offset " + std::to_string(offset) + " is too large");
+  try {
+    if (p.special) {
+      const size_t end = static_cast<size_t>(offset + bytes.size());
+      if (p.bytes.size() < end) p.bytes.resize(end);
+      std::copy(bytes.begin(), bytes.end(), p.bytes.begin() + static_cast<ptrdiff_t>(offset));
+      return;
+    }
+    while (!bytes.empty()) {
+      const ssize_t n = ::pwrite(p.fd, bytes.data(), bytes.size(), static_cast<off_t>(offset));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) fail_write(p.path, std::strerror(n < 0 ? errno : EIO));
+      bytes.remove_prefix(static_cast<size_t>(n));
+      offset += static_cast<uint64_t>(n);
+    }
   } catch (...) {
     rollback();
     throw;
@@ -277,6 +325,13 @@ void OutputFiles::commit() {
       if (::fstat(p.fd, &st) != 0) fail_write(p.path, std::strerror(errno));
       if (S_ISREG(st.st_mode)) fail_write(p.path, "it turned from a FIFO or device into a regular file");
       int error = write_all(p.fd, p.bytes);
+      if (::close(p.fd) != 0 && error == 0) error = errno;
+      p.fd = -1;
+      if (error != 0) fail_write(p.path, std::strerror(error));
+    }
+    for (Pending& p : pending_) {  // a stream's temporary is synced and closed as add()'s was
+      if (!p.stream || p.special) continue;
+      int error = ::fsync(p.fd) != 0 ? errno : 0;
       if (::close(p.fd) != 0 && error == 0) error = errno;
       p.fd = -1;
       if (error != 0) fail_write(p.path, std::strerror(error));
