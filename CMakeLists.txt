@@ -114,6 +114,13 @@ if(MODE13_BUILD_PLATFORM)
   mode13_library(music src/music/music.cpp)
   target_link_libraries(mode13_music PUBLIC mode13_load PkgConfig::libopenmpt)
   list(APPEND mode13_exported music)
+
+  # Video files with their sound (video.hpp): ffmpeg's libraries encode and mux, for
+  # `capture --demo --out FILE.mp4|.webm|.mkv`.
+  pkg_check_modules(libav REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+  mode13_library(video src/video/video.cpp)
+  target_link_libraries(mode13_video PUBLIC mode13_music PRIVATE PkgConfig::libav)
+  list(APPEND mode13_exported video)
 endif()
 
 # The executable. Without the platform layer it is `mode13 render` alone (the other
