@@ -133,7 +133,7 @@ mode13_target_defaults(mode13)
 if(MODE13_BUILD_PLATFORM)
   target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp src/app/demo_play.cpp
     src/app/bench_command.cpp src/app/palette_command.cpp)
-  target_link_libraries(mode13 PRIVATE mode13_platform mode13_music)
+  target_link_libraries(mode13 PRIVATE mode13_platform mode13_music mode13_video)
   target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
 endif()
 # mode13_reference: the bench's yardstick, and its quality settings for render --quality.

@@ -110,6 +110,11 @@ endif()
 # A demo's music (libopenmpt).
 mode13_test(test_music test_music.cpp)
 target_link_libraries(test_music PRIVATE mode13_music)
+# Issue 27: video capture (video.hpp): the lossless MKV decoded again by ffmpeg's CLI, frame
+# for frame and sample for sample; the MP4 and WebM in headless Chromium; the failures.
+mode13_test(test_video test_video.cpp chromium.cpp)
+target_link_libraries(test_video PRIVATE mode13_video)
+add_dependencies(test_video mode13)
 mode13_test(test_units test_units.cpp)
 add_dependencies(test_units mode13 mode13_data)
 

@@ -1,5 +1,6 @@
 // `mode13 capture`: N frames of the spin, headless, through OSMesa and the presenter, to a
-// folder of PNGs or one animated GIF.
+// folder of PNGs or one animated GIF; a demo file also to a video with its music
+// (video.hpp), its frames scaled in software, with no GL.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -7,13 +8,18 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string_view>
+
+#include <unistd.h>
 
 #include "mode13/platform/gif.hpp"
 #include "mode13/platform/offscreen.hpp"
 #include "commands.hpp"
 #include "mode13/image_io.hpp"
+#include "mode13/music.hpp"
 #include "mode13/present.hpp"
+#include "mode13/video.hpp"
 
 namespace mode13::app {
 namespace {
@@ -58,6 +64,63 @@ std::string frame_name(int i) {
   return name;
 }
 
+bool is_video(const std::string& path) {
+  try {
+    video_format(path);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+// "frame N of M" on stderr, one line rewritten in place, when stderr is a terminal (a log or
+// a test sees nothing); at most a hundred updates and a final newline.
+class Progress {
+ public:
+  Progress(const std::string& out, int64_t count) : out_(out), count_(count), shown_(::isatty(STDERR_FILENO) == 1) {}
+  ~Progress() {
+    if (shown_ && last_ >= 0) std::cerr << '\n';
+  }
+  void at(int64_t frame) {
+    const int64_t percent = (frame + 1) * 100 / count_;
+    if (!shown_ || percent == last_) return;
+    last_ = percent;
+    std::cerr << "\rmode13 capture: " << out_ << ": frame " << frame + 1 << " of " << count_ << " (" << percent
+              << "%)" << std::flush;
+  }
+
+ private:
+  std::string out_;
+  int64_t count_;
+  bool shown_;
+  int64_t last_ = -1;
+};
+
+// `capture --demo` to a video: at `fps` frames a second (frame k shows the demo's frame
+// k * rate / fps), and the demo's music rendered from its start alongside, frame k carrying
+// exactly its own samples (video.hpp), so that sound and pictures end together.
+void capture_video(DemoPlayer& player, const std::string& out, int width, int height, int fps, bool explain) {
+  const Demo& demo = player.demo();
+  if (fps == 0) fps = demo.clock.rate;
+  std::optional<Music> music;
+  if (!demo.music.empty()) music = Music::load(demo.music);  // a bad module fails before any output
+  VideoWriter writer(out, VideoOptions{.width = width, .height = height, .rate = fps, .sound = music.has_value()});
+  const int64_t count = (demo.frames * fps + demo.clock.rate - 1) / demo.clock.rate;
+  Progress progress(out, count);
+  std::vector<int16_t> samples;
+  for (int64_t k = 0; k < count; ++k) {
+    player.show(k * demo.clock.rate / fps);
+    samples.resize(writer.samples_for(k));
+    if (music) music->render(samples);
+    writer.add_frame(player.frame(), player.palette(), samples);
+    progress.at(k);
+  }
+  writer.finish();
+  if (explain) std::cout << player.explain();
+  std::cout << "wrote " << count << (count == 1 ? " frame" : " frames") << (music ? " and their music" : "")
+            << " to " << out << '\n';
+}
+
 }  // namespace
 
 // `capture --demo`: the demo at `fps` frames a second (frame k shows the demo's frame
@@ -67,6 +130,7 @@ void capture_demo(const std::string& path, const std::string& out, int width, in
   Warnings warnings;
   DemoPlayer player(path, warnings);
   print_warnings(warnings);
+  if (is_video(out)) return capture_video(player, out, width, height, fps, explain);
   const Demo& demo = player.demo();
   const bool gif = ends_with_gif(out);
   if (fps == 0) fps = gif ? 25 : demo.clock.rate;
@@ -108,7 +172,7 @@ Command add_capture_command(CLI::App& app) {
     std::string scene_file;
     int frames = 1;
     std::string out;
-    std::string size = "640x480";
+    std::string size;  // default: 640x480, or for a video 1280x960 (1280x800 square)
     Aspect aspect = Aspect::Display4x3;
     bool timing = false;
     SkipOptions skips;
@@ -122,10 +186,14 @@ Command add_capture_command(CLI::App& app) {
   add_scene_file_option(*c, state->scene_file);
   c->add_option("--frames", state->frames, "frames of the spin (default: 1)")
       ->check(CLI::Range(1, 100000));
-  c->add_option("--out", state->out, "FILE.gif for one animated GIF, else a folder for frame-0000.png, ...")
+  c->add_option("--out", state->out,
+                "FILE.gif for one animated GIF; with --demo FILE.mp4, .webm or .mkv for a video with its music; "
+                "else a folder for frame-0000.png, ...")
       ->required()
       ->check(not_empty());
-  c->add_option("--size", state->size, "output size WxH (default: 640x480)")
+  c->add_option("--size", state->size,
+                "output size WxH (default: 640x480; a video: 1280x960, or 1280x800 with --aspect square, and "
+                "320k x 240k or 320k x 200k)")
       ->check(CLI::Validator(
           [](std::string& t) {
             int w = 0, h = 0;
@@ -134,7 +202,8 @@ Command add_capture_command(CLI::App& app) {
                                              ", got '" + t + "'";
           },
           "WxH"));
-  c->add_option("--aspect", state->aspect, "4:3 (mode 13h's display, default) or square (1:1 pixels)")
+  CLI::Option* aspect = c->add_option("--aspect", state->aspect,
+                                       "4:3 (mode 13h's display, default) or square (1:1 pixels); a video's is its size's")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, Aspect>{{"4:3", Aspect::Display4x3}, {"square", Aspect::Square}}));
   c->add_flag("--timing", state->timing, "print the median times of present (draw calls, glFinish) and read-back");
@@ -148,12 +217,26 @@ Command add_capture_command(CLI::App& app) {
       ->check(CLI::Range(1, 100))
       ->needs(demo);
 
-  return [state] {
+  return [state, aspect] {
     State& s = *state;
-    int width = 0, height = 0;
-    parse_size(s.size, width, height);
-    const bool gif = ends_with_gif(s.out);
+    const bool gif = ends_with_gif(s.out), video = is_video(s.out);
     return run_reporting("capture", [&] {
+      if (video && s.demo.empty())
+        throw std::invalid_argument("--out " + s.out + ": a video is made of a demo file (--demo DEMO.toml)");
+      std::string size = s.size;
+      if (size.empty()) size = !video ? "640x480" : s.aspect == Aspect::Square ? "1280x800" : "1280x960";
+      int width = 0, height = 0;
+      parse_size(size, width, height);
+      if (video) {
+        try {
+          const Aspect of_size = video_aspect(width, height);
+          if (aspect->count() > 0 && of_size != s.aspect)
+            throw std::invalid_argument(size + " is " + (of_size == Aspect::Square ? "square" : "4:3") +
+                                        ", not the --aspect given");
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(std::string("--size ") + e.what());
+        }
+      }
       if (!s.demo.empty()) {
         capture_demo(s.demo, s.out, width, height, s.aspect, s.fps, s.skips.explain);
         return kExitOk;
