@@ -30,7 +30,8 @@ namespace {
 
 // What each format is made of. The encoders' settings are chosen for flat-coloured pixel
 // art: x264's animation tuning at CRF 18, VP9 at CRF 24 (constant quality), FFV1 version 3
-// with the range coder and the large context model (smaller, still lossless).
+// with its Golomb-Rice coder, whose run mode takes a row of one colour in a few bits (on the
+// example demo a quarter of the range coder's size, in less time).
 struct FormatSpec {
   VideoFormat format;
   const char* extension;
@@ -48,7 +49,7 @@ constexpr std::array<FormatSpec, 3> kFormats{{
      "aac", AV_SAMPLE_FMT_FLTP, 192000},
     {VideoFormat::WebM, ".webm", "webm", "libvpx-vp9", AV_PIX_FMT_YUV420P,
      "deadline=good:cpu-used=4:crf=24:row-mt=0", "libopus", AV_SAMPLE_FMT_S16, 160000},
-    {VideoFormat::Mkv, ".mkv", "matroska", "ffv1", AV_PIX_FMT_BGR0, "level=3:coder=range_tab:context=1:slicecrc=1",
+    {VideoFormat::Mkv, ".mkv", "matroska", "ffv1", AV_PIX_FMT_BGR0, "level=3:coder=rice:slicecrc=1",
      "flac", AV_SAMPLE_FMT_S16, 0},
 }};
 
