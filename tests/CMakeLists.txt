@@ -146,6 +146,10 @@ if(TARGET hello_frame)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh timeline
                    $<TARGET_FILE:timeline> $<TARGET_FILE:mode13> ${CMAKE_CURRENT_BINARY_DIR}/example-timeline
                    ${PROJECT_SOURCE_DIR}/assets/demos/intro.toml)
+  add_test(NAME example_demo_video
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh demo_video
+                   $<TARGET_FILE:demo_video> $<TARGET_FILE:mode13> ${CMAKE_CURRENT_BINARY_DIR}/example-demo-video
+                   ${PROJECT_SOURCE_DIR}/assets/demos/intro.toml)
   add_test(NAME example_own_loop
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_examples.sh own_loop
                    $<TARGET_FILE:own_loop> ${PROJECT_SOURCE_DIR}/assets/l_prism.obj)

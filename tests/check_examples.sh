@@ -7,6 +7,9 @@
 #       (exit 1) on a copy with one byte changed
 #   check_examples.sh timeline TIMELINE MODE13 WORK DEMO.toml
 #       its frame 700 is byte for byte `mode13 render --demo --frame 700`'s
+#   check_examples.sh demo_video DEMO_VIDEO MODE13 WORK DEMO.toml
+#       its lossless MKV at 320x240 is byte for byte `mode13 capture --demo`'s (the same
+#       frames, the same music, the same encoder settings)
 #   check_examples.sh own_loop OWN_LOOP MESH.obj
 #       in an Xvfb of its own, the window loop ends by itself after --frames 35, no faster
 #       than 70 frames a second (the main loop's limiter: 35 frames take at least 34/70 s);
@@ -42,6 +45,13 @@ case $example in
     cmp frame-0700.png render.png
     [[ $(ls frame-*.png | wc -l) == 20 ]] || { echo "FAIL: not a frame a second of the 20 s demo"; exit 1; }
     echo "timeline: frame 700 is mode13 render --demo's, and 20 frames were written" ;;
+  demo_video)
+    exe=$2 mode13=$3 work=$4 demo=$5
+    rm -rf "$work" && mkdir -p "$work" && cd "$work"
+    "$exe" "$demo" example.mkv 1
+    "$mode13" capture --demo "$demo" --size 320x240 --out capture.mkv >/dev/null
+    cmp example.mkv capture.mkv
+    echo "demo_video: its video is mode13 capture --demo's, byte for byte" ;;
   own_loop)
     exe=$2 mesh=$3
     out=$(xvfb-run -a -s "-screen 0 1280x1024x24" "$exe" "$mesh" --frames 35)

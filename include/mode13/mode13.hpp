@@ -11,6 +11,8 @@
 //   mode13::platform   present.hpp platform/window.hpp platform/loop.hpp platform/offscreen.hpp
 //                      platform/gif.hpp platform/overlay.hpp (absent from a build without the platform layer)
 //   mode13::music      music.hpp (a demo's music: tracker modules, libopenmpt; with the platform layer)
+//   mode13::video      video.hpp (frames and their sound to MP4, WebM or MKV, ffmpeg's libraries;
+//                      with the platform layer)
 // Link the targets whose headers you use; docs/guide.md describes each.
 #include "mode13/version.hpp"
 
@@ -58,4 +60,5 @@
 #endif
 #if __has_include("mode13/music.hpp") && __has_include("mode13/present.hpp")
 #include "mode13/music.hpp"
+#include "mode13/video.hpp"
 #endif
