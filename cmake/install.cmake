@@ -25,7 +25,7 @@ endif()
 set(mode13_header_excludes)
 if(NOT MODE13_BUILD_PLATFORM)
   set(mode13_header_excludes PATTERN present.hpp EXCLUDE PATTERN platform EXCLUDE
-                              PATTERN music.hpp EXCLUDE)
+                              PATTERN music.hpp EXCLUDE PATTERN video.hpp EXCLUDE)
 endif()
 install(DIRECTORY include/mode13 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev
         FILES_MATCHING PATTERN *.hpp ${mode13_header_excludes})
@@ -46,7 +46,7 @@ install(DIRECTORY examples/ DESTINATION ${MODE13_DEV_DOC_DIR}/examples COMPONENT
 
 # The CMake package: mode13Config.cmake (finds the dependencies, names the data folder),
 # its version file, and the exported targets mode13::core, ::load, ::io, ::reference,
-# ::platform, ::music.
+# ::platform, ::music, ::video.
 install(EXPORT mode13Targets NAMESPACE mode13:: FILE mode13Targets.cmake
         DESTINATION ${MODE13_CMAKE_DIR} COMPONENT dev)
 configure_package_config_file(cmake/mode13Config.cmake.in
@@ -63,8 +63,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mode13Config.cmake
 set(MODE13_PC_LIBS "-lmode13_io -lmode13_reference -lmode13_load -lmode13_core")
 set(MODE13_PC_REQUIRES "libpng16, tomlplusplus")
 if(MODE13_BUILD_PLATFORM)
-  set(MODE13_PC_LIBS "-lmode13_platform -lmode13_music ${MODE13_PC_LIBS}")
-  string(APPEND MODE13_PC_REQUIRES ", glfw3, libgif, libopenmpt")
+  set(MODE13_PC_LIBS "-lmode13_platform -lmode13_video -lmode13_music ${MODE13_PC_LIBS}")
+  string(APPEND MODE13_PC_REQUIRES ", glfw3, libgif, libopenmpt, libavformat, libavcodec, libavutil, libswscale")
   set(MODE13_PC_EXTRA_LIBS "${CMAKE_DL_LIBS}")
   if(MODE13_PC_EXTRA_LIBS)
     set(MODE13_PC_EXTRA_LIBS "-l${MODE13_PC_EXTRA_LIBS}")
@@ -110,7 +110,8 @@ set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "mode13 (= ${PROJECT_VERSION}), libpng-dev, zlib1g-dev, libtomlplusplus-dev")
 if(MODE13_BUILD_PLATFORM)
   string(APPEND CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS
-         ", libglfw3, libgif7, libosmesa6, libgl1, libgl1-mesa-dri, libopenmpt0")
-  string(APPEND CPACK_DEBIAN_DEV_PACKAGE_DEPENDS ", libglfw3-dev, libgif-dev, libopenmpt-dev, pkg-config")
+         ", libglfw3, libgif7, libosmesa6, libgl1, libgl1-mesa-dri, libopenmpt0, libavformat59, libavcodec59, libavutil57, libswscale6")
+  string(APPEND CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
+         ", libglfw3-dev, libgif-dev, libopenmpt-dev, libavformat-dev, libavcodec-dev, libavutil-dev, libswscale-dev, pkg-config")
 endif()
 include(CPack)

@@ -42,11 +42,11 @@ runtime_depends=$(field "$runtime" Depends)
 dev_depends=$(field "$dev" Depends)
 echo "mode13 Depends: $runtime_depends"
 echo "mode13-dev Depends: $dev_depends"
-for dep in libglfw3 libosmesa6 libpng16-16 libgif7 libtomlplusplus3 libstdc++6; do
+for dep in libglfw3 libosmesa6 libpng16-16 libgif7 libtomlplusplus3 libstdc++6 libavformat59 libavcodec59 libswscale6; do
   names_of "$runtime_depends" | grep -qxF "$dep" || fail "mode13's Depends lacks $dep"
 done
 grep -qF "mode13 (= $version)" <<<"$dev_depends" || fail "mode13-dev does not depend on mode13 (= $version)"
-for dep in libpng-dev libtomlplusplus-dev libglfw3-dev libgif-dev; do
+for dep in libpng-dev libtomlplusplus-dev libglfw3-dev libgif-dev libavformat-dev libavcodec-dev libswscale-dev; do
   names_of "$dev_depends" | grep -qxF "$dep" || fail "mode13-dev's Depends lacks $dep"
 done
 # Every declared dependency (but mode13 itself) is a package Debian has (tools/setup
