@@ -104,6 +104,10 @@ TEST(Music, SeeksExactlyInPositionAndForwardInSamples) {
     EXPECT_EQ(music.position(), at + 1);
     if (at == 0) EXPECT_TRUE(same_as_playback(samples(music, 4000), all, 1));
   }
+  // Mid-row, far back: in the row that holds it (row 16 starts at 96000), not the next.
+  music.seek(300000);
+  music.seek(100000);
+  EXPECT_EQ(music.place().row, 16);
 }
 
 TEST(Music, PlacesTheSongInOrdersAndRows) {

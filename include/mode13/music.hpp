@@ -14,7 +14,8 @@
 //            kExactSeekSamples renders the samples between and drops them, so what follows
 //            is what a playback gives. Any other seek is libopenmpt's: it starts the row
 //            that holds s with the notes it finds sounding there (not always as a playback
-//            left them), and the samples from the row's start up to s are dropped.
+//            left them), and the samples from the row's start up to s are rendered and
+//            dropped.
 //   Clock    a demo's frame for the sample position p is floor(p * rate / kMusicRate)
 //            (music_frame); a frame's first sample is the least p with that frame.
 //   Errors   not a module: LoadError "FILE: not a module libopenmpt can play (its reason)";

@@ -76,9 +76,17 @@ void Music::seek(int64_t sample) {
     return;
   }
   if (sample < position_ || sample - position_ > kExactSeekSamples) {
+    // libopenmpt goes to the first row at or after the time asked: ask earlier until that
+    // row starts at or before `sample`.
     impl_->ended = false;
-    const double at = impl_->module.set_position_seconds(static_cast<double>(sample) / kMusicRate);
-    position_ = std::clamp(static_cast<int64_t>(std::llround(at * kMusicRate)), sample - kExactSeekSamples, sample);
+    const double seconds = static_cast<double>(sample) / kMusicRate;
+    double back = 0, at = 0;
+    for (;;) {
+      at = impl_->module.set_position_seconds(std::max(0.0, seconds - back));
+      if (at <= seconds || back >= seconds) break;
+      back = back == 0 ? 0.25 : 2 * back;
+    }
+    position_ = std::min(sample, static_cast<int64_t>(std::llround(at * kMusicRate)));
   }
   std::vector<int16_t> dropped(static_cast<size_t>(sample - position_) * kMusicChannels);
   render(dropped);
