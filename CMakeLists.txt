@@ -132,11 +132,11 @@ file(RELATIVE_PATH mode13_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/mode13)
 target_compile_definitions(mode13 PRIVATE MODE13_DATA_FROM_BIN="${mode13_data_from_bin}")
 
-# The run-time files: the OBJ meshes and their materials, palettes and scene files of
-# assets/ (not the font's source art, which is compiled in). Copied into the build tree's
+# The run-time files: the OBJ meshes and their materials, palettes, scene files and the
+# example music of assets/ (not the font's source art, which is compiled in). Copied into the build tree's
 # share/mode13 at build time and installed to DATADIR/mode13.
 file(GLOB mode13_data RELATIVE ${PROJECT_SOURCE_DIR}/assets CONFIGURE_DEPENDS
-     assets/*.obj assets/*.mtl assets/palettes/* assets/scenes/*)
+     assets/*.obj assets/*.mtl assets/palettes/* assets/scenes/* assets/music/*)
 set(mode13_data_copies)
 foreach(f IN LISTS mode13_data)
   set(to ${CMAKE_CURRENT_BINARY_DIR}/share/mode13/${f})
@@ -155,6 +155,10 @@ if(MODE13_BUILD_TOOLS)
   add_executable(make_assets tools/make_assets.cpp)
   mode13_target_defaults(make_assets)
   target_link_libraries(make_assets PRIVATE mode13_io)
+  # Writes the example music, assets/music/intro.mod (tools/make_module).
+  add_executable(make_module tools/make_module.cpp)
+  mode13_target_defaults(make_module)
+  target_link_libraries(make_module PRIVATE mode13_load)
 endif()
 
 # Stage micro-benchmarks (Google Benchmark), run by hand: build-dir/benchmarks/mode13_stages.

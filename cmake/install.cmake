@@ -31,7 +31,7 @@ install(DIRECTORY include/mode13 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONE
 install(FILES ${MODE13_GENERATED_INCLUDE}/mode13/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mode13 COMPONENT dev)
 
-# Run-time files: meshes, palettes, scene files.
+# Run-time files: meshes, palettes, scene files, the example music.
 foreach(f IN LISTS mode13_data)
   get_filename_component(dir ${f} DIRECTORY)
   install(FILES assets/${f} DESTINATION ${MODE13_DATA_INSTALL_DIR}/${dir} COMPONENT runtime)
@@ -93,7 +93,7 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME mode13)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION graphics)
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "${PROJECT_DESCRIPTION}
  The mode13 executable (render, demo, capture, bench, palette) and its run-time files:
- the built-in meshes, palettes and example scenes in /usr/share/mode13.")
+ the built-in meshes, palettes, example scenes and music in /usr/share/mode13.")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME mode13-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_COMPONENT_DEV_DESCRIPTION "mode13's libraries and headers

@@ -110,6 +110,18 @@ endif()
 mode13_test(test_units test_units.cpp)
 add_dependencies(test_units mode13 mode13_data)
 
+# Issue 27: the example music (tools/make_module), read by libopenmpt: its channels, title,
+# samples, the demo's length and parts, sound in each; and the committed file the
+# generator's output, byte for byte.
+pkg_check_modules(LIBOPENMPT REQUIRED IMPORTED_TARGET libopenmpt)
+mode13_test(test_music_asset test_music_asset.cpp)
+target_link_libraries(test_music_asset PRIVATE PkgConfig::LIBOPENMPT)
+if(TARGET make_module)
+  add_test(NAME music_asset_is_generated
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_music_asset.sh $<TARGET_FILE:make_module>
+                   ${PROJECT_SOURCE_DIR}/assets/music/intro.mod)
+endif()
+
 # Issue 13: the library as others use it. The consumer project (tests/consumer/) built
 # against a scratch install with find_package and with pkg-config; the Debian package built,
 # inspected, unpacked and run. Each configures and builds outside this build tree.

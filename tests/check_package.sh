@@ -63,6 +63,7 @@ both=$(comm -12 <(sort <<<"$runtime_files") <(sort <<<"$dev_files"))
 [[ -z $both ]] || fail "in both packages: $both"
 for f in ./usr/bin/mode13 ./usr/share/mode13/l_prism.obj ./usr/share/mode13/palettes/default.toml \
          ./usr/share/mode13/colour_cube.mtl ./usr/share/mode13/scenes/colours.toml \
+         ./usr/share/mode13/music/intro.mod \
          ./usr/share/doc/mode13/docs/guide.md; do
   grep -qxF "$f" <<<"$runtime_files" || fail "$f is not in mode13"
 done
