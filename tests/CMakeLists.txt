@@ -113,12 +113,11 @@ target_link_libraries(test_music PRIVATE mode13_music)
 mode13_test(test_units test_units.cpp)
 add_dependencies(test_units mode13 mode13_data)
 
-# Issue 27: the example music (tools/make_module), read by libopenmpt: its channels, title,
-# samples, the demo's length and parts, sound in each; and the committed file the
-# generator's output, byte for byte.
-pkg_check_modules(LIBOPENMPT REQUIRED IMPORTED_TARGET libopenmpt)
+# Issue 27: the example music (tools/make_module), read by libopenmpt itself and by Music:
+# its channels, title, samples, the demo's length and parts, sound in each; and the
+# committed file the generator's output, byte for byte.
 mode13_test(test_music_asset test_music_asset.cpp)
-target_link_libraries(test_music_asset PRIVATE PkgConfig::LIBOPENMPT)
+target_link_libraries(test_music_asset PRIVATE mode13_music PkgConfig::libopenmpt)
 if(TARGET make_module)
   add_test(NAME music_asset_is_generated
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_music_asset.sh $<TARGET_FILE:make_module>

@@ -1,8 +1,8 @@
 // Issue 27: the example music, assets/music/intro.mod (tools/make_module.cpp), as libopenmpt
 // reads it: a 4-channel ProTracker module with its title and six named samples, exactly as
-// long as the example demo, each of the demo's parts starting on a bar of its own, sound in
-// every part, and an ending that fades. (That the file is the generator's output, byte for
-// byte, is ctest's music_asset_is_generated.)
+// long as the example demo (for Music too, to the sample), each of the demo's parts starting
+// on a bar of its own, sound in every part, and an ending that fades. (That the file is the
+// generator's output, byte for byte, is ctest's music_asset_is_generated.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +12,7 @@
 
 #include <libopenmpt/libopenmpt.hpp>
 
+#include "mode13/music.hpp"
 #include "mode13/timeline.hpp"
 #include "support.hpp"
 
@@ -92,6 +93,16 @@ TEST(MusicAsset, LastsAsLongAsTheDemo) {
   EXPECT_GE(frames, kRate);
   EXPECT_LT(frames, kRate + kRate / 5);
   EXPECT_EQ(loud_after_end, 0);
+}
+
+// Music, as the demo's player and capture see it: the demo's frames in sample frames, exactly.
+TEST(MusicAsset, MusicIsTheDemosLength) {
+  const Demo demo = example_demo();
+  const Music music = Music::load(kModule);
+  EXPECT_EQ(music.title(), "mode13 intro");
+  EXPECT_EQ(music.channels(), 4);
+  EXPECT_EQ(music.length(), frame_sample(demo.clock, demo.frames));
+  EXPECT_EQ(music_frame(demo.clock, music.length()), demo.frames);
 }
 
 // Each of the demo's parts starts at the beginning of a song position (a bar of its own),
