@@ -140,11 +140,12 @@ file(RELATIVE_PATH mode13_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/mode13)
 target_compile_definitions(mode13 PRIVATE MODE13_DATA_FROM_BIN="${mode13_data_from_bin}")
 
-# The run-time files: the OBJ meshes and their materials, palettes, scene files and the
-# example music of assets/ (not the font's source art, which is compiled in). Copied into the build tree's
-# share/mode13 at build time and installed to DATADIR/mode13.
+# The run-time files: the OBJ meshes and their materials, palettes, scene files, the example
+# demos and their music of assets/ (not the font's source art, which is compiled in). Copied
+# into the build tree's share/mode13 at build time and installed to DATADIR/mode13, in the
+# same folders, so that a demo's relative paths hold.
 file(GLOB mode13_data RELATIVE ${PROJECT_SOURCE_DIR}/assets CONFIGURE_DEPENDS
-     assets/*.obj assets/*.mtl assets/palettes/* assets/scenes/* assets/music/*)
+     assets/*.obj assets/*.mtl assets/palettes/* assets/scenes/* assets/demos/* assets/music/*)
 set(mode13_data_copies)
 foreach(f IN LISTS mode13_data)
   set(to ${CMAKE_CURRENT_BINARY_DIR}/share/mode13/${f})
