@@ -63,6 +63,18 @@ TEST(Music, ReadsAModuleAndRendersTheSameSamplesEveryTime) {
   EXPECT_EQ(a.position(), a.length());
   Music b = Music::parse(bytes, "tiny.mod");
   EXPECT_EQ(samples(b, b.length()), first);
+  // The same whatever the reads: a video takes a frame's samples (685 or 686 at 70 frames a
+  // second), a sound device its buffer's.
+  for (int64_t piece : {685, 1, 4096, 333}) {
+    SCOPED_TRACE(piece);
+    Music c = Music::parse(bytes, "tiny.mod");
+    std::vector<int16_t> pieces;
+    while (c.position() < c.length()) {
+      const std::vector<int16_t> got = samples(c, std::min(piece, c.length() - c.position()));
+      pieces.insert(pieces.end(), got.begin(), got.end());
+    }
+    EXPECT_EQ(pieces, first);
+  }
   // Silent until channel 0's note at row 0, then sounding: nothing is all zeros.
   EXPECT_TRUE(std::any_of(first.begin(), first.end(), [](int16_t v) { return v != 0; }));
 }

@@ -8,8 +8,9 @@
 //   Play     the song once through (no repeat): length() is its duration; libopenmpt
 //            may render a short tail past it (notes still dying away), then render()
 //            gives silence, so a demo longer than its music ends in silence. Rendered from
-//            the start, the same module gives the same samples on every run (libopenmpt's
-//            mixer at its defaults, without dither).
+//            the start, the same module gives the same samples on every run, however the
+//            calls to render() cut them (libopenmpt's mixer at its defaults, without dither,
+//            read in blocks of its own size).
 //   Seek     exact in position: seek(s) makes position() s. A seek forward of at most
 //            kExactSeekSamples renders the samples between and drops them, so what follows
 //            is what a playback gives. Any other seek is libopenmpt's: it starts the row
@@ -56,7 +57,8 @@ class Music {
   void render(std::span<int16_t> out);
   void seek(int64_t sample);  // 0 <= sample; past the end: silence from there
 
-  // The module's place at position(): its order (position in the song), pattern and row.
+  // The module's place about position() (as libopenmpt has read: up to 512 sample frames
+  // ahead): its order (position in the song), pattern and row.
   struct Place {
     int order = 0, pattern = 0, row = 0;
   };

@@ -12,11 +12,27 @@
 
 namespace mode13 {
 
+// libopenmpt's last bit depends on how its output is cut into reads (a song read 685 sample
+// frames at a time differs from one read 512 at a time in about one value in 5000), so it is
+// always read in blocks of kBlock, whatever the caller asks for: every consumer, the sound
+// device's and a video's, gets the same samples.
+constexpr size_t kBlock = 512;
+
 struct Music::Impl {
   std::ostringstream log;  // libopenmpt's warnings, which would go to std::clog
   openmpt::module module;
   int64_t length = 0;
   bool ended = false;  // the song has played through: silence from here
+  std::vector<int16_t> block = std::vector<int16_t>(kBlock * kMusicChannels);
+  size_t next = 0, filled = 0;  // block[next, filled) are still to be given (values)
+
+  // Refills the block; false once the song has ended.
+  bool refill() {
+    next = 0;
+    filled = ended ? 0 : module.read_interleaved_stereo(kMusicRate, kBlock, block.data()) * kMusicChannels;
+    if (filled == 0) ended = true;
+    return filled != 0;
+  }
 
   Impl(std::span<const uint8_t> bytes)
       : module(bytes.data(), bytes.size(), log, {{"seek.sync_samples", "1"}, {"dither", "0"}}) {}
@@ -56,21 +72,22 @@ void Music::render(std::span<int16_t> out) {
   if (out.size() % kMusicChannels != 0)
     throw std::invalid_argument("Music::render: " + std::to_string(out.size()) +
                                 " values, not whole sample frames of two channels");
-  const size_t frames = out.size() / kMusicChannels;
+  Impl& m = *impl_;
   size_t done = 0;
-  while (!impl_->ended && done < frames) {
-    const size_t got =
-        impl_->module.read_interleaved_stereo(kMusicRate, frames - done, out.data() + done * kMusicChannels);
-    if (got == 0) impl_->ended = true;
-    done += got;
+  while (done < out.size() && (m.next < m.filled || m.refill())) {
+    const size_t n = std::min(out.size() - done, m.filled - m.next);
+    std::copy_n(m.block.begin() + static_cast<ptrdiff_t>(m.next), n, out.begin() + static_cast<ptrdiff_t>(done));
+    m.next += n;
+    done += n;
   }
-  std::fill(out.begin() + static_cast<ptrdiff_t>(done * kMusicChannels), out.end(), int16_t{0});
-  position_ += static_cast<int64_t>(frames);
+  std::fill(out.begin() + static_cast<ptrdiff_t>(done), out.end(), int16_t{0});
+  position_ += static_cast<int64_t>(out.size() / kMusicChannels);
 }
 
 void Music::seek(int64_t sample) {
   if (sample < 0) throw std::invalid_argument("Music::seek: sample " + std::to_string(sample) + " is before the start");
   if (sample >= impl_->length) {  // past the song: nothing left to render
+    impl_->next = impl_->filled = 0;
     impl_->ended = true;
     position_ = sample;
     return;
@@ -79,6 +96,7 @@ void Music::seek(int64_t sample) {
     // libopenmpt goes to the first row at or after the time asked: ask earlier until that
     // row starts at or before `sample`.
     impl_->ended = false;
+    impl_->next = impl_->filled = 0;  // the block is the old position's
     const double seconds = static_cast<double>(sample) / kMusicRate;
     double back = 0, at = 0;
     for (;;) {
