@@ -114,6 +114,12 @@ if(MODE13_BUILD_PLATFORM)
   mode13_library(music src/music/music.cpp)
   target_link_libraries(mode13_music PUBLIC mode13_load PkgConfig::libopenmpt)
   list(APPEND mode13_exported music)
+
+  # The window's sound: a Music through the default device, over SDL2's audio subsystem
+  # alone (platform/audio.hpp; src/platform/audio_sdl.cpp says why SDL2).
+  find_package(SDL2 CONFIG REQUIRED)
+  target_sources(mode13_platform PRIVATE src/platform/audio_sdl.cpp)
+  target_link_libraries(mode13_platform PUBLIC mode13_music PRIVATE SDL2::SDL2)
 endif()
 
 # The executable. Without the platform layer it is `mode13 render` alone (the other

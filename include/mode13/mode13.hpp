@@ -9,7 +9,8 @@
 //   mode13::io         image_io.hpp (PNG and raw frames)
 //   mode13::reference  reference.hpp error_metrics.hpp measure.hpp (double precision)
 //   mode13::platform   present.hpp platform/window.hpp platform/loop.hpp platform/offscreen.hpp
-//                      platform/gif.hpp platform/overlay.hpp (absent from a build without the platform layer)
+//                      platform/gif.hpp platform/overlay.hpp platform/audio.hpp (absent from a build
+//                      without the platform layer)
 //   mode13::music      music.hpp (a demo's music: tracker modules, libopenmpt; with the platform layer)
 // Link the targets whose headers you use; docs/guide.md describes each.
 #include "mode13/version.hpp"
@@ -49,6 +50,7 @@
 #include "mode13/reference.hpp"
 
 #if __has_include("mode13/present.hpp")
+#include "mode13/platform/audio.hpp"
 #include "mode13/platform/gif.hpp"
 #include "mode13/platform/loop.hpp"
 #include "mode13/platform/offscreen.hpp"
