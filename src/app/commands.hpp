@@ -146,6 +146,9 @@ struct PlayDemo {
   int64_t start_frame = 0;
   double quit_after = 0;  // seconds; 0: never
   bool paused = false, no_overlay = false;
+  bool mute = false;       // --mute: no sound, the window's clock
+  std::string log_frames;  // --log-frames: "FRAME SAMPLE" a frame shown, written at the end
+  double stall = 0;        // --stall (for tests): seconds slept after each frame shown
 };
 int play_demo(const PlayDemo& options);
 

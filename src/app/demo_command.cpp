@@ -596,15 +596,42 @@ Command add_demo_command(CLI::App& app) {
   auto demo_file = std::make_shared<std::string>();
   CLI::Option* file = c->add_option("--demo", *demo_file, "a demo file to play (as the positional DEMO.toml does)")
                           ->check(not_empty());
+  // A demo file's own options (demo_play.cpp).
+  auto play = std::make_shared<PlayDemo>();
+  c->add_flag("--mute", play->mute, "a demo file with music: play it silent, on the window's clock");
+  c->add_option("--log-frames", play->log_frames,
+                "a demo file: write FILE at the end, a line 'FRAME SAMPLE' for each frame shown (SAMPLE: the "
+                "music's sample frame it was shown for, -1 on the window's clock)")
+      ->check(not_empty());
+  c->add_option("--stall", play->stall,
+                "for tests: a demo file's loop sleeps this many seconds after each frame it shows, 0..10 "
+                "(frames are then skipped, not slowed)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double seconds = 0;
+            if (CLI::detail::lexical_cast(text, seconds) && seconds >= 0 && seconds <= 10) return std::string{};
+            return "expected seconds, 0 to 10, got '" + text + "'";  // NaN too
+          },
+          "SECONDS"));
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
                            "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene"})
     file->excludes(c->get_option(name));
-  return [demo, demo_file] {
+  return [demo, demo_file, play] {
     return run_reporting("demo", [&] {
       // A demo file (parts and tracks) plays on its clock; a scene file is shown live.
       std::string path = *demo_file;
       if (path.empty() && !demo->scene_path.empty() && is_demo_text(read_file(demo->scene_path))) path = demo->scene_path;
-      if (!path.empty()) return play_demo({path, demo->start_frame, demo->quit_after, demo->paused, demo->no_overlay});
+      if (!path.empty()) {
+        PlayDemo options = *play;
+        options.path = path;
+        options.start_frame = demo->start_frame;
+        options.quit_after = demo->quit_after;
+        options.paused = demo->paused;
+        options.no_overlay = demo->no_overlay;
+        return play_demo(options);
+      }
+      if (play->mute || !play->log_frames.empty() || play->stall > 0)
+        throw std::invalid_argument("--mute, --log-frames and --stall are for a demo file (DEMO.toml)");
       return demo->run();
     });
   };

@@ -3,12 +3,24 @@
 // is skipped over, not slowed. The overlay (part, frame, time and a bar of the timeline with
 // its parts) is drawn onto a copy of the frame, so that a frame whose geometry did not
 // change is not drawn again, and one identical to the last is not even uploaded.
+//
+// With music (the demo file's `music`), the clock is the sound: the frame shown is
+// music_frame of the sample frame the device plays (platform/audio.hpp), and pausing,
+// stepping and seeking move the music with the picture. At the end the last frame holds
+// and the sound stops. Without a sound device (or with --mute) the demo plays silent on the
+// window's clock, saying so once.
 #include <algorithm>
+#include <bit>
+#include <chrono>
 #include <cinttypes>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <thread>
 
+#include "mode13/files.hpp"
+#include "mode13/music.hpp"
 #include "mode13/platform/overlay.hpp"
 #include "mode13/platform/window.hpp"
 #include "commands.hpp"
@@ -16,6 +28,9 @@
 
 #ifdef __EMSCRIPTEN__
 #include <emscripten.h>
+#include "../web/audio_web.hpp"
+#else
+#include "mode13/platform/audio.hpp"
 #endif
 
 namespace mode13::app {
@@ -27,6 +42,42 @@ constexpr uint8_t kInk = palette_index(0, kMaxShade);
 constexpr int kShadow = palette_index(0, 0);
 constexpr double kSeekSeconds = 1;
 
+#ifdef __EMSCRIPTEN__
+using Sound = web::WebSound;
+#else
+using Sound = platform::AudioOut;
+#endif
+
+// The demo's music, loaded before any window opens: a module that does not load is the demo
+// file's bad input (LoadError naming both). The browser has no Music: its sound is fetched.
+#ifdef __EMSCRIPTEN__
+struct Music {};
+std::optional<Music> load_music(const std::string&, const Demo&) { return Music{}; }
+#else
+std::optional<Music> load_music(const std::string& demo_path, const Demo& demo) {
+  try {
+    return Music::load(demo.music);
+  } catch (const LoadError& e) {
+    throw LoadError(demo_path + ":" + std::to_string(demo.music_line) + ": music: " + e.what());
+  }
+}
+#endif
+
+// The music from sample frame `sample` on a sound device, paused; null with `why` set when
+// there is none.
+std::unique_ptr<Sound> open_sound(Music music, const Demo& demo, int64_t sample, std::string& why) {
+#ifdef __EMSCRIPTEN__
+  (void)music;
+  return web::WebSound::open(demo.music, sample, why);
+#else
+  music.seek(sample);
+  // A buffer shorter than a frame, so that the clock never steps over one.
+  const int buffer = std::clamp(static_cast<int>(std::bit_floor(static_cast<unsigned>(kMusicRate / demo.clock.rate))),
+                                64, platform::kAudioBufferFrames);
+  return platform::AudioOut::open(std::move(music), why, buffer);
+#endif
+}
+
 constexpr const char* kDemoHelp =
     "Space pause  , . step a frame\n"
     "Left Right seek a second\n"
@@ -35,11 +86,14 @@ constexpr const char* kDemoHelp =
 
 class Player {
  public:
-  Player(const PlayDemo& options, Warnings& warnings) : options_(options), player_(options.path, warnings) {}
+  Player(const PlayDemo& options, Warnings& warnings) : options_(options), player_(options.path, warnings) {
+    if (!player_.demo().music.empty() && !options_.mute) music_ = load_music(options_.path, player_.demo());
+  }
 
-  // Opens the window. kExitOk, or kExitBadInput with no display.
+  // Opens the window and the sound. kExitOk, or kExitBadInput with no display.
   int start() {
     const Demo& demo = player_.demo();
+    if (!options_.log_frames.empty()) OutputFiles{}.add(options_.log_frames, "");  // a path that cannot be written: now
     std::string no_display;
     window_ = platform::Window::open("mode13 — " + options_.path, 4 * kFrameWidth, 3 * kFrameWidth, no_display);
     if (!window_) {
@@ -55,6 +109,13 @@ class Player {
     paused_ = options_.paused;
     overlay_ = options_.no_overlay ? 2 : 0;
     position_ = static_cast<double>(std::min(options_.start_frame, demo.frames - 1));
+    if (music_) {
+      std::string why;
+      sound_ = open_sound(std::move(*music_), demo, frame_sample(demo.clock, static_cast<int64_t>(position_)), why);
+      music_.reset();
+      if (!sound_) std::cerr << "mode13 demo: no sound (" << why << "); the demo plays silent" << std::endl;
+      if (sound_ && !paused_) sound_->resume();
+    }
     last_ = window_->time();
     return kExitOk;
   }
@@ -66,22 +127,36 @@ class Player {
     if (window_->should_close()) return false;
     const double now = window_->time();
     if (options_.quit_after > 0 && now >= options_.quit_after) return false;
-    if (!paused_) position_ += (now - last_) * demo.clock.rate;
+    int64_t sample = -1;  // the sound's clock, when it is the demo's
+    if (!paused_) {
+      if (sound_ && sound_->playing()) {
+        sample = sound_->position();
+        position_ = static_cast<double>(music_frame(demo.clock, sample));
+      } else {
+        position_ += (now - last_) * demo.clock.rate;
+      }
+    }
     last_ = now;
-    if (position_ >= static_cast<double>(demo.frames)) {  // the end: hold the last frame
+    if (position_ >= static_cast<double>(demo.frames)) {  // the end: hold the last frame, silent
       position_ = static_cast<double>(demo.frames - 1);
-      paused_ = true;
+      set_paused(true);
     }
     const int64_t n = static_cast<int64_t>(position_);
     if (n != shown_ || dirty_) {
+      if (n != shown_ && !options_.log_frames.empty())
+        frame_log_ += std::to_string(n) + " " + std::to_string(sample) + "\n";
       show(n);
       if (first_) {
         std::cout << "mode13 demo: playing " << options_.path << " (" << demo.parts.size() << " parts, "
                   << demo.frames << " frames at " << demo.clock.rate << " a second) through "
-                  << presenter_->renderer() << "; press H for the keys" << std::endl;
+                  << presenter_->renderer() << sound_line() << "; press H for the keys" << std::endl;
         first_ = false;
       }
       window_->poll_events();
+#ifndef __EMSCRIPTEN__
+      // --stall (for tests): a slow frame, which the clock must skip over.
+      if (options_.stall > 0) std::this_thread::sleep_for(std::chrono::duration<double>(options_.stall));
+#endif
     } else {
 #ifdef __EMSCRIPTEN__
       window_->poll_events();  // the browser calls step once an animation frame
@@ -97,8 +172,10 @@ class Player {
     if (const int status = start(); status != kExitOk) return status;
     while (step()) {
     }
+    sound_.reset();
     presenter_.reset();
     window_.reset();
+    if (!options_.log_frames.empty()) write_file_atomically(options_.log_frames, frame_log_);
     return kExitOk;
   }
 
@@ -148,11 +225,34 @@ class Player {
     }
   }
 
-  void seek(double frames) {
+  // " with its music through SDL's DRIVER", or what stands in for it.
+  std::string sound_line() const {
     const Demo& demo = player_.demo();
-    position_ = std::clamp(position_ + frames, 0.0, static_cast<double>(demo.frames - 1));
+    if (demo.music.empty()) return "";
+    if (options_.mute) return ", muted";
+    if (!sound_) return ", silent";
+#ifdef __EMSCRIPTEN__
+    return ", with its music through Web Audio";
+#else
+    return ", with its music through SDL's " + sound_->driver() + " driver (buffers of " +
+           std::to_string(sound_->buffer_frames()) + " sample frames)";
+#endif
+  }
+
+  void set_paused(bool paused) {
+    paused_ = paused;
+    if (sound_) paused ? sound_->pause() : sound_->resume();
+  }
+
+  // Makes frame `frame` the clock's, and the music's position its first sample frame.
+  void move_to(double frame) {
+    const Demo& demo = player_.demo();
+    position_ = std::clamp(frame, 0.0, static_cast<double>(demo.frames - 1));
+    if (sound_) sound_->seek(frame_sample(demo.clock, static_cast<int64_t>(position_)));
     dirty_ = true;
   }
+
+  void seek(double frames) { move_to(position_ + frames); }
 
   // The start of the part `step` parts from the one playing (+1 next, -1 previous: back to
   // this one's start when it is more than a second in).
@@ -165,8 +265,7 @@ class Player {
     const int64_t start = frame_at(demo.clock, demo.parts[static_cast<size_t>(at)].start);
     if (step < 0 && position_ - static_cast<double>(start) > demo.clock.rate) step = 0;
     at = std::clamp(at + step, 0, static_cast<int>(demo.parts.size()) - 1);
-    position_ = static_cast<double>(frame_at(demo.clock, demo.parts[static_cast<size_t>(at)].start));
-    dirty_ = true;
+    move_to(static_cast<double>(frame_at(demo.clock, demo.parts[static_cast<size_t>(at)].start)));
   }
 
   void on_key(Key key) {
@@ -178,15 +277,15 @@ class Player {
       case Key::Right: seek(second); break;
       case Key::Up: jump_part(1); break;
       case Key::Down: jump_part(-1); break;
-      case Key::Enter: break;
+      default: break;
     }
   }
 
   void on_text(char32_t c) {
     switch (c) {
-      case ' ': paused_ = !paused_; dirty_ = true; break;
-      case ',': paused_ = true; seek(-1); break;
-      case '.': paused_ = true; seek(1); break;
+      case ' ': set_paused(!paused_); dirty_ = true; break;
+      case ',': set_paused(true); seek(-1); break;
+      case '.': set_paused(true); seek(1); break;
       case 'h': case 'H': overlay_ = (overlay_ + 1) % 3; dirty_ = true; break;
       default: break;
     }
@@ -197,6 +296,9 @@ class Player {
   std::unique_ptr<platform::Window> window_;
   std::unique_ptr<Presenter> presenter_;
   std::unique_ptr<Frame> screen_ = std::make_unique<Frame>();  // the frame and its overlay
+  std::optional<Music> music_;    // the demo's music until the sound device has it
+  std::unique_ptr<Sound> sound_;  // the music playing, when there is a device
+  std::string frame_log_;         // --log-frames: "FRAME SAMPLE" a frame shown
   double position_ = 0;  // the demo's clock, in frames
   int64_t shown_ = -1;
   double last_ = 0;       // the window's time at the last step
