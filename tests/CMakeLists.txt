@@ -3,8 +3,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 include(GoogleTest)
 
-# What every test program shares (support.hpp), built once.
-add_library(mode13_test_support STATIC support.cpp)
+# What every test program shares (support.hpp; xvfb.hpp for the window tests), built once.
+add_library(mode13_test_support STATIC support.cpp xvfb.cpp)
 target_link_libraries(mode13_test_support PUBLIC mode13_load)
 target_compile_definitions(mode13_test_support PRIVATE
   MODE13_EXE="$<TARGET_FILE:mode13>"
@@ -62,6 +62,11 @@ target_link_libraries(test_capture PRIVATE GIF::GIF)
 add_dependencies(test_capture mode13)
 mode13_test(test_demo test_demo.cpp)
 add_dependencies(test_demo mode13)
+# Issue 27: the demo window's sound through SDL's disk driver, held to Music's samples, and
+# its frames following that sound.
+mode13_test(test_demo_audio test_demo_audio.cpp)
+target_link_libraries(test_demo_audio PRIVATE mode13_music)
+add_dependencies(test_demo_audio mode13)
 
 # Issue 5: the error metrics and the quality knobs against the double-precision reference;
 # the reference against Mesa (OSMesa, as test_accuracy); `mode13 bench --quick` end to end
