@@ -111,7 +111,7 @@ if(MODE13_BUILD_PLATFORM)
   # and video capture. Built with the platform layer, which is what plays or captures it.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(libopenmpt REQUIRED IMPORTED_TARGET libopenmpt)
-  mode13_library(music src/music/music.cpp)
+  mode13_library(music src/music/music.cpp src/music/clock.cpp)
   target_link_libraries(mode13_music PUBLIC mode13_load PkgConfig::libopenmpt)
   list(APPEND mode13_exported music)
 

@@ -88,13 +88,4 @@ Music::Place Music::place() const {
   return {impl_->module.get_current_order(), impl_->module.get_current_pattern(), impl_->module.get_current_row()};
 }
 
-int64_t music_frame(const DemoClock& clock, int64_t sample) {
-  return sample * clock.rate / kMusicRate;
-}
-
-int64_t frame_sample(const DemoClock& clock, int64_t frame) {
-  // The least p with p * rate / kMusicRate >= frame: ceil(frame * kMusicRate / rate).
-  return (frame * kMusicRate + clock.rate - 1) / clock.rate;
-}
-
 }  // namespace mode13
