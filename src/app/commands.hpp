@@ -166,6 +166,7 @@ Command add_capture_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_palette_command(CLI::App& app);
+Command add_music_command(CLI::App& app);
 
 // The spin's pace in real time: the demo advances this many spin frames (docs/design.md) a
 // second, and a captured GIF shows each frame for 1/50 s, so both turn at the same speed.

@@ -76,11 +76,13 @@ int run(int argc, char** argv) {
   Command demo = add_demo_command(app);
   Command bench = add_bench_command(app);
   Command palette = add_palette_command(app);
+  Command music = add_music_command(app);
 #else
   Command capture = add_unavailable_command(app, "capture");
   Command demo = add_unavailable_command(app, "demo");
   Command bench = add_unavailable_command(app, "bench");
   Command palette = add_unavailable_command(app, "palette");
+  Command music = add_unavailable_command(app, "music");
 #endif
   if (const std::string unknown = unknown_subcommand(app, argc, argv); !unknown.empty()) {
     std::cerr << unknown << '\n';
@@ -100,6 +102,7 @@ int run(int argc, char** argv) {
     if (command->get_name() == "demo") return demo();
     if (command->get_name() == "bench") return bench();
     if (command->get_name() == "palette") return palette();
+    if (command->get_name() == "music") return music();
   }
   return kExitUsage;
 }
