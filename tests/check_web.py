@@ -7,7 +7,9 @@ of the example demo (demo=assets/demos/intro.toml), and checks each equal, pixel
 `mode13 capture` (--demo) of the same frame at 640x480.
 Then checks that pages with bad parameters show an error, drives a page through a drop of
 an OBJ with its .mtl and the keys E, r, W and S (web_interact.mjs: the ramp spec and the
-screenshot must arrive as downloads), and reports the build's size.
+screenshot must arrive as downloads), plays the example demo with its music (web_sound.mjs:
+the samples decoded are the module's WAV, the frame follows the AudioContext's time), and
+reports the build's size.
 
 Exit 77 (ctest: skipped) with a message when Chromium or the web build is missing.
 usage: check_web.py MODE13_EXE BUILD_WEB_DIR
@@ -38,6 +40,8 @@ CASES = [
 # A demo file: the page at frame 700 against capture --demo at 1 frame a second, whose
 # frame 10 is the demo's 700 (and frame 9 its 630).
 DEMO = ("demo=assets/demos/intro.toml", ["--demo", "assets/demos/intro.toml", "--fps", "1"], 700, 10)
+# A demo with music, played with its sound.
+SOUND_DEMO = "assets/demos/intro.toml"
 # URL parameters a page must refuse with an error on the page, and a word of that error.
 BAD = [("shape=dodecahedron", "shape"), ("colour=red", "unknown URL parameter"),
        ("paused=yes", "paused"), ("frame=-3", "frame"), ("yaw=nan", "yaw"),
@@ -187,6 +191,27 @@ def main():
             print(done.stdout.strip())
             if done.returncode != 0:
                 failures.append(f"drop, W and S: {done.stdout.strip()} {done.stderr[-1000:]}")
+        # The example demo's music through Web Audio (web_sound.mjs): its samples, and the
+        # frame following the AudioContext's time. Skipped, saying so, when the demo has no
+        # music or the web build no WAV of it (tools/web renders them).
+        demo_text = open(os.path.join(source, SOUND_DEMO)).read()
+        music = re.search(r'^music\s*=\s*"([^"]+)"', demo_text, re.M)
+        rate = re.search(r'^rate\s*=\s*(\d+)', demo_text, re.M)
+        module = os.path.normpath(os.path.join(os.path.dirname(SOUND_DEMO), music.group(1))) if music else None
+        if not has_socket:
+            print("sound: skipped (needs Node 20.10 or later for its WebSocket)")
+        elif not module or not os.path.exists(os.path.join(web, module + ".wav")):
+            print(f"sound: skipped ({SOUND_DEMO} has no music, or {web} no WAV of it: run tools/web)")
+        else:
+            wav = os.path.join(work, "music.wav")
+            subprocess.run([mode13, "music", module, "--out", wav], check=True, capture_output=True, cwd=source)
+            sound = os.path.join(os.path.dirname(os.path.abspath(__file__)), "web_sound.mjs")
+            done = subprocess.run([node, "--experimental-websocket", sound, browser, f"{base}?bare=1&demo={SOUND_DEMO}",
+                                   os.path.join(work, "sound"), wav, rate.group(1) if rate else "70"],
+                                  capture_output=True, text=True, timeout=300)
+            print(done.stdout.strip())
+            if done.returncode != 0:
+                failures.append(f"sound: {done.stdout.strip()} {done.stderr[-1000:]}")
         # A good page shows none.
         dom = chromium(browser, os.path.join(work, "profile-good"), f"{base}?bare=1&shape=cube", "--dump-dom")
         if not re.search(r'<div id="error"></div>', dom):

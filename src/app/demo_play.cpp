@@ -51,10 +51,11 @@ using Sound = platform::AudioOut;
 // The demo's music, loaded before any window opens: a module that does not load is the demo
 // file's bad input (LoadError naming both). The browser has no Music: its sound is fetched.
 #ifdef __EMSCRIPTEN__
-struct Music {};
-std::optional<Music> load_music(const std::string&, const Demo&) { return Music{}; }
+struct Module {};  // nothing: the page fetches the module's sound itself (audio_web.hpp)
+std::optional<Module> load_music(const std::string&, const Demo&) { return Module{}; }
 #else
-std::optional<Music> load_music(const std::string& demo_path, const Demo& demo) {
+using Module = Music;
+std::optional<Module> load_music(const std::string& demo_path, const Demo& demo) {
   try {
     return Music::load(demo.music);
   } catch (const LoadError& e) {
@@ -65,7 +66,7 @@ std::optional<Music> load_music(const std::string& demo_path, const Demo& demo) 
 
 // The music from sample frame `sample` on a sound device, paused; null with `why` set when
 // there is none.
-std::unique_ptr<Sound> open_sound(Music music, const Demo& demo, int64_t sample, std::string& why) {
+std::unique_ptr<Sound> open_sound(Module music, const Demo& demo, int64_t sample, std::string& why) {
 #ifdef __EMSCRIPTEN__
   (void)music;
   return web::WebSound::open(demo.music, sample, why);
@@ -127,6 +128,9 @@ class Player {
     if (window_->should_close()) return false;
     const double now = window_->time();
     if (options_.quit_after > 0 && now >= options_.quit_after) return false;
+#ifdef __EMSCRIPTEN__
+    follow_web_sound();
+#endif
     int64_t sample = -1;  // the sound's clock, when it is the demo's
     if (!paused_) {
       if (sound_ && sound_->playing()) {
@@ -184,6 +188,9 @@ class Player {
     const DemoPlayer::Step step = player_.show(n);
     const bool changed = shown_ < 0 || step != DemoPlayer::Step::Skipped;
     shown_ = n;
+#ifdef __EMSCRIPTEN__
+    EM_ASM({ Module.mode13Frame = $0; }, static_cast<double>(n));  // for the page's tests and scripts
+#endif
     if (changed || overlay_ < 2 || dirty_) {
       // The overlay on a copy: the drawn frame stays as the pipeline left it.
       *screen_ = player_.frame();
@@ -232,12 +239,39 @@ class Player {
     if (options_.mute) return ", muted";
     if (!sound_) return ", silent";
 #ifdef __EMSCRIPTEN__
-    return ", with its music through Web Audio";
+    return ", its music through Web Audio once it loads";
 #else
     return ", with its music through SDL's " + sound_->driver() + " driver (buffers of " +
            std::to_string(sound_->buffer_frames()) + " sample frames)";
 #endif
   }
+
+#ifdef __EMSCRIPTEN__
+  // The browser's sound comes late (fetched, decoded, then a click or a key lets it play):
+  // until then the demo plays on the window's clock, and the sound starts at the frame the
+  // demo has reached.
+  void follow_web_sound() {
+    if (!sound_) return;
+    switch (sound_->state()) {
+      case Sound::State::Loading: return;
+      case Sound::State::Failed:
+        std::cerr << "mode13 demo: no sound (" << sound_->failed() << "); the demo plays silent" << std::endl;
+        sound_.reset();
+        return;
+      case Sound::State::Waiting:
+        if (!asked_) std::cout << "mode13 demo: click the page or press a key for the music" << std::endl;
+        asked_ = true;
+        return;
+      case Sound::State::Ready:
+        if (paused_ || sound_->playing()) return;
+        sound_->seek(frame_sample(player_.demo().clock, static_cast<int64_t>(position_)));
+        sound_->resume();
+        if (!heard_) std::cout << "mode13 demo: the music plays, through Web Audio" << std::endl;
+        heard_ = true;
+        return;
+    }
+  }
+#endif
 
   void set_paused(bool paused) {
     paused_ = paused;
@@ -296,13 +330,14 @@ class Player {
   std::unique_ptr<platform::Window> window_;
   std::unique_ptr<Presenter> presenter_;
   std::unique_ptr<Frame> screen_ = std::make_unique<Frame>();  // the frame and its overlay
-  std::optional<Music> music_;    // the demo's music until the sound device has it
+  std::optional<Module> music_;   // the demo's music until the sound device has it
   std::unique_ptr<Sound> sound_;  // the music playing, when there is a device
   std::string frame_log_;         // --log-frames: "FRAME SAMPLE" a frame shown
   double position_ = 0;  // the demo's clock, in frames
   int64_t shown_ = -1;
   double last_ = 0;       // the window's time at the last step
   bool paused_ = false, dirty_ = true, first_ = true;
+  bool asked_ = false, heard_ = false;  // the browser: asked for a click, the music started
   int overlay_ = 0;  // 0 the status and bar, 1 and the keys, 2 nothing
 };
 
