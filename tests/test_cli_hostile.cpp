@@ -538,7 +538,7 @@ TEST(CliHostile, EmptyPathsAreUsageErrors) {
 TEST(CliHostile, AnUnknownSubcommandIsNamed) {
   RunResult r = run_mode13({"rendre", "--out", "x.png"});
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "mode13: unknown subcommand 'rendre' (expected render, capture, demo, bench or palette"))
+  EXPECT_TRUE(contains(r.err, "mode13: unknown subcommand 'rendre' (expected render, capture, demo, bench, palette or music"))
       << r.err;
   r = run_mode13({"palette", "chek", "x.gpl"});
   EXPECT_EQ(r.status, 2) << r.err;
