@@ -111,9 +111,15 @@ if(MODE13_BUILD_PLATFORM)
   # and video capture. Built with the platform layer, which is what plays or captures it.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(libopenmpt REQUIRED IMPORTED_TARGET libopenmpt)
-  mode13_library(music src/music/music.cpp)
+  mode13_library(music src/music/music.cpp src/music/clock.cpp)
   target_link_libraries(mode13_music PUBLIC mode13_load PkgConfig::libopenmpt)
   list(APPEND mode13_exported music)
+
+  # The window's sound: a Music through the default device, over SDL2's audio subsystem
+  # alone (platform/audio.hpp; src/platform/audio_sdl.cpp says why SDL2).
+  find_package(SDL2 CONFIG REQUIRED)
+  target_sources(mode13_platform PRIVATE src/platform/audio_sdl.cpp)
+  target_link_libraries(mode13_platform PUBLIC mode13_music PRIVATE SDL2::SDL2)
 endif()
 
 # The executable. Without the platform layer it is `mode13 render` alone (the other
@@ -125,7 +131,7 @@ add_executable(mode13 src/app/main.cpp src/app/render_command.cpp src/app/report
 mode13_target_defaults(mode13)
 if(MODE13_BUILD_PLATFORM)
   target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp src/app/demo_play.cpp
-    src/app/bench_command.cpp src/app/palette_command.cpp)
+    src/app/bench_command.cpp src/app/palette_command.cpp src/app/music_command.cpp)
   target_link_libraries(mode13 PRIVATE mode13_platform mode13_music)
   target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
 endif()
