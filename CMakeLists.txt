@@ -111,9 +111,15 @@ if(MODE13_BUILD_PLATFORM)
   # and video capture. Built with the platform layer, which is what plays or captures it.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(libopenmpt REQUIRED IMPORTED_TARGET libopenmpt)
-  mode13_library(music src/music/music.cpp)
+  mode13_library(music src/music/music.cpp src/music/clock.cpp)
   target_link_libraries(mode13_music PUBLIC mode13_load PkgConfig::libopenmpt)
   list(APPEND mode13_exported music)
+
+  # The window's sound: a Music through the default device, over SDL2's audio subsystem
+  # alone (platform/audio.hpp; src/platform/audio_sdl.cpp says why SDL2).
+  find_package(SDL2 CONFIG REQUIRED)
+  target_sources(mode13_platform PRIVATE src/platform/audio_sdl.cpp)
+  target_link_libraries(mode13_platform PUBLIC mode13_music PRIVATE SDL2::SDL2)
 
   # Video files with their sound (video.hpp): ffmpeg's libraries encode and mux, for
   # `capture --demo --out FILE.mp4|.webm|.mkv`.
@@ -132,7 +138,7 @@ add_executable(mode13 src/app/main.cpp src/app/render_command.cpp src/app/report
 mode13_target_defaults(mode13)
 if(MODE13_BUILD_PLATFORM)
   target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp src/app/demo_play.cpp
-    src/app/bench_command.cpp src/app/palette_command.cpp)
+    src/app/bench_command.cpp src/app/palette_command.cpp src/app/music_command.cpp)
   target_link_libraries(mode13 PRIVATE mode13_platform mode13_music mode13_video)
   target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
 endif()
@@ -147,11 +153,12 @@ file(RELATIVE_PATH mode13_data_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_DATADIR}/mode13)
 target_compile_definitions(mode13 PRIVATE MODE13_DATA_FROM_BIN="${mode13_data_from_bin}")
 
-# The run-time files: the OBJ meshes and their materials, palettes and scene files of
-# assets/ (not the font's source art, which is compiled in). Copied into the build tree's
-# share/mode13 at build time and installed to DATADIR/mode13.
+# The run-time files: the OBJ meshes and their materials, palettes, scene files, the example
+# demos and their music of assets/ (not the font's source art, which is compiled in). Copied
+# into the build tree's share/mode13 at build time and installed to DATADIR/mode13, in the
+# same folders, so that a demo's relative paths hold.
 file(GLOB mode13_data RELATIVE ${PROJECT_SOURCE_DIR}/assets CONFIGURE_DEPENDS
-     assets/*.obj assets/*.mtl assets/palettes/* assets/scenes/*)
+     assets/*.obj assets/*.mtl assets/palettes/* assets/scenes/* assets/demos/* assets/music/*)
 set(mode13_data_copies)
 foreach(f IN LISTS mode13_data)
   set(to ${CMAKE_CURRENT_BINARY_DIR}/share/mode13/${f})
@@ -170,6 +177,10 @@ if(MODE13_BUILD_TOOLS)
   add_executable(make_assets tools/make_assets.cpp)
   mode13_target_defaults(make_assets)
   target_link_libraries(make_assets PRIVATE mode13_io)
+  # Writes the example music, assets/music/intro.mod (tools/make_module).
+  add_executable(make_module tools/make_module.cpp)
+  mode13_target_defaults(make_module)
+  target_link_libraries(make_module PRIVATE mode13_load)
 endif()
 
 # Stage micro-benchmarks (Google Benchmark), run by hand: build-dir/benchmarks/mode13_stages.

@@ -32,7 +32,7 @@ install(DIRECTORY include/mode13 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONE
 install(FILES ${MODE13_GENERATED_INCLUDE}/mode13/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mode13 COMPONENT dev)
 
-# Run-time files: meshes, palettes, scene files.
+# Run-time files: meshes, palettes, scene files, the example music.
 foreach(f IN LISTS mode13_data)
   get_filename_component(dir ${f} DIRECTORY)
   install(FILES assets/${f} DESTINATION ${MODE13_DATA_INSTALL_DIR}/${dir} COMPONENT runtime)
@@ -64,7 +64,7 @@ set(MODE13_PC_LIBS "-lmode13_io -lmode13_reference -lmode13_load -lmode13_core")
 set(MODE13_PC_REQUIRES "libpng16, tomlplusplus")
 if(MODE13_BUILD_PLATFORM)
   set(MODE13_PC_LIBS "-lmode13_platform -lmode13_video -lmode13_music ${MODE13_PC_LIBS}")
-  string(APPEND MODE13_PC_REQUIRES ", glfw3, libgif, libopenmpt, libavformat, libavcodec, libavutil, libswscale")
+  string(APPEND MODE13_PC_REQUIRES ", glfw3, libgif, libopenmpt, sdl2, libavformat, libavcodec, libavutil, libswscale")
   set(MODE13_PC_EXTRA_LIBS "${CMAKE_DL_LIBS}")
   if(MODE13_PC_EXTRA_LIBS)
     set(MODE13_PC_EXTRA_LIBS "-l${MODE13_PC_EXTRA_LIBS}")
@@ -94,7 +94,7 @@ set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME mode13)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION graphics)
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION "${PROJECT_DESCRIPTION}
  The mode13 executable (render, demo, capture, bench, palette) and its run-time files:
- the built-in meshes, palettes and example scenes in /usr/share/mode13.")
+ the built-in meshes, palettes, example scenes and music in /usr/share/mode13.")
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME mode13-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 set(CPACK_COMPONENT_DEV_DESCRIPTION "mode13's libraries and headers
@@ -110,8 +110,8 @@ set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
     "mode13 (= ${PROJECT_VERSION}), libpng-dev, zlib1g-dev, libtomlplusplus-dev")
 if(MODE13_BUILD_PLATFORM)
   string(APPEND CPACK_DEBIAN_RUNTIME_PACKAGE_DEPENDS
-         ", libglfw3, libgif7, libosmesa6, libgl1, libgl1-mesa-dri, libopenmpt0, libavformat59, libavcodec59, libavutil57, libswscale6")
+         ", libglfw3, libgif7, libosmesa6, libgl1, libgl1-mesa-dri, libopenmpt0, libsdl2-2.0-0, libavformat59, libavcodec59, libavutil57, libswscale6")
   string(APPEND CPACK_DEBIAN_DEV_PACKAGE_DEPENDS
-         ", libglfw3-dev, libgif-dev, libopenmpt-dev, libavformat-dev, libavcodec-dev, libavutil-dev, libswscale-dev, pkg-config")
+         ", libglfw3-dev, libgif-dev, libopenmpt-dev, pkg-config, libsdl2-dev, libavformat-dev, libavcodec-dev, libavutil-dev, libswscale-dev")
 endif()
 include(CPack)

@@ -146,6 +146,9 @@ struct PlayDemo {
   int64_t start_frame = 0;
   double quit_after = 0;  // seconds; 0: never
   bool paused = false, no_overlay = false;
+  bool mute = false;       // --mute: no sound, the window's clock
+  std::string log_frames;  // --log-frames: "FRAME SAMPLE" a frame shown, written at the end
+  double stall = 0;        // --stall (for tests): seconds slept after each frame shown
 };
 int play_demo(const PlayDemo& options);
 
@@ -163,6 +166,7 @@ Command add_capture_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_palette_command(CLI::App& app);
+Command add_music_command(CLI::App& app);
 
 // The spin's pace in real time: the demo advances this many spin frames (docs/design.md) a
 // second, and a captured GIF shows each frame for 1/50 s, so both turn at the same speed.
