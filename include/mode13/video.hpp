@@ -25,6 +25,9 @@
 //   Same bytes  the same frames and sound give the same file on every run, with the same
 //            ffmpeg libraries: the encoders run on one thread and everything is bit-exact
 //            (no library versions, dates or random IDs in the file).
+//   Log      ffmpeg's own messages are turned down to its errors (av_log_set_level, for the
+//            whole program) when the first VideoWriter opens, unless the program has set a
+//            level of its own: x264 and libvpx report their settings otherwise.
 //   Errors   misuse: std::invalid_argument (a size, a rate, an extension, a sample count),
 //            std::logic_error (a frame after finish(), finish() twice or with no frame);
 //            an encoder missing from this ffmpeg, or failing: IoError naming the path.
