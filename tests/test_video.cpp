@@ -264,6 +264,26 @@ TEST(Video, TheMusicAtARateThatSplitsSamplesUnevenlyIsExactToTheSample) {
   EXPECT_EQ(probe(dir / "cube.mkv", "a", "stream=sample_rate"), "48000");
 }
 
+// The shift, in sample frames within +-`range`, that best lines the decoded sound's left
+// channel up with the module's (s16le both), by correlation over a window from 0.25 s. The
+// range stays under the period of the module's lowest note (185 sample frames), whose
+// repeats would correlate as well.
+int best_lag(const std::string& decoded, const std::string& module, int range) {
+  const auto left = [](const std::string& s16, int64_t i) -> double {
+    const size_t at = static_cast<size_t>(i) * kMusicChannels * 2;
+    return at + 1 < s16.size() ? static_cast<int16_t>(static_cast<uint8_t>(s16[at]) | s16[at + 1] << 8) : 0;
+  };
+  const int64_t start = kMusicRate / 4, length = kMusicRate / 4;
+  double best = -1e300;
+  int lag_of_best = 0;
+  for (int lag = -range; lag <= range; ++lag) {
+    double sum = 0;
+    for (int64_t i = start; i < start + length; ++i) sum += left(module, i) * left(decoded, i + lag);
+    if (sum > best) best = sum, lag_of_best = lag;
+  }
+  return lag_of_best;
+}
+
 TEST(Video, TheSameInputGivesTheSameBytesAndPicturesStartWithTheirSound) {
   TempDir dir;
   dir.write("beeps.mod", beeps_mod());
@@ -286,6 +306,9 @@ TEST(Video, TheSameInputGivesTheSameBytesAndPicturesStartWithTheirSound) {
     EXPECT_LE(sound_start, 0.0) << format;
     EXPECT_GE(sound_start, std::string(format) == "webm" ? -0.007 : 0.0) << format;
     EXPECT_EQ(probe(file, "v", "stream=nb_read_frames", true), "70") << format;
+    // The lossy sound, decoded, lies where the module's samples do (within a sample).
+    const std::string decoded = output_of({"ffmpeg", "-v", "error", "-i", file, "-map", "0:a", "-f", "s16le", "pipe:1"});
+    EXPECT_LE(std::abs(best_lag(decoded, music_bytes(dir / "beeps.mod", kMusicRate), 50)), 1) << format;
   }
 }
 
