@@ -120,6 +120,13 @@ if(MODE13_BUILD_PLATFORM)
   find_package(SDL2 CONFIG REQUIRED)
   target_sources(mode13_platform PRIVATE src/platform/audio_sdl.cpp)
   target_link_libraries(mode13_platform PUBLIC mode13_music PRIVATE SDL2::SDL2)
+
+  # Video files with their sound (video.hpp): ffmpeg's libraries encode and mux, for
+  # `capture --demo --out FILE.mp4|.webm|.mkv`.
+  pkg_check_modules(libav REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+  mode13_library(video src/video/video.cpp)
+  target_link_libraries(mode13_video PUBLIC mode13_music PRIVATE PkgConfig::libav)
+  list(APPEND mode13_exported video)
 endif()
 
 # The executable. Without the platform layer it is `mode13 render` alone (the other
@@ -132,7 +139,7 @@ mode13_target_defaults(mode13)
 if(MODE13_BUILD_PLATFORM)
   target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp src/app/demo_play.cpp
     src/app/bench_command.cpp src/app/palette_command.cpp src/app/music_command.cpp)
-  target_link_libraries(mode13 PRIVATE mode13_platform mode13_music)
+  target_link_libraries(mode13 PRIVATE mode13_platform mode13_music mode13_video)
   target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)
 endif()
 # mode13_reference: the bench's yardstick, and its quality settings for render --quality.
