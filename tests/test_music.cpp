@@ -59,6 +59,7 @@ TEST(Music, ReadsAModuleAndRendersTheSameSamplesEveryTime) {
   EXPECT_EQ(a.channels(), 4);
   EXPECT_EQ(a.title(), "tiny test");
   EXPECT_EQ(a.length(), 8 * kMusicRate);  // 64 rows at 8 a second
+  EXPECT_DOUBLE_EQ(a.rows_per_second(), 8);  // F06 and F78: speed 6 at 120 BPM
   const std::vector<int16_t> first = samples(a, a.length());
   EXPECT_EQ(a.position(), a.length());
   Music b = Music::parse(bytes, "tiny.mod");

@@ -103,6 +103,8 @@ TEST(MusicAsset, MusicIsTheDemosLength) {
   EXPECT_EQ(music.channels(), 4);
   EXPECT_EQ(music.length(), frame_sample(demo.clock, demo.frames));
   EXPECT_EQ(music_frame(demo.clock, music.length()), demo.frames);
+  // The demo's rows are the module's: its clock is the pace the module's first row sets.
+  EXPECT_DOUBLE_EQ(music.rows_per_second(), static_cast<double>(demo.clock.rows) / static_cast<double>(demo.clock.seconds));
 }
 
 // Each of the demo's parts starts at the beginning of a song position (a bar of its own),

@@ -51,6 +51,9 @@ class Music {
   std::string title() const;   // the module's own title ("" when it has none)
   int channels() const;        // the module's channels (4 for a ProTracker MOD)
   int64_t length() const;      // sample frames of the song, once through (rounded up)
+  // The rows a second of the song's first row, at the speed and tempo that row sets: a
+  // demo keyed at the module's rows gives its clock this (docs/demos.md, "Music").
+  double rows_per_second() const { return rows_per_second_; }
 
   int64_t position() const { return position_; }  // the next sample frame render() gives
   // Fills `out` (interleaved, an even count) with the next out.size() / 2 sample frames.
@@ -70,6 +73,7 @@ class Music {
   std::unique_ptr<Impl> impl_;
   std::string name_;
   int64_t position_ = 0;
+  double rows_per_second_ = 0;
 };
 
 // The demo frame playing at sample frame `sample`, and the first sample frame of `frame`.

@@ -1,4 +1,5 @@
-// `mode13 music MODULE [--out FILE.wav]`: what a demo's music is (title, channels, length),
+// `mode13 music MODULE [--out FILE.wav]`: what a demo's music is (title, channels, length,
+// the rows a second its first row sets),
 // and its samples as a WAV file: 16-bit PCM stereo at kMusicRate, the song once through, as
 // Music renders it (music.hpp). The browser page plays a demo's music from such a file,
 // since libopenmpt is not in the WebAssembly build (tools/web writes them; docs/demos.md).
@@ -14,9 +15,7 @@
 namespace mode13::app {
 namespace {
 
-// The sample frames rendered at a time: what a sound device asks for (platform/audio.hpp's
-// default buffer), so the file holds the samples the window plays (libopenmpt's last bit can
-// differ with the size of its reads).
+// The sample frames rendered at a time (Music gives the same samples however they are cut).
 constexpr size_t kBlockFrames = 512;
 
 void put_le(std::string& out, uint32_t value, int bytes) {
@@ -69,8 +68,11 @@ Command add_music_command(CLI::App& app) {
       std::replace_if(title.begin(), title.end(), [](char ch) { return (ch >= 0 && ch < ' ') || ch == 0x7f; }, '?');
       char length[64];
       std::snprintf(length, sizeof length, "%.3f s", static_cast<double>(frames) / kMusicRate);
+      char rows[32];
+      std::snprintf(rows, sizeof rows, "%.6g", music.rows_per_second());
       std::cout << st->module << ": \"" << title << "\", " << music.channels() << " channels, " << length << " ("
-                << frames << " sample frames at " << kMusicRate << " Hz)\n";
+                << frames << " sample frames at " << kMusicRate << " Hz), " << rows
+                << " rows a second at its start\n";
       if (!st->out.empty()) {
         write_file_atomically(st->out, render_wav(music, frames));
         std::cout << "wrote " << st->out << '\n';

@@ -61,7 +61,13 @@ Music Music::parse(std::span<const uint8_t> bytes, const std::string& name) {
     throw LoadError(name + ": a song of " + std::to_string(seconds) + " s, where at most " +
                     std::to_string(kMaxMusicSeconds) + " s is played");
   impl->length = static_cast<int64_t>(std::ceil(seconds * kMusicRate));
-  return Music(std::move(impl), name);
+  // Row 1's time, as libopenmpt works it out from row 0's speed and tempo; then back to the
+  // start, where a fresh module is (position 0 renders as it would).
+  const double row = impl->module.set_position_order_row(0, 1);
+  impl->module.set_position_order_row(0, 0);
+  Music music(std::move(impl), name);
+  music.rows_per_second_ = row > 0 ? 1 / row : 0;
+  return music;
 }
 
 std::string Music::title() const { return impl_->module.get_metadata("title"); }
