@@ -5,7 +5,7 @@ include(GoogleTest)
 
 # What every test program shares (support.hpp; xvfb.hpp for the window tests), built once.
 add_library(mode13_test_support STATIC support.cpp xvfb.cpp)
-target_link_libraries(mode13_test_support PUBLIC mode13_load)
+target_link_libraries(mode13_test_support PUBLIC mode13_load PRIVATE PNG::PNG)
 target_compile_definitions(mode13_test_support PRIVATE
   MODE13_EXE="$<TARGET_FILE:mode13>"
   MODE13_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

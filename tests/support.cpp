@@ -1,6 +1,7 @@
 #include "support.hpp"
 
 #include <fcntl.h>
+#include <png.h>
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -95,6 +96,20 @@ std::set<std::string> TempDir::entries() const {
   std::set<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(path_)) names.insert(e.path().filename().string());
   return names;
+}
+
+RgbImage decode_png(const std::string& bytes) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  RgbImage out;
+  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) return out;
+  image.format = PNG_FORMAT_RGB;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) out = {};
+  png_image_free(&image);
+  return out;
 }
 
 Vec3d newell(const MeshData& m, const std::vector<uint32_t>& c) {

@@ -1,6 +1,6 @@
 #pragma once
 // What the test programs share: a temporary directory, reading a file whole, running the
-// built mode13 executable as a user would, and Newell's normal in double.
+// built mode13 executable as a user would, decoding a PNG, and Newell's normal in double.
 #include <cstddef>
 #include <cstdint>
 #include <set>
@@ -50,6 +50,16 @@ class TempDir {
  private:
   std::string path_;
 };
+
+// A PNG decoded to 8-bit RGB rows, top first; empty (0 x 0) when `bytes` is no PNG.
+struct RgbImage {
+  int width = 0, height = 0;
+  std::string rgb;
+  const uint8_t* at(int x, int y) const {
+    return reinterpret_cast<const uint8_t*>(rgb.data()) + (static_cast<size_t>(y) * width + x) * 3;
+  }
+};
+RgbImage decode_png(const std::string& bytes);
 
 // Newell's normal of a polygon (not normalised): length twice its area.
 Vec3d newell(const MeshData& mesh, const std::vector<uint32_t>& corners);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <gtest/gtest.h>
-#include <png.h>
 
 #include "mode13/frame.hpp"
 #include "mode13/palette.hpp"
@@ -12,28 +11,9 @@
 namespace mode13::testing {
 namespace {
 
-struct Image {
-  int width = 0, height = 0;
-  std::vector<uint8_t> rgb;
-  const uint8_t* at(int x, int y) const { return &rgb[(static_cast<size_t>(y) * width + x) * 3]; }
-};
+RgbImage read_png(const std::string& path) { return decode_png(read_file(path)); }
 
-Image read_png(const std::string& path) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  Image out;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) return out;
-  image.format = PNG_FORMAT_RGB;
-  out.width = static_cast<int>(image.width);
-  out.height = static_cast<int>(image.height);
-  out.rgb.resize(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) out = {};
-  png_image_free(&image);
-  return out;
-}
-
-// `render --frames k` of these scene options, as a PNG.
-Image render_png(const TempDir& dir, int frames, const std::vector<std::string>& scene) {
+RgbImage render_png(const TempDir& dir, int frames, const std::vector<std::string>& scene) {
   std::vector<std::string> args = {"render", "--frames", std::to_string(frames), "--out", dir / "render.png"};
   args.insert(args.end(), scene.begin(), scene.end());
   const RunResult r = run_mode13(args);
@@ -60,8 +40,8 @@ TEST(Capture, SquareAt320x200EqualsRenderPixelForPixel) {
   for (int i = 0; i < 3; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "frames/frame-%04d.png", i);
-    const Image got = read_png(dir / name);
-    const Image want = render_png(dir, i + 1, scene);
+    const RgbImage got = read_png(dir / name);
+    const RgbImage want = render_png(dir, i + 1, scene);
     ASSERT_EQ(got.width, 320) << name;
     ASSERT_EQ(got.height, 200);
     EXPECT_TRUE(got.rgb == want.rgb) << name;
@@ -81,8 +61,8 @@ TEST(Capture, SceneFilesAt320x200EqualRenderPixelForPixel) {
     for (int i = 0; i < kFrames; ++i) {
       char file[32];
       std::snprintf(file, sizeof file, "frames/frame-%04d.png", i);
-      const Image got = read_png(dir / file);
-      const Image want = render_png(dir, i + 1, scene);
+      const RgbImage got = read_png(dir / file);
+      const RgbImage want = render_png(dir, i + 1, scene);
       ASSERT_EQ(got.width, 320) << name << " " << file;
       ASSERT_EQ(got.height, 200);
       ASSERT_EQ(want.width, 320);
@@ -116,8 +96,8 @@ TEST(Capture, At640x480ItIsNearestNeighbourScalingOfRender) {
   TempDir dir;
   const RunResult r = capture({"--out", dir / "f"});  // the defaults: 640x480, 4:3, 1 frame
   ASSERT_EQ(r.status, 0) << r.err;
-  const Image got = read_png(dir / "f/frame-0000.png");
-  const Image want = render_png(dir, 1, {});
+  const RgbImage got = read_png(dir / "f/frame-0000.png");
+  const RgbImage want = render_png(dir, 1, {});
   ASSERT_EQ(got.width, 640);
   ASSERT_EQ(got.height, 480);
   long bad = 0;
@@ -131,11 +111,11 @@ TEST(Capture, AWideSizeIsLetterboxedAt4To3AndCentred) {
   TempDir dir;
   const RunResult r = capture({"--size", "800x480", "--out", dir / "f"});
   ASSERT_EQ(r.status, 0) << r.err;
-  const Image wide = read_png(dir / "f/frame-0000.png");
+  const RgbImage wide = read_png(dir / "f/frame-0000.png");
   ASSERT_EQ(wide.width, 800);
   ASSERT_EQ(r.status, 0);
   ASSERT_EQ(capture({"--size", "640x480", "--out", dir / "g"}).status, 0);
-  const Image plain = read_png(dir / "g/frame-0000.png");
+  const RgbImage plain = read_png(dir / "g/frame-0000.png");
   long bad = 0, lit_bars = 0;
   for (int y = 0; y < 480; ++y)
     for (int x = 0; x < 800; ++x) {

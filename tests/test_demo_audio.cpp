@@ -47,6 +47,11 @@ keys = [[0, -1, "smooth"], [160, 1]]
 )");
 }
 
+Demo parsed_demo(const std::string& path) {
+  Warnings warnings;
+  return load_demo(path, warnings);
+}
+
 struct DemoRun {
   int status = -1;
   std::string log;                             // stdout and stderr
@@ -160,10 +165,7 @@ TEST(DemoAudio, StartsTheMusicAtTheFrameShownAndHoldsItWhilePaused) {
   if (!have_x()) GTEST_SKIP() << "needs Xvfb (tools/setup installs it)";
   TempDir dir;
   const std::string demo = write_demo(dir);
-  const Demo parsed = [&] {
-    Warnings warnings;
-    return load_demo(demo, warnings);
-  }();
+  const Demo parsed = parsed_demo(demo);
   const DemoRun run = run_demo(dir, demo, {"--frame", "700", "--quit-after", "3"}, disk_driver(dir));
   EXPECT_EQ(run.status, 0) << run.log;
   ASSERT_FALSE(run.frames.empty());
@@ -194,10 +196,7 @@ TEST(DemoAudio, TheFrameShownFollowsTheSoundAndSkipsWhenTheLoopStalls) {
   if (!have_x()) GTEST_SKIP() << "needs Xvfb (tools/setup installs it)";
   TempDir dir;
   const std::string demo = write_demo(dir);
-  const Demo parsed = [&] {
-    Warnings warnings;
-    return load_demo(demo, warnings);
-  }();
+  const Demo parsed = parsed_demo(demo);
   const DemoRun run = run_demo(dir, demo, {"--stall", "0.25", "--quit-after", "4"}, disk_driver(dir, "32"));
   EXPECT_EQ(run.status, 0) << run.log;
   ASSERT_GE(run.frames.size(), 4u) << run.log;

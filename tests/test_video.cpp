@@ -11,7 +11,6 @@
 //     misuse of VideoWriter: exceptions naming it.
 #include <gtest/gtest.h>
 #include <fcntl.h>
-#include <png.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -34,6 +33,8 @@
 namespace mode13 {
 namespace {
 
+using testing::decode_png;
+using testing::RgbImage;
 using testing::read_file;
 using testing::run_mode13;
 using testing::TempDir;
@@ -314,24 +315,6 @@ TEST(Video, TheSameInputGivesTheSameBytesAndPicturesStartWithTheirSound) {
 
 // ---- Chromium --------------------------------------------------------------------------------
 
-struct Rgb8 {
-  int width = 0, height = 0;
-  std::string rgb;
-};
-
-Rgb8 read_png(const std::string& bytes) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  Rgb8 out;
-  if (!png_image_begin_read_from_memory(&image, bytes.data(), bytes.size())) return out;
-  image.format = PNG_FORMAT_RGB;
-  out.width = static_cast<int>(image.width);
-  out.height = static_cast<int>(image.height);
-  out.rgb.resize(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) out = {};
-  png_image_free(&image);
-  return out;
-}
 
 double mean_absolute_error(const std::string& a, const std::string& b) {
   if (a.size() != b.size() || a.empty()) return 1e9;
@@ -354,13 +337,13 @@ v.src = query.get('src');
 )";
 
 // The page's screenshot with `video` at `seconds`.
-Rgb8 screenshot(testing::Chromium& browser, const TempDir& dir, const std::string& video, double seconds) {
+RgbImage screenshot(testing::Chromium& browser, const TempDir& dir, const std::string& video, double seconds) {
   char query[256];
   std::snprintf(query, sizeof query, "?src=%s&t=%.6f", video.c_str(), seconds);
   browser.open("file://" + dir / "page.html" + query);
   EXPECT_TRUE(browser.wait_until("window.shown === '" + std::string(query) + "'"))
       << video << " never showed " << seconds << " s: " << browser.evaluate("document.getElementById('v').error");
-  return read_png(browser.screenshot());
+  return decode_png(browser.screenshot());
 }
 
 TEST(VideoInChromium, TheMp4AndTheWebmShowTheirFrameAtAKnownTime) {
@@ -378,7 +361,7 @@ TEST(VideoInChromium, TheMp4AndTheWebmShowTheirFrameAtAKnownTime) {
     const testing::RunResult r = run_mode13({"capture", "--demo", kIntro, "--out", dir / file, "--size", "320x240"});
     ASSERT_EQ(r.status, 0) << r.err;
     for (const int64_t f : frames) {
-      const Rgb8 shot = screenshot(browser, dir, file, (static_cast<double>(f) + 0.5) / rate);
+      const RgbImage shot = screenshot(browser, dir, file, (static_cast<double>(f) + 0.5) / rate);
       ASSERT_EQ(shot.width, kWidth) << format;
       ASSERT_EQ(shot.height, kHeight) << format;
       // The frame shown is the nearest of the nine around it, by mean absolute error (so one
