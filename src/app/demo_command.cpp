@@ -606,13 +606,7 @@ Command add_demo_command(CLI::App& app) {
   c->add_option("--stall", play->stall,
                 "for tests: a demo file's loop sleeps this many seconds after each frame it shows, 0..10 "
                 "(frames are then skipped, not slowed)")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            double seconds = 0;
-            if (CLI::detail::lexical_cast(text, seconds) && seconds >= 0 && seconds <= 10) return std::string{};
-            return "expected seconds, 0 to 10, got '" + text + "'";  // NaN too
-          },
-          "SECONDS"));
+      ->check(finite_range(0, 10));
   for (const char* name : {"--mesh", "--shape", "--shading", "--yaw", "--pitch", "--roll", "--distance", "--light", "--sun",
                            "--ambient", "--ramp", "--material", "--palette", "--no-fit", "--scene"})
     file->excludes(c->get_option(name));
