@@ -117,15 +117,20 @@ if(MODE13_BUILD_PLATFORM)
 
   # The window's sound: a Music through the default device, over SDL2's audio subsystem
   # alone (platform/audio.hpp; src/platform/audio_sdl.cpp says why SDL2).
+  # SDL2's headers only: the library is opened by the first device (audio_sdl.cpp says why).
   find_package(SDL2 CONFIG REQUIRED)
   target_sources(mode13_platform PRIVATE src/platform/audio_sdl.cpp)
-  target_link_libraries(mode13_platform PUBLIC mode13_music PRIVATE SDL2::SDL2)
+  target_include_directories(mode13_platform PRIVATE $<TARGET_PROPERTY:SDL2::SDL2,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_libraries(mode13_platform PUBLIC mode13_music)
 
   # Video files with their sound (video.hpp): ffmpeg's libraries encode and mux, for
-  # `capture --demo --out FILE.mp4|.webm|.mkv`.
-  pkg_check_modules(libav REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
-  mode13_library(video src/video/video.cpp)
-  target_link_libraries(mode13_video PUBLIC mode13_music PRIVATE PkgConfig::libav)
+  # `capture --demo --out FILE.mp4|.webm|.mkv`. Their headers only: the libraries are opened
+  # at the first video (src/video/ffmpeg.hpp), not linked, since loading them costs every
+  # program that links mode13::video some 45 ms at start.
+  pkg_check_modules(libav REQUIRED libavformat libavcodec libavutil libswscale)
+  mode13_library(video src/video/video.cpp src/video/ffmpeg.cpp)
+  target_include_directories(mode13_video PRIVATE ${libav_INCLUDE_DIRS})
+  target_link_libraries(mode13_video PUBLIC mode13_music ${CMAKE_DL_LIBS})
   list(APPEND mode13_exported video)
 endif()
 

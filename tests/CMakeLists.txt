@@ -38,6 +38,9 @@ add_dependencies(test_cli mode13)
 mode13_test(test_accuracy mesa_reference.cpp test_accuracy.cpp)
 target_link_libraries(test_accuracy PRIVATE PkgConfig::OSMESA)
 
+# ffmpeg's libraries and SDL2 are opened when used, not loaded at every start.
+add_test(NAME mode13_opens_ffmpeg_and_sdl_when_used
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_lazy_libraries.sh $<TARGET_FILE:mode13>)
 add_test(NAME core_has_no_floating_point
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_float.sh $<TARGET_FILE:mode13_core>)
 # The core includes no header of a platform or file-format library, nor of mode13's other

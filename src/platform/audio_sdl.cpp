@@ -16,6 +16,8 @@
 //   - Latency. SDL gives the buffer asked for (256, 1024 and 4096 frames: 256, 1024, 4096)
 //     and opens in 0.2 to 0.4 ms; the disk driver writes at the pace of a device (48637
 //     frames a second for 1024-frame buffers, its sleep rounded down to whole ms).
+// SDL2 is opened by the first open(), not linked: loading it and the libraries it needs cost
+// every run of mode13 some 7 ms at start, sound or none. No libSDL2: open() says so.
 // SDL_INIT_AUDIO brings SDL's event subsystem, whose SIGINT and SIGTERM handlers would turn
 // Ctrl+C into an SDL_QUIT event nobody polls: SDL_HINT_NO_SIGNAL_HANDLERS keeps them out.
 #include <SDL.h>
@@ -32,6 +34,38 @@
 namespace mode13::platform {
 namespace {
 
+// The SDL functions used here, looked up in libSDL2 when the first device opens.
+#define MODE13_SDL_CALLS(X)                                                                      \
+  X(SDL_CloseAudioDevice) X(SDL_GetCurrentAudioDriver) X(SDL_GetError) X(SDL_InitSubSystem)     \
+  X(SDL_LockAudioDevice) X(SDL_OpenAudioDevice) X(SDL_PauseAudioDevice) X(SDL_QuitSubSystem)    \
+  X(SDL_SetHint) X(SDL_UnlockAudioDevice)
+
+struct SdlCalls {
+#define MODE13_SDL_POINTER(name) decltype(&::name) name = nullptr;
+  MODE13_SDL_CALLS(MODE13_SDL_POINTER)
+#undef MODE13_SDL_POINTER
+};
+
+// The calls, or null with `why` when libSDL2 cannot be opened (looked for once).
+const SdlCalls* sdl(std::string* why = nullptr) {
+  static const std::pair<SdlCalls, std::string> opened = [] {
+    SdlCalls c;
+    void* lib = dlopen("libSDL2-2.0.so.0", RTLD_NOW | RTLD_LOCAL);  // kept open, as if linked
+    if (lib == nullptr) return std::pair{c, std::string("no SDL2 (") + dlerror() + ")"};
+#define MODE13_SDL_LOOK_UP(name)                                                        \
+  c.name = reinterpret_cast<decltype(&::name)>(dlsym(lib, #name));                      \
+  if (c.name == nullptr) return std::pair{SdlCalls{}, std::string("no " #name " in libSDL2")};
+    MODE13_SDL_CALLS(MODE13_SDL_LOOK_UP)
+#undef MODE13_SDL_LOOK_UP
+    return std::pair{c, std::string()};
+  }();
+  if (!opened.second.empty()) {
+    if (why) *why = opened.second;
+    return nullptr;
+  }
+  return &opened.first;
+}
+
 // libasound (which SDL's alsa driver loads) prints its errors to stderr itself, nine lines
 // of them on a machine without a sound card; this handler keeps them out of the demo's.
 void alsa_silent(const char*, int, const char*, int, const char*, ...) {}
@@ -45,6 +79,18 @@ void silence_alsa() {
 }
 
 }  // namespace
+
+// From here on every SDL call goes through the table (open() has opened it).
+#define SDL_CloseAudioDevice (sdl()->SDL_CloseAudioDevice)
+#define SDL_GetCurrentAudioDriver (sdl()->SDL_GetCurrentAudioDriver)
+#define SDL_GetError (sdl()->SDL_GetError)
+#define SDL_InitSubSystem (sdl()->SDL_InitSubSystem)
+#define SDL_LockAudioDevice (sdl()->SDL_LockAudioDevice)
+#define SDL_OpenAudioDevice (sdl()->SDL_OpenAudioDevice)
+#define SDL_PauseAudioDevice (sdl()->SDL_PauseAudioDevice)
+#define SDL_QuitSubSystem (sdl()->SDL_QuitSubSystem)
+#define SDL_SetHint (sdl()->SDL_SetHint)
+#define SDL_UnlockAudioDevice (sdl()->SDL_UnlockAudioDevice)
 
 struct AudioOut::Impl {
   explicit Impl(Music m) : music(std::move(m)), clock(music.position()) {}
@@ -69,6 +115,7 @@ std::unique_ptr<AudioOut> AudioOut::open(Music music, std::string& why, int buff
   if (buffer_frames < 64 || buffer_frames > 16384 || !std::has_single_bit(static_cast<unsigned>(buffer_frames)))
     throw std::invalid_argument("AudioOut::open: buffer_frames must be a power of two in 64..16384, not " +
                                 std::to_string(buffer_frames));
+  if (sdl(&why) == nullptr) return nullptr;
   SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   if (SDL_InitSubSystem(SDL_INIT_AUDIO) != 0) {
     why = SDL_GetError();

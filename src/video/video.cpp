@@ -2,14 +2,7 @@
 // by ffmpeg's libraries into a custom AVIOContext over an OutputFiles stream.
 #include "mode13/video.hpp"
 
-extern "C" {
-#include <libavcodec/avcodec.h>
-#include <libavformat/avformat.h>
-#include <libavutil/channel_layout.h>
-#include <libavutil/opt.h>
-#include <libavutil/pixdesc.h>
-#include <libswscale/swscale.h>
-}
+#include "ffmpeg.hpp"  // ffmpeg's headers, and its functions opened at the first video
 
 #include <algorithm>
 #include <array>
