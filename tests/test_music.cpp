@@ -145,6 +145,11 @@ TEST(Music, RefusesWhatIsNotAModule) {
   std::vector<int16_t> odd(3);
   EXPECT_THROW(music.render(odd), std::invalid_argument);
   EXPECT_THROW(music.seek(-1), std::invalid_argument);
+  Music taken = std::move(music);
+  EXPECT_EQ(taken.channels(), 4);
+  std::vector<int16_t> pair(2);
+  EXPECT_THROW(music.render(pair), std::logic_error);  // NOLINT(bugprone-use-after-move): the misuse tested
+  EXPECT_THROW(static_cast<void>(music.length()), std::logic_error);
 }
 
 TEST(Music, FramesAndSamplesOfTheClockAreInverse) {

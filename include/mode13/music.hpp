@@ -19,6 +19,8 @@
 //            dropped.
 //   Clock    a demo's frame for the sample position p is floor(p * rate / kMusicRate)
 //            (music_frame); a frame's first sample is the least p with that frame.
+//   Misuse   an odd count to render(), a negative seek: std::invalid_argument; any call
+//            but assignment on a Music moved from: std::logic_error.
 //   Errors   not a module: LoadError "FILE: not a module libopenmpt can play (its reason)";
 //            a file that cannot be read: LoadError "FILE: cannot read: …" (files.hpp); a
 //            module longer than kMaxMusicSeconds: LoadError.
@@ -70,6 +72,7 @@ class Music {
  private:
   struct Impl;
   Music(std::unique_ptr<Impl> impl, std::string name);
+  Impl& impl() const;  // std::logic_error once moved from
   std::unique_ptr<Impl> impl_;
   std::string name_;
   int64_t position_ = 0;

@@ -38,6 +38,11 @@ struct Music::Impl {
       : module(bytes.data(), bytes.size(), log, {{"seek.sync_samples", "1"}, {"dither", "0"}}) {}
 };
 
+Music::Impl& Music::impl() const {
+  if (!impl_) throw std::logic_error("Music: used after it was moved from");
+  return *impl_;
+}
+
 Music::Music(std::unique_ptr<Impl> impl, std::string name) : impl_(std::move(impl)), name_(std::move(name)) {}
 Music::Music(Music&&) noexcept = default;
 Music& Music::operator=(Music&&) noexcept = default;
@@ -70,15 +75,15 @@ Music Music::parse(std::span<const uint8_t> bytes, const std::string& name) {
   return music;
 }
 
-std::string Music::title() const { return impl_->module.get_metadata("title"); }
-int Music::channels() const { return impl_->module.get_num_channels(); }
-int64_t Music::length() const { return impl_->length; }
+std::string Music::title() const { return impl().module.get_metadata("title"); }
+int Music::channels() const { return impl().module.get_num_channels(); }
+int64_t Music::length() const { return impl().length; }
 
 void Music::render(std::span<int16_t> out) {
   if (out.size() % kMusicChannels != 0)
     throw std::invalid_argument("Music::render: " + std::to_string(out.size()) +
                                 " values, not whole sample frames of two channels");
-  Impl& m = *impl_;
+  Impl& m = impl();
   size_t done = 0;
   while (done < out.size() && (m.next < m.filled || m.refill())) {
     const size_t n = std::min(out.size() - done, m.filled - m.next);
@@ -92,21 +97,22 @@ void Music::render(std::span<int16_t> out) {
 
 void Music::seek(int64_t sample) {
   if (sample < 0) throw std::invalid_argument("Music::seek: sample " + std::to_string(sample) + " is before the start");
-  if (sample >= impl_->length) {  // past the song: nothing left to render
-    impl_->next = impl_->filled = 0;
-    impl_->ended = true;
+  Impl& m = impl();
+  if (sample >= m.length) {  // past the song: nothing left to render
+    m.next = m.filled = 0;
+    m.ended = true;
     position_ = sample;
     return;
   }
   if (sample < position_ || sample - position_ > kExactSeekSamples) {
     // libopenmpt goes to the first row at or after the time asked: ask earlier until that
     // row starts at or before `sample`.
-    impl_->ended = false;
-    impl_->next = impl_->filled = 0;  // the block is the old position's
+    m.ended = false;
+    m.next = m.filled = 0;  // the block is the old position's
     const double seconds = static_cast<double>(sample) / kMusicRate;
     double back = 0, at = 0;
     for (;;) {
-      at = impl_->module.set_position_seconds(std::max(0.0, seconds - back));
+      at = m.module.set_position_seconds(std::max(0.0, seconds - back));
       if (at <= seconds || back >= seconds) break;
       back = back == 0 ? 0.25 : 2 * back;
     }
@@ -117,7 +123,8 @@ void Music::seek(int64_t sample) {
 }
 
 Music::Place Music::place() const {
-  return {impl_->module.get_current_order(), impl_->module.get_current_pattern(), impl_->module.get_current_row()};
+  const Impl& m = impl();
+  return {m.module.get_current_order(), m.module.get_current_pattern(), m.module.get_current_row()};
 }
 
 }  // namespace mode13
