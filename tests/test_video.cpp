@@ -433,6 +433,8 @@ TEST(VideoFailures, MusicThatIsNoModuleExitsOneBeforeAnyOutput) {
     const testing::RunResult r = run_mode13({"capture", "--demo", demo, "--out", dir / "demo.mp4", "--size", "320x240"});
     EXPECT_EQ(r.status, 1) << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(demo + ":"), std::string::npos) << r.err;  // the demo file's line, as the window says
+    EXPECT_NE(r.err.find(": music: "), std::string::npos) << r.err;
     EXPECT_EQ(dir.entries(), before);
   }
 }

@@ -29,7 +29,8 @@
 #include <span>
 #include <string>
 
-#include "mode13/track.hpp"  // DemoClock
+#include "mode13/timeline.hpp"  // Demo
+#include "mode13/track.hpp"     // DemoClock
 
 namespace mode13 {
 
@@ -78,6 +79,10 @@ class Music {
   int64_t position_ = 0;
   double rows_per_second_ = 0;
 };
+
+// A demo file's music (demo.music, which must be set): a module that does not load is the
+// demo file's bad input, LoadError "DEMO:LINE: music: FILE: …".
+Music load_demo_music(const Demo& demo);
 
 // The demo frame playing at sample frame `sample`, and the first sample frame of `frame`.
 int64_t music_frame(const DemoClock& clock, int64_t sample);

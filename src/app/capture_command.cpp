@@ -103,7 +103,7 @@ void capture_video(DemoPlayer& player, const std::string& out, int width, int he
   const Demo& demo = player.demo();
   if (fps == 0) fps = demo.clock.rate;
   std::optional<Music> music;
-  if (!demo.music.empty()) music = Music::load(demo.music);  // a bad module fails before any output
+  if (!demo.music.empty()) music = load_demo_music(demo);  // a bad module fails before any output
   VideoWriter writer(out, VideoOptions{.width = width, .height = height, .rate = fps, .sound = music.has_value()});
   const int64_t count = (demo.frames * fps + demo.clock.rate - 1) / demo.clock.rate;
   Progress progress(out, count);

@@ -52,16 +52,10 @@ using Sound = platform::AudioOut;
 // file's bad input (LoadError naming both). The browser has no Music: its sound is fetched.
 #ifdef __EMSCRIPTEN__
 struct Module {};  // nothing: the page fetches the module's sound itself (audio_web.hpp)
-std::optional<Module> load_music(const std::string&, const Demo&) { return Module{}; }
+std::optional<Module> load_music(const Demo&) { return Module{}; }
 #else
 using Module = Music;
-std::optional<Module> load_music(const std::string& demo_path, const Demo& demo) {
-  try {
-    return Music::load(demo.music);
-  } catch (const LoadError& e) {
-    throw LoadError(demo_path + ":" + std::to_string(demo.music_line) + ": music: " + e.what());
-  }
-}
+std::optional<Module> load_music(const Demo& demo) { return load_demo_music(demo); }
 #endif
 
 // The music from sample frame `sample` on a sound device, paused; null with `why` set when
@@ -88,7 +82,7 @@ constexpr const char* kDemoHelp =
 class Player {
  public:
   Player(const PlayDemo& options, Warnings& warnings) : options_(options), player_(options.path, warnings) {
-    if (!player_.demo().music.empty() && !options_.mute) music_ = load_music(options_.path, player_.demo());
+    if (!player_.demo().music.empty() && !options_.mute) music_ = load_music(player_.demo());
   }
 
   // Opens the window and the sound. kExitOk, or kExitBadInput with no display.

@@ -122,6 +122,14 @@ void Music::seek(int64_t sample) {
   render(dropped);
 }
 
+Music load_demo_music(const Demo& demo) {
+  try {
+    return Music::load(demo.music);
+  } catch (const LoadError& e) {
+    throw LoadError(demo.source + ":" + std::to_string(demo.music_line) + ": music: " + e.what());
+  }
+}
+
 Music::Place Music::place() const {
   const Impl& m = impl();
   return {m.module.get_current_order(), m.module.get_current_pattern(), m.module.get_current_row()};
