@@ -407,11 +407,12 @@ SceneItem torus_lit_per_position(const Mesh& torus) {
 
 }  // namespace
 
-// Shades lit lazily (in a set without the AVX-512 kernels, or for an object crossing a clip plane) hold -1
-// where no drawn polygon asked: a frame that takes them all at once (AVX-512, an object
-// inside every plane) must light them again, not reuse them, though the light in object
-// space is the same. The object moves with its point light, so the key's light stays.
-TEST(Relight, LazyShadesAreNotReusedAsWhole) {
+// Shades lit where front faces use them (the cull stage's marks: in every set for an object
+// crossing a clip plane, and in a set without the AVX-512 kernels) hold -1 elsewhere: a frame
+// that takes them all at once (AVX-512, an object inside every plane) must light them again,
+// not reuse them, though the light in object space is the same. The object moves with its
+// point light, so the key's light stays.
+TEST(Relight, MarkedShadesAreNotReusedAsWhole) {
   const Mesh torus = prepare_mesh(builtin_shape("torus"));
   SceneItem item = torus_lit_per_position(torus);
   auto place = [&](double x, double z) {
@@ -425,8 +426,8 @@ TEST(Relight, LazyShadesAreNotReusedAsWhole) {
   };
   for (const bool switch_copies : {true, false}) {
     Workspace work;
-    // First lazily: in the portable set, seen from the side (other faces to the front),
-    // or crossing the near plane.
+    // First where marked: in the portable set, seen from the side (other faces to the
+    // front), or crossing the near plane.
     if (switch_copies) {
       kernels::choose(kernels::KernelSet::Portable);
       place(4, -3);
@@ -444,71 +445,82 @@ TEST(Relight, LazyShadesAreNotReusedAsWhole) {
 }
 
 // A point light that moves with the mesh keeps its key, but not the eye's place in object
-// space: the shades lit for the first frame leave unknown the positions facing away from that
-// eye (all at once in AVX-512 lanes) or never asked for (lazily), and the frames after it,
-// seen from elsewhere, light those their front faces have, drawing what a fresh Workspace
-// draws.
-TEST(Relight, ShadesLeftUnknownAreLitWhenSeenFromElsewhere) {
+// space: the shades lit for the first frame are those its front faces use, and the frames
+// after it, seen from elsewhere, light those their own front faces add, drawing what a
+// fresh Workspace draws (in every set; an object crossing the near plane where the widest
+// would light every position).
+TEST(Relight, MarkedShadesAreLitWhenSeenFromElsewhere) {
   const Mesh torus = prepare_mesh(builtin_shape("torus"));
-  SceneItem item = torus_lit_per_position(torus);
-  const SceneSkips skips{.bounds = true, .relight = true};
-  Workspace work;
-  size_t unknown_before = 0;
-  const double places[][2] = {{0, -3}, {1.6, -3}, {-1.6, -3}, {0, -6}};
-  for (size_t i = 0; i < std::size(places); ++i) {
-    const double x = places[i][0], z = places[i][1];
-    item.params.position = Vec3Pos{pos_from_units(x), 0, pos_from_units(z)};
-    // (Behind the mesh: the positions facing away from the eye are lit, not in the dark.)
-    item.params.light.position = Vec3Pos{pos_from_units(x + 1), pos_from_units(1), pos_from_units(z - 1.5)};
-    DrawStats stats;
-    const std::string frame = render_items(std::span(&item, 1), 0, work, skips, &stats);
-    Workspace fresh;
-    ASSERT_EQ(frame, render_items(std::span(&item, 1), 0, fresh, {})) << i;
-    EXPECT_EQ(stats.shades_reused, i > 0 ? 1 : 0) << i;
-    const std::vector<int32_t>& shades = work.shade_cache.at(0).shades;
-    const size_t unknown = static_cast<size_t>(std::count(shades.begin(), shades.end(), -1));
-    if (i == 0) EXPECT_GT(unknown, shades.size() / 10);  // on the far side
-    if (i == 1) EXPECT_LT(unknown, unknown_before);     // some of them lit for this frame
-    unknown_before = unknown;
+  for (const kernels::KernelSet set : test::available_kernel_sets()) {
+    const test::WithKernelSet chosen(set);
+    const double depth = set == kernels::KernelSet::Avx512 ? -1.2 : -3;  // (AVX-512: crossing)
+    SceneItem item = torus_lit_per_position(torus);
+    const SceneSkips skips{.bounds = true, .relight = true};
+    Workspace work;
+    size_t unknown_before = 0;
+    const double places[][2] = {{0, depth}, {0.3, depth}, {-0.3, depth}, {0, depth + 0.1}};
+    for (size_t i = 0; i < std::size(places); ++i) {
+      const double x = places[i][0], z = places[i][1];
+      item.params.position = Vec3Pos{pos_from_units(x), 0, pos_from_units(z)};
+      // (Behind the mesh: the positions facing away from the eye are lit, not in the dark.)
+      item.params.light.position = Vec3Pos{pos_from_units(x + 1), pos_from_units(1), pos_from_units(z - 1.5)};
+      DrawStats stats;
+      const std::string frame = render_items(std::span(&item, 1), 0, work, skips, &stats);
+      Workspace fresh;
+      ASSERT_EQ(frame, render_items(std::span(&item, 1), 0, fresh, {})) << kernels::name(set) << " " << i;
+      EXPECT_EQ(stats.shades_reused, i > 0 ? 1 : 0) << i;
+      const std::vector<int32_t>& shades = work.shade_cache.at(0).shades;
+      const size_t unknown = static_cast<size_t>(std::count(shades.begin(), shades.end(), -1));
+      if (i == 0) EXPECT_GT(unknown, shades.size() / 10) << kernels::name(set);  // on the far side
+      if (i == 1) EXPECT_LT(unknown, unknown_before) << kernels::name(set);      // some lit for this frame
+      unknown_before = unknown;
+    }
   }
 }
 
-// Lit all at once, the shades left unknown are those of normals facing away from the eye, at
-// any distance (the eye in object space, R^T (0 - origin), is taken in 64 bits: at 10 units
-// its products pass 2^31), and the frame is a fresh Workspace's.
-TEST(Relight, ShadesLeftUnknownFaceAwayFromTheEyeAtAnyDistance) {
+// The light stage's contract: once it has run, every position a front face uses has its
+// shade, the scalar rule's (gouraud_vertex_shades), whichever set runs, inside every plane
+// or across one, with the light near or far; and where it lights only the marked positions,
+// those left out are used by no polygon drawn whole (inside every plane and a front face).
+TEST(LightStage, EveryShadeAFrontFaceUsesIsKnown) {
   const Mesh torus = prepare_mesh(builtin_shape("torus"));
-  const double unit = std::ldexp(1.0, torus.pos_bits);  // mesh units a unit
-  for (const double distance : {3.0, 10.0, 20.0, 40.0}) {
-    SceneItem item = torus_lit_per_position(torus);
-    item.params.position = Vec3Pos{0, 0, pos_from_units(-distance)};
-    // (Behind the mesh, so that the far side is lit, not dark.)
-    item.params.light.position = Vec3Pos{pos_from_units(1), pos_from_units(1), pos_from_units(-distance - 1.5)};
-    Workspace work;
-    const std::string frame = render_items(std::span(&item, 1), 0, work, {.bounds = true, .relight = true});
-    Workspace fresh;
-    ASSERT_EQ(frame, render_items(std::span(&item, 1), 0, fresh, {})) << distance;
-    const ShadeCache& cache = work.shade_cache.at(0);
-    if (cache.key.lazy) continue;  // lit as asked (no AVX-512 here): nothing to check
-    const Mat3 r = rotation(item.params.pitch, item.params.yaw, item.params.roll);
-    const double eye_view[3] = {0, 0, distance * unit};  // the eye from the object, view space
-    double eye[3];  // in object space: R^T, R in Q12
-    for (int c = 0; c < 3; ++c) {
-      eye[c] = 0;
-      for (int row = 0; row < 3; ++row) eye[c] += r.m[row][c].raw() / 4096.0 * eye_view[row];
+  for (const kernels::KernelSet set : test::available_kernel_sets()) {
+    const test::WithKernelSet chosen(set);
+    for (const double distance : {1.2, 3.0, 10.0, 40.0}) {
+      for (const double light_z : {1.0, -1.5}) {  // before the mesh, and behind it
+        SceneItem item = torus_lit_per_position(torus);
+        item.params.position = Vec3Pos{0, 0, pos_from_units(-distance)};
+        item.params.light.position = Vec3Pos{pos_from_units(1), pos_from_units(1), pos_from_units(-distance + light_z)};
+        Workspace work;
+        const std::string frame = render_items(std::span(&item, 1), 0, work, {.bounds = true, .relight = true});
+        Workspace fresh;
+        ASSERT_EQ(frame, render_items(std::span(&item, 1), 0, fresh, {})) << distance;
+        const std::vector<int32_t> exact = gouraud_vertex_shades(torus, item.params);
+        const std::vector<int32_t>& shades = work.shade_cache.at(0).shades;
+        ASSERT_EQ(shades.size(), exact.size());
+        size_t used = 0, unknown = 0;
+        std::vector<bool> front_uses(shades.size(), false);
+        for (const Polygon& polygon : torus.polygons) {
+          const uint32_t* index = torus.corners.data() + polygon.first;
+          const int n = static_cast<int>(polygon.count);
+          bool inside = true;
+          for (int k = 0; k < n; ++k) inside = inside && (work.outside.empty() || work.outside[index[k]] == 0);
+          if (inside && signed_area2(work.screen.data(), index, n) > 0)
+            for (int k = 0; k < n; ++k) front_uses[index[k]] = true;
+        }
+        for (size_t i = 0; i < shades.size(); ++i) {
+          if (shades[i] == -1) {
+            ++unknown;
+            EXPECT_FALSE(front_uses[i]) << kernels::name(set) << ": position " << i << " at " << distance;
+          } else {
+            EXPECT_EQ(shades[i], exact[i]) << kernels::name(set) << ": position " << i << " at " << distance;
+          }
+          used += front_uses[i];
+        }
+        EXPECT_GT(used, shades.size() / 4) << distance;
+        if (set != kernels::KernelSet::Avx512 || distance < 2) EXPECT_GT(unknown, shades.size() / 10) << distance;
+      }
     }
-    size_t unknown = 0;
-    for (size_t i = 0; i < cache.shades.size(); ++i) {
-      if (cache.shades[i] != -1) continue;
-      ++unknown;
-      const Vec3Pos p = torus.positions[i];
-      const Vec3Q12 n = torus.vertex_normals[i];
-      const double to_eye[3] = {eye[0] - p.x, eye[1] - p.y, eye[2] - p.z};
-      const double facing = (n.x.raw() * to_eye[0] + n.y.raw() * to_eye[1] + n.z.raw() * to_eye[2]) /
-                            (4096.0 * std::hypot(to_eye[0], to_eye[1], to_eye[2]));
-      EXPECT_LT(facing, 0.01) << "position " << i << " at " << distance << " units";
-    }
-    EXPECT_GT(unknown, cache.shades.size() / 10) << distance;
   }
 }
 

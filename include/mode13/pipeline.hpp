@@ -109,13 +109,12 @@ struct ShadeCache {
     int64_t point[3] = {};       //   its position in object space, the mesh's pos_bits
     int ambient = 0;
     int shade_bits = 0;
-    bool lazy = false;           // lit lazily, as drawn polygons ask (else all at once)
+    bool lazy = false;           // lit where front faces use them (else all at once)
     friend bool operator==(const Key&, const Key&) = default;
   };
   Key key;
   std::vector<int32_t> shades;  // one per position, key.shade_bits of fraction; -1 where
-                                // not lit yet (lazily: no drawn polygon asked; all at once:
-                                // the normal faces away from the eye, lit if one asks)
+                                // not lit yet (lazy: no frame's front faces used it)
 };
 
 // The thread a Workspace belongs to: the first that draws with it. Another thread drawing
@@ -145,7 +144,10 @@ struct Workspace {
   std::vector<Vec3Pos> view;            // view-space positions, when the frame needs them
                                         // (clips, or a light in view space)
   std::vector<ScreenVertex> screen;     // projected positions (valid when in front)
-  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits; -1: not lit yet
+  std::vector<int32_t> vertex_shade;    // Gouraud, kShadeBits (a light per position:
+                                        // those of `used` positions; the rest -1 or any)
+  std::vector<uint32_t> front;          // a light per position: room for the polygons to
+  std::vector<uint8_t> used;            // draw, and the positions they use (the cull, first)
   std::vector<uint8_t> outside;         // clip planes each position is outside of
   std::vector<ShadeCache> shade_cache;  // render_scene's items, by index (SceneSkips::relight)
   bool last_frame_covered = false;      // render_scene's last frame (SceneSkips::background)

@@ -2,9 +2,15 @@
 // Mesh::radius widened for the rotation's rounding). Out: Bounds: wholly inside the near
 // plane and the guard band (no position can need a clip test), wholly behind the near plane
 // or a pixel beyond a screen edge (nothing of it can be drawn), or across (drawn as usual).
-// Guarantees: exact integer tests (128 bits), so a skip never changes the frame. Back faces
-// are culled per polygon in pipeline.cpp, by the sign of signed_area2 (raster.hpp).
+// Guarantees: exact integer tests (128 bits), so a skip never changes the frame.
+// Back faces, per polygon, by front_face (raster/planes.hpp): in the polygon loop
+// (pipeline.cpp), or, where the light stage must know which positions front faces use,
+// before it (cull_back_faces, stages.hpp).
+#include <span>
+#include <vector>
+
 #include "mode13/int128.hpp"  // Int128: __int128, or two words where there is none (i686)
+#include "raster/planes.hpp"
 #include "stages.hpp"
 
 namespace mode13 {
@@ -49,4 +55,61 @@ Bounds object_bounds(const Mesh& mesh, const DrawParams& params) {
   return Bounds::Crossing;
 }
 
+namespace detail {
+namespace {
+
+// cull_back_faces' loop, into front[] (room for every polygon); returns the end of the list.
+template <bool kAllInside>
+uint32_t* cull_loop(const Mesh& mesh, const ScreenVertex* screen, const uint8_t* outside, uint8_t* used,
+                    uint32_t* front, DrawStats& stats) {
+  const uint32_t* const corners = mesh.corners.data();
+  const Polygon* const polygons = mesh.polygons.data();
+  const uint32_t count = static_cast<uint32_t>(mesh.polygons.size());
+  int culled = 0, clipped_away = 0;
+  for (uint32_t p = 0; p < count; ++p) {
+    const uint32_t* index = corners + polygons[p].first;
+    const int n = static_cast<int>(polygons[p].count);
+    uint8_t any_out = 0;
+    if constexpr (!kAllInside) {
+      uint8_t all_out = 0xff;
+      for (int k = 0; k < n; ++k) {
+        any_out |= outside[index[k]];
+        all_out &= outside[index[k]];
+      }
+      if (all_out != 0) {  // wholly outside one plane
+        ++clipped_away;
+        continue;
+      }
+    }
+    if (any_out == 0 && !raster::front_face(screen, index, n)) {
+      ++culled;
+      continue;
+    }
+    *front++ = p;
+    if (n == 4) {  // unrolled for the common quad
+      used[index[0]] = 1, used[index[1]] = 1, used[index[2]] = 1, used[index[3]] = 1;
+    } else {
+      for (int k = 0; k < n; ++k) used[index[k]] = 1;
+    }
+  }
+  stats.culled += culled;
+  stats.clipped_away += clipped_away;
+  return front;
+}
+
+}  // namespace
+
+std::span<const uint32_t> cull_back_faces(const Mesh& mesh, bool all_inside, Workspace& work, DrawStats& stats) {
+  work.used.assign(mesh.positions.size(), 0);
+  if (work.front.size() < mesh.polygons.size()) work.front.resize(mesh.polygons.size());
+  // Raw pointers of our own: the byte stores to used[] may alias anything.
+  const ScreenVertex* screen = work.screen.data();
+  const uint8_t* outside = work.outside.data();
+  uint32_t* const front = work.front.data();
+  uint32_t* const end = all_inside ? cull_loop<true>(mesh, screen, outside, work.used.data(), front, stats)
+                                   : cull_loop<false>(mesh, screen, outside, work.used.data(), front, stats);
+  return {front, end};
+}
+
+}  // namespace detail
 }  // namespace mode13

@@ -6,6 +6,7 @@
 // has changed. Guarantees: LightMode::Auto's one vector per object is within half a shade of
 // the per-position one (the proof below).
 #include <array>
+#include <cassert>
 #include <vector>
 
 #include "kernels/kernels.hpp"
@@ -77,11 +78,19 @@ bool auto_per_object(const int64_t p[3], const Mesh& mesh) {
   return d2 >= least * least;
 }
 
-// The Gouraud shade of every position into out[] (PositionShader); positions are read only
-// for a light per position, and may be null otherwise.
+// out[i] = shade(i) where used[i] != 0 and out[i] is kShadeUnknown.
+template <class Shade>
+void light_used(const uint8_t* used, size_t count, int32_t* out, const Shade& shade) {
+  for (size_t i = 0; i < count; ++i)
+    if (used[i] != 0 && out[i] == detail::kShadeUnknown) out[i] = shade(i);
+}
+
+// The Gouraud shade of every position into out[] (PositionShader), or, with `used`, of every
+// position marked used whose out[] is still kShadeUnknown; positions are read only for a
+// light per position, and may be null otherwise.
 void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                     const Lighting& lighting, const Vec3Pos* positions, int32_t* out,
-                     const int64_t* eye = nullptr) {
+                     const Lighting& lighting, const Vec3Pos* positions, const uint8_t* used,
+                     int32_t* out) {
   const Quality& quality = params.quality;
   const size_t count = mesh.positions.size();
   const kernels::Kernels& k = kernels::kernels();
@@ -102,10 +111,14 @@ void shade_positions(const Mesh& mesh, const DrawParams& params, const Mat3& r,
   }
   const detail::PositionShader shade(mesh, params, r, lighting, positions);
   if (shade.lit_in_object_space() && k.shade_points != nullptr) {
-    k.shade_points({positions, mesh.vertex_normals.data(), count, &shade, eye, out});
-    return;
+    k.shade_points({positions, mesh.vertex_normals.data(), count, &shade, used, out});
+  } else if (used == nullptr) {
+    for (size_t i = 0; i < count; ++i) out[i] = shade(i);
+  } else if (shade.lit_in_object_space()) {  // (inline: the common case)
+    light_used(used, count, out, [&](size_t i) { return shade.object_space_shade(i); });
+  } else {
+    light_used(used, count, out, shade);
   }
-  for (size_t i = 0; i < count; ++i) out[i] = shade(i);
 }
 
 // Everything shade_positions reads, for the light carried into object space (the normals
@@ -124,7 +137,7 @@ ShadeCache::Key shade_key(const Mesh& mesh, const DrawParams& params, const Ligh
     for (int c = 0; c < 3; ++c) key.point[c] = lighting.point[c];
   key.ambient = params.ambient;
   key.shade_bits = params.quality.shade_bits;
-  key.lazy = lazy;  // (shades lit lazily are not all there for a frame that reads them all)
+  key.lazy = lazy;  // (shades lit where marked are not all there for a frame that reads them all)
   return key;
 }
 
@@ -164,7 +177,7 @@ std::vector<int32_t> gouraud_vertex_shades(const Mesh& mesh, const DrawParams& p
     }
   }
   std::vector<int32_t> out(positions.size());
-  shade_positions(mesh, params, r, lighting, positions.data(), out.data());
+  shade_positions(mesh, params, r, lighting, positions.data(), nullptr, out.data());
   return out;
 }
 
@@ -208,7 +221,7 @@ Lighting make_lighting(const Light& light, const Mat3& r, Vec3Pos object_positio
 }
 
 int32_t PositionShader::operator()(size_t i) const {
-  if (lit_in_object_space()) return object_space_shade(i);  // the lazy shades' case
+  if (lit_in_object_space()) return object_space_shade(i);
   Vec3Q12 l = lighting.uniform;
   if (lighting.per_vertex) {
     const Vec3Pos p = positions[i];
@@ -217,46 +230,40 @@ int32_t PositionShader::operator()(size_t i) const {
   return gouraud_shade(gouraud, dot_q24(turn_normal(r, normals[i], mode), l));
 }
 
-VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                           const Lighting& lighting, bool all_inside, Workspace& work,
-                           ShadeCache* cache, bool& reused) {
+// All at once in AVX-512 lanes (eight positions in about the time of one alone) the whole
+// heavy torus costs less than the cull stage's marks: A/B time 1.02 against main's lights
+// guessed from the eye and patched, where the marks cost 1.08 (docs/performance.md).
+bool lights_every_position(const Lighting& lighting, const Quality& quality, bool all_inside) {
+  return lighting.per_vertex && all_inside && quality.normal_mode == NormalMode::LightInObjectSpace &&
+         kernels::kernels().shade_points != nullptr;
+}
+
+int32_t* vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                       const Lighting& lighting, const uint8_t* used, Workspace& work,
+                       ShadeCache* cache, bool& reused) {
   reused = false;
-  const size_t count = mesh.positions.size();
-  // A light per position is lit lazily, as front faces ask for it; but where the kernels
-  // have a copy that lights every position at once (AVX-512: the whole mesh costs less than
-  // half of it one position at a time), an object inside every plane (whose front faces are
-  // about half its polygons) is lit all at once.
-  bool lazy = lighting.per_vertex;
-  if (lazy && all_inside && params.quality.normal_mode == NormalMode::LightInObjectSpace &&
-      kernels::kernels().shade_points != nullptr)
-    lazy = false;
+  const bool object_space = params.quality.normal_mode == NormalMode::LightInObjectSpace;
   std::vector<int32_t>* shades = &work.vertex_shade;
   bool fresh = true;
-  if (cache != nullptr && params.quality.normal_mode == NormalMode::LightInObjectSpace) {
-    const ShadeCache::Key key = shade_key(mesh, params, lighting, lazy);
+  if (cache != nullptr && object_space) {
+    const ShadeCache::Key key = shade_key(mesh, params, lighting, used != nullptr);
     reused = cache->key == key;
     fresh = !reused;
     cache->key = key;
     shades = &cache->shades;
   }
+  const size_t count = mesh.positions.size();
   if (fresh) {
-    if (lazy) {
-      shades->assign(count, kShadeUnknown);
-    } else {
-      shades->resize(count);
-      // The eye in object space, R^T (0 - origin) as make_lighting turns the light, for the
-      // kernel to leave the groups facing away from it.
-      const Vec3Pos origin = mesh_origin(mesh, params);
-      const int64_t to_eye[3] = {-int64_t{origin.x}, -int64_t{origin.y}, -int64_t{origin.z}};
-      int64_t eye[3];
-      to_object_space(r, to_eye, eye);
-      shade_positions(mesh, params, r, lighting, mesh.positions.data(), shades->data(), eye);
-    }
+    if (used != nullptr) shades->assign(count, kShadeUnknown);
+    else shades->resize(count);
   }
-  const UnknownShades unknown = lazy ? UnknownShades::Lazy
-                               : lighting.per_vertex ? UnknownShades::FacingAway  // (the kernels')
-                                                     : UnknownShades::None;
-  return {shades->data(), unknown};
+  // A light per position lights what this frame uses and no frame before it did; one
+  // vector lights every position, unless the cache has them.
+  if (fresh || used != nullptr) {
+    const Vec3Pos* positions = object_space ? mesh.positions.data() : work.view.data();
+    shade_positions(mesh, params, r, lighting, positions, used, shades->data());
+  }
+  return shades->data();
 }
 
 }  // namespace detail

@@ -1,7 +1,10 @@
-// One object's polygons through the stages (stages.hpp): the positions transformed and
-// projected (transform.cpp), the light made and the shades taken (light.cpp), each polygon
-// wholly outside a plane dropped, one with a corner outside clipped (clip.cpp), back faces
-// culled, and each visible polygon handed to the fill (raster.cpp) with its ramp and shades.
+// One object's polygons through the stages (stages.hpp), in this order: the light made
+// (light.cpp), the shades taken at every position (light.cpp) unless only front faces'
+// positions are to be lit, the positions transformed and projected (transform.cpp), then,
+// for those, the back faces culled and their positions marked (cull.cpp) and the marked
+// ones lit (light.cpp); then the polygon loop: each polygon wholly outside a plane dropped,
+// one with a corner outside clipped (clip.cpp), back faces culled, and each visible polygon
+// handed to the fill (raster/fill.cpp) with its ramp and shades.
 // In: a Mesh and DrawParams that pass check_draw_params. Out: the frame (and depth buffer)
 // drawn over, and DrawStats.
 //
@@ -112,50 +115,35 @@ DrawStats draw_mesh(const Mesh& mesh, const DrawParams& params, Frame& frame,
 namespace detail {
 namespace {
 
-// Whether the polygon at index is a front face (the cull: signed_area2 > 0), and then its
-// corners copied into corners[0..n) and `unknown` whether one of their shades is
-// kShadeUnknown (negative). A quad, the common case, reads each corner once, as one vector
-// (raster/planes.hpp's Corner): signed_area2's diagonal form (c - a) x (d - b) with the
-// differences in 32-bit lanes (exact: the corners are inside the guard band, below 2^22
-// sub-pixels) and the two products in 64 bits.
+// Whether the polygon at index is a front face (front_face), and then its corners copied
+// into corners[0..n): a quad's corners each one vector load, for the cull and the copy both.
 [[gnu::always_inline]] inline bool copy_front_face(const ScreenVertex* screen, const uint32_t* index, int n,
-                                                   ScreenVertex* corners, bool& unknown) {
+                                                   ScreenVertex* corners) {
   using raster::Corner;
   if (n == 4) {
     Corner a, b, c, d;
     raster::load_corner(screen[index[0]], a), raster::load_corner(screen[index[1]], b);
     raster::load_corner(screen[index[2]], c), raster::load_corner(screen[index[3]], d);
-    const Corner e = c - a, f = d - b;  // (x, y, ...) each
-    if (int64_t{e[1]} * f[0] - int64_t{e[0]} * f[1] <= 0) return false;
+    if (!raster::quad_is_front(a, b, c, d)) return false;
     raster::store_corner(corners[0], a);
     raster::store_corner(corners[1], b);
     raster::store_corner(corners[2], c);
     raster::store_corner(corners[3], d);
-    unknown = (a | b | c | d)[2] < 0;  // the shade lane's sign
     return true;
   }
-  if (signed_area2(screen, index, n) <= 0) return false;
-  int32_t shades = 0;
-  for (int k = 0; k < n; ++k) {
-    corners[k] = screen[index[k]];
-    shades |= corners[k].shade;
-  }
-  unknown = shades < 0;
+  if (!raster::front_face(screen, index, n)) return false;
+  for (int k = 0; k < n; ++k) corners[k] = screen[index[k]];
   return true;
 }
 
-// Where the polygon loop takes its corners' Gouraud shades (none flat): the policy of
-// polygon_loop, chosen once per object by draw_mesh_checked.
+// Where the polygon loop takes its corners' Gouraud shades (none flat), and so which
+// polygons it reads: the policy of polygon_loop, chosen once per object by draw_mesh_checked.
 enum class CornerShades {
-  Flat,         // none: one flat shade per polygon, from its normal
-  Carried,      // each position's, carried in work.screen from the vertex stage, all known
-  Patched,      // the same, but the light stage left some kShadeUnknown (vertex_shades: all
-                // at once by the kernels, a position whose normal faces away from the eye):
-                // lit here for the few front faces that have one (object space)
-  Lazy,         // looked up and lit when first asked for (vertex_shades: lazily), by the
-                // PositionShader
-  LazyInline,   // the same, the light per position in object space lit inline
-  PerCorner,    // a point light per polygon centroid: each corner's shade from it
+  Flat,       // none: one flat shade per polygon, from its normal
+  Carried,    // each position's, carried in work.screen from the vertex stage
+  Indexed,    // a light per position: each position's, from the light stage's shades, for
+              // the polygons the cull stage listed, the only ones it lit for
+  PerCorner,  // a point light per polygon centroid: each corner's shade from it
 };
 
 // Everything the polygon loop reads, fixed for one object.
@@ -166,42 +154,34 @@ struct PolygonInputs {
   const Lighting& lighting;
   const Camera& camera;
   const Workspace& work;
-  int32_t* shade;                        // Carried, Patched, Lazy*: one per position
-  const PositionShader& shade_position;  // Patched, Lazy*: lights position i
-  bool object_space;                     // the normals' space (lighting.point, centroids)
-  uint8_t object_base;                   // the object's ramp's first index
+  const int32_t* shade;   // Carried, Indexed: one per position
+  std::span<const uint32_t> front;  // Indexed: the cull stage's polygons
+  bool object_space;      // the normals' space (lighting.point, centroids)
+  uint8_t object_base;    // the object's ramp's first index
   Frame& frame;
-  DepthBuffer* depth;                    // null: no depth test
+  DepthBuffer* depth;     // null: no depth test
 };
-
-// Shade i: lit now (kInline: shader.object_space_shade) unless it already is.
-template <bool kInline>
-inline int32_t lazy_shade(int32_t* shade, uint32_t i, const PositionShader& shader) {
-  int32_t s = shade[i];
-  if (s == kShadeUnknown) shade[i] = s = kInline ? shader.object_space_shade(i) : shader(i);
-  return s;
-}
 
 // One object's polygons in order: each wholly outside one plane dropped (unless kAllInside:
 // none can be), one with a corner outside clipped, back faces culled, and the rest filled
-// with their ramp and their corners' shades (kShades). The same polygons reach the fill in
-// the same order, with the same corners, whatever the policy: the policies only move the
-// per-object choices out of the loop.
+// with their ramp and their corners' shades (kShades); Indexed reads the cull stage's list
+// instead, which has dropped and culled all but those that clip. The same polygons reach
+// the fill in the same order, with the same corners, whatever the policy: the policies only
+// move the per-object choices out of the loop.
 template <bool kAllInside, CornerShades kShades>
 void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
   constexpr bool kFlat = kShades == CornerShades::Flat;
-  constexpr bool kLazy = kShades == CornerShades::Lazy || kShades == CornerShades::LazyInline;
-  constexpr bool kInline = kShades == CornerShades::LazyInline || kShades == CornerShades::Patched;
+  constexpr bool kListed = kShades == CornerShades::Indexed;
   const Mesh& mesh = in.mesh;
   const Quality& quality = in.params.quality;
   const Lighting& lighting = in.lighting;
   // Copies of the arrays' addresses: fill_convex, opaque here, could otherwise have changed
   // the vectors, which would be read again for every polygon.
   const uint32_t* const mesh_corners = mesh.corners.data();
-  const Polygon* const end = mesh.polygons.data() + mesh.polygons.size();
+  const Polygon* const polygons = mesh.polygons.data();
   const ScreenVertex* const screen = in.work.screen.data();
   const uint8_t* const outside = in.work.outside.data();
-  int32_t* const shade = in.shade;
+  const int32_t* const shade = in.shade;
   Frame& frame = in.frame;
   DepthBuffer* const depth = in.depth;
   const uint8_t object_base = in.object_base;
@@ -225,8 +205,6 @@ void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
         const Vec3Q12 normal = turn_normal(in.r, mesh.vertex_normals[index[k]], quality.normal_mode);
         shades[k] = gouraud_shade(dot_q24(normal, l), in.params.ambient, quality.shade_bits);
       }
-    } else if constexpr (kLazy || kShades == CornerShades::Patched) {
-      for (int k = 0; k < n; ++k) shades[k] = lazy_shade<kInline>(shade, index[k], in.shade_position);
     } else if constexpr (!kFlat) {
       for (int k = 0; k < n; ++k) shades[k] = shade[index[k]];
     }
@@ -235,9 +213,9 @@ void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
   style.base = object_base;
   int culled = 0, clipped_away = 0;  // every other polygon is drawn
   bool covered = false;
-  for (const Polygon* polygon = mesh.polygons.data(); polygon != end; ++polygon) {
-    const uint32_t* index = mesh_corners + polygon->first;
-    const int n_in = static_cast<int>(polygon->count);
+  auto draw = [&](const Polygon& polygon) [[gnu::always_inline]] {
+    const uint32_t* index = mesh_corners + polygon.first;
+    const int n_in = static_cast<int>(polygon.count);
     uint8_t any_out = 0;
     if constexpr (!kAllInside) {
       uint8_t all_out = 0xff;
@@ -245,35 +223,29 @@ void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
         any_out |= outside[index[k]];
         all_out &= outside[index[k]];
       }
-      if (all_out != 0) {  // wholly outside one plane
+      if (!kListed && all_out != 0) {  // wholly outside one plane
         ++clipped_away;
-        continue;
+        return;
       }
     }
     int n = n_in;
     if (any_out == 0) {
-      bool unknown = false;
-      if (!copy_front_face(screen, index, n, corners.data(), unknown)) {
-        ++culled;
-        continue;
-      }
-      if constexpr (kShades == CornerShades::Patched) {
-        if (unknown) [[unlikely]] {
-          for (int k = 0; k < n; ++k)
-            if (corners[k].shade == kShadeUnknown)
-              corners[k].shade = lazy_shade<true>(shade, index[k], in.shade_position);
-        }
-      } else if constexpr (kLazy && kAllInside) {
-        auto light = [&](int k) { corners[k].shade = lazy_shade<kInline>(shade, index[k], in.shade_position); };
+      if constexpr (kListed) {  // a front face
+        auto copy = [&](int k) {
+          corners[k] = screen[index[k]];
+          corners[k].shade = shade[index[k]];
+          assert(corners[k].shade != kShadeUnknown);  // (the light stage's contract)
+        };
         if (n == 4) {  // unrolled for the common quad
-          light(0);
-          light(1);
-          light(2);
-          light(3);
+          copy(0), copy(1), copy(2), copy(3);
         } else {
-          for (int k = 0; k < n; ++k) light(k);
+          for (int k = 0; k < n; ++k) copy(k);
         }
-      } else if constexpr (kLazy || kShades == CornerShades::PerCorner) {
+      } else if (!copy_front_face(screen, index, n, corners.data())) {
+        ++culled;
+        return;
+      }
+      if constexpr (kShades == CornerShades::PerCorner) {
         std::array<int32_t, kMaxPolygonCorners> shades;
         corner_shades(index, n, shades.data());
         for (int k = 0; k < n; ++k) corners[k].shade = shades[k];
@@ -292,7 +264,7 @@ void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
       }
       if (n < 3) {
         ++clipped_away;
-        continue;
+        return;
       }
       for (int k = 0; k < n; ++k) {
         corners[k] = project(from[k].p, in.camera);
@@ -300,24 +272,32 @@ void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
       }
       if (signed_area2(corners.data(), n) <= 0) {
         ++culled;
-        continue;
+        return;
       }
     }
     if constexpr (kFlat) {
-      const Vec3Q12 l = lighting.per_polygon || lighting.per_vertex ? centroid_light(index, n_in)
-                                                                    : lighting.uniform;
-      const int64_t n_dot_l = dot_q24(turn_normal(in.r, polygon->normal, quality.normal_mode), l);
+      const Vec3Q12 l = lighting.per_polygon ? centroid_light(index, n_in) : lighting.uniform;
+      const int64_t n_dot_l = dot_q24(turn_normal(in.r, polygon.normal, quality.normal_mode), l);
       style.flat_shade = static_cast<uint8_t>(flat_shade(n_dot_l, in.params.ambient));
       if (quality.dither) style.flat_value = gouraud_shade(n_dot_l, in.params.ambient, quality.shade_bits);
     }
-    assert(polygon->ramp == kObjectRamp || polygon->ramp < kRamps);
-    if (polygon->ramp != style_ramp) {  // most polygons share their neighbour's ramp
-      style_ramp = polygon->ramp;
+    assert(polygon.ramp == kObjectRamp || polygon.ramp < kRamps);
+    if (polygon.ramp != style_ramp) {  // most polygons share their neighbour's ramp
+      style_ramp = polygon.ramp;
       style.base = style_ramp == kObjectRamp ? object_base : palette_index(style_ramp, 0);
     }
     covered |= fill_convex(corners.data(), n, style, frame, depth);
+  };
+  size_t reached;  // the polygons the loop reads
+  if constexpr (kListed) {
+    for (const uint32_t p : in.front) draw(polygons[p]);
+    reached = in.front.size();
+  } else {
+    const Polygon* const end = polygons + mesh.polygons.size();
+    for (const Polygon* polygon = polygons; polygon != end; ++polygon) draw(*polygon);
+    reached = mesh.polygons.size();
   }
-  stats.drawn += static_cast<int>(mesh.polygons.size()) - culled - clipped_away;
+  stats.drawn += static_cast<int>(reached) - culled - clipped_away;
   stats.culled += culled;
   stats.clipped_away += clipped_away;
   stats.covered = stats.covered || covered;
@@ -344,22 +324,25 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
   const Lighting lighting = make_lighting(params.light, r, position, quality, mesh, gouraud);
   const bool object_space = quality.normal_mode == NormalMode::LightInObjectSpace;
 
-  // Gouraud shades per position, unless the light is taken per polygon (then per corner).
-  // Computed all at once (not lazy), they are taken before the positions, which
-  // carry them into work.screen and so into each polygon's corners.
-  const bool shade_per_corner = gouraud && lighting.per_polygon;
-  VertexShades shades;
+  // The stages in order (stages.hpp). The shades the vertex stage carries into work.screen,
+  // and so into each polygon's corners, are taken before it: one light vector's, or a
+  // light per position the light stage takes at every position. Where it takes such a
+  // light only at the positions front faces use, it comes after the vertex stage and the
+  // cull, which marks them; a light per polygon centroid is taken per corner, in the loop.
+  const bool marked = gouraud && lighting.per_vertex && !lights_every_position(lighting, quality, all_inside);
+  const bool carried = gouraud && !lighting.per_polygon && !marked;
   bool reused = false;
-  if (gouraud && !shade_per_corner)
-    shades = vertex_shades(mesh, params, r, lighting, all_inside, work, cache, reused);
-  const bool lazy = shades.unknown == UnknownShades::Lazy;
-  const bool eager = gouraud && !shade_per_corner && !lazy;
+  const int32_t* shades = nullptr;
+  if (carried) shades = vertex_shades(mesh, params, r, lighting, nullptr, work, cache, reused);
   // The view-space positions are read by the clips and by a light in view space only.
   const bool keep_view = !all_inside || !object_space;
-  transform_positions(mesh, r, origin, camera, all_inside, keep_view,
-                      eager ? shades.shade : nullptr, work);
-  const Vec3Pos* light_positions = object_space ? mesh.positions.data() : work.view.data();
-  const PositionShader shade_position(mesh, params, r, lighting, light_positions);
+  transform_positions(mesh, r, origin, camera, all_inside, keep_view, shades, work);
+  DrawStats stats;
+  std::span<const uint32_t> front;
+  if (marked) {
+    front = cull_back_faces(mesh, all_inside, work, stats);
+    shades = vertex_shades(mesh, params, r, lighting, work.used.data(), work, cache, reused);
+  }
 
   DepthBuffer* depth_buffer = uses_depth_test(mesh, params) ? &depth : nullptr;
   FillStyle style;
@@ -374,24 +357,17 @@ DrawStats draw_mesh_checked(const Mesh& mesh, const DrawParams& params, Frame& f
     style.depth_marked = true;
   }
 
-  const PolygonInputs in{mesh, params, r, lighting, camera, work, shades.shade, shade_position,
+  const PolygonInputs in{mesh, params, r, lighting, camera, work, shades, front,
                          object_space, palette_index(params.ramp, 0), frame, depth_buffer};
-  // The corners' shades, as the light stage left them (VertexShades, stages.hpp).
-  const bool inline_light = shade_position.lit_in_object_space();
-  const CornerShades source = !gouraud                                         ? CornerShades::Flat
-                              : shade_per_corner                               ? CornerShades::PerCorner
-                              : shades.unknown == UnknownShades::Lazy          ? (inline_light ? CornerShades::LazyInline
-                                                                                               : CornerShades::Lazy)
-                              : shades.unknown == UnknownShades::FacingAway    ? CornerShades::Patched
-                                                                               : CornerShades::Carried;
-  DrawStats stats;
+  const CornerShades source = !gouraud         ? CornerShades::Flat
+                              : marked         ? CornerShades::Indexed
+                              : carried        ? CornerShades::Carried
+                                               : CornerShades::PerCorner;
   auto run = [&]<bool kAllInside>() {
     switch (source) {
       case CornerShades::Flat: return polygon_loop<kAllInside, CornerShades::Flat>(in, style, stats);
       case CornerShades::Carried: return polygon_loop<kAllInside, CornerShades::Carried>(in, style, stats);
-      case CornerShades::Patched: return polygon_loop<kAllInside, CornerShades::Patched>(in, style, stats);
-      case CornerShades::Lazy: return polygon_loop<kAllInside, CornerShades::Lazy>(in, style, stats);
-      case CornerShades::LazyInline: return polygon_loop<kAllInside, CornerShades::LazyInline>(in, style, stats);
+      case CornerShades::Indexed: return polygon_loop<kAllInside, CornerShades::Indexed>(in, style, stats);
       case CornerShades::PerCorner: return polygon_loop<kAllInside, CornerShades::PerCorner>(in, style, stats);
     }
   };

@@ -4,8 +4,9 @@
 //
 //   transform.cpp  positions -> view space, clip-plane flags, screen (project)
 //   light.cpp      the light in the normals' space -> shades (flat, Gouraud)
+//   cull.cpp       an object's bounding sphere against the view; back faces, before the
+//                  light where it lights only the positions front faces use
 //   clip.cpp       a polygon against the planes its corners are outside of
-//   cull.cpp       an object's bounding sphere against the view (back faces: pipeline.cpp)
 //   pipeline.cpp   one object's polygons through the stages, into the fill (raster/fill.cpp)
 //   scene.cpp      several objects into one frame
 //   kernels/       the loops over many positions or pixels, one copy per instruction set,
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
+#include <span>
 
 #include "mode13/pipeline.hpp"
 
@@ -167,20 +169,20 @@ inline Vec3Q12 turn_normal(const Mat3& r, Vec3Q12 n, NormalMode mode) {
 
 // The Gouraud shade of position i (shade_bits of fraction): the light per object or per
 // position, at positions[i] (the normals' space, the mesh's pos_bits). What it reads of
-// the mesh, the DrawParams and the Lighting is copied once, for the loops that shade one
-// position after another.
+// the mesh, the DrawParams and the Lighting is copied once, for the light stage's loops
+// (light.cpp, Kernels::shade_points) that shade one position after another.
 struct PositionShader {
   PositionShader(const Mesh& mesh, const DrawParams& params, const Mat3& rotation,
                  const Lighting& light, const Vec3Pos* at)
       : r(rotation), lighting(light), normals(mesh.vertex_normals.data()), positions(at),
         mode(params.quality.normal_mode), gouraud(shade_rule(params.ambient, params.quality.shade_bits)) {}
 
-  // Out of line (light.cpp): the polygon loop calls it for a lazy shade not yet lit,
-  // with a square root, and keeps its own registers.
+  // Out of line (light.cpp): the kernels call it too, and an inline copy compiled for
+  // their instruction set could stand in for the one the other stages call (lanes.hpp).
   int32_t operator()(size_t i) const;
 
-  // The lazy shades' common case, a light per position in object space (the normals as
-  // loaded), inline for the polygon loop that has registers to spare.
+  // The common case of a light per position: in object space (the normals as loaded),
+  // inline for light.cpp's loop (and so for no kernel file).
   bool lit_in_object_space() const {
     return lighting.per_vertex && mode == NormalMode::LightInObjectSpace;
   }
@@ -197,27 +199,33 @@ struct PositionShader {
   ShadeRule gouraud;
 };
 
-// The light stage's Gouraud shades, one per position: in work.vertex_shade, or, with a cache
-// and the light in object space, kept in the cache and recomputed only when its key changes
-// (reused tells which). Every shade is known, except as `unknown` says; a shade not known
-// is kShadeUnknown, and the polygon loop (pipeline.cpp), the one stage that reads these,
-// lights it with a PositionShader when a front face asks for it:
-//   None        all known.
-//   Lazy        none known yet: a light per position (a square root each), lit as front faces
-//               ask, so that the positions only back faces use are never lit.
-//   FacingAway  lit all at once by the kernels (Kernels::shade_points: where the whole mesh
-//               in lanes costs less than half of it one by one, for an object inside every
-//               plane), save groups of positions whose normals all face away from the eye:
-//               on a smooth mesh about two groups in five, which only back faces use.
+// Whether the light stage takes a light per position (Gouraud) at every position, before the
+// vertex stage, rather than at the positions the cull stage marks used, after it: where the
+// kernels light a whole mesh in lanes (Kernels::shade_points), for an object inside every
+// plane, whose front faces use about half its positions.
+bool lights_every_position(const Lighting& lighting, const Quality& quality, bool all_inside);
+
+// The light stage's Gouraud shades, one per position, returned: in work.vertex_shade, or,
+// with a cache and the light in object space, kept in the cache and recomputed only when its
+// key changes (reused tells which). With `used` null every shade is known; otherwise (a light
+// per position, a square root each, not lights_every_position) those of the positions marked
+// used are, and no other is read. Inside the stage, and in a cache between frames, a shade
+// not lit yet is kShadeUnknown.
 inline constexpr int32_t kShadeUnknown = -1;  // below every shade (ambient and light >= 0)
-enum class UnknownShades { None, Lazy, FacingAway };
-struct VertexShades {
-  int32_t* shade = nullptr;
-  UnknownShades unknown = UnknownShades::None;
-};
-VertexShades vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
-                           const Lighting& lighting, bool all_inside, Workspace& work,
-                           ShadeCache* cache, bool& reused);
+int32_t* vertex_shades(const Mesh& mesh, const DrawParams& params, const Mat3& r,
+                       const Lighting& lighting, const uint8_t* used, Workspace& work,
+                       ShadeCache* cache, bool& reused);
+
+// --- cull.cpp
+
+// The back-face cull as a stage of its own, run (for a light per position) between the
+// vertex stage and the light stage, so that the light knows which positions to light.
+// In: the vertex stage's screen and outside (all inside: outside not read). Out: the
+// polygons the polygon loop draws, in order (in work.front's room): each with every corner
+// inside that is a front face (front_face), and each with a corner outside and none wholly
+// outside one plane (clipped and culled in the loop); work.used[i] != 0 for every position
+// they use; the polygons left out counted into stats (culled, clipped_away).
+std::span<const uint32_t> cull_back_faces(const Mesh& mesh, bool all_inside, Workspace& work, DrawStats& stats);
 
 // --- clip.cpp
 

@@ -194,17 +194,15 @@ constexpr auto kRsqrtSeeds = [] {
   return _mm512_mullo_epi64(_mm512_cvtepi32_epi64(n), c);
 }
 
-// out[i] = shade(i) (PointShadeJob) for every position, eight at a
-// time where the lanes' checks hold; a group of eight in the dark is the ambient's shade
-// without its square roots. With the eye's position in object space, a lane whose normal
-// faces away from it (n . (eye - p) <= 0) is left at kShadeUnknown where its group has none
-// to light (on a smooth mesh, about two groups in five, which only back faces use).
+// PointShadeJob eight positions at a time where the lanes' checks hold: a group with no
+// position to light is left, and one whose positions to light are all in the dark gets the
+// ambient's shade there, without its square roots; any other is lit whole.
 void shade_points_avx512(const PointShadeJob& job) {
   const Vec3Pos* const positions = job.positions;
   const Vec3Q12* const normals = job.normals;
   const size_t count = job.count;
   const detail::PositionShader& shade = *job.shader;
-  const int64_t* const eye = job.eye;
+  const uint8_t* const used = job.used;
   int32_t* const out = job.out;
   const int64_t* point = shade.lighting.point;
   const __m512i lx = _mm512_set1_epi64(point[0]), ly = _mm512_set1_epi64(point[1]),
@@ -215,11 +213,18 @@ void shade_points_avx512(const PointShadeJob& job) {
                 top = _mm512_set1_epi64(rule.top);
   const __m128i shift = _mm_cvtsi32_si128(rule.shift);
   const __m512i three = _mm512_set1_epi64(int64_t{3} << 61);
-  const __m512i ex = _mm512_set1_epi64(eye ? eye[0] : 0), ey = _mm512_set1_epi64(eye ? eye[1] : 0),
-                ez = _mm512_set1_epi64(eye ? eye[2] : 0);
-  const __m256i unknown = _mm256_set1_epi32(detail::kShadeUnknown), ambient = _mm256_set1_epi32(static_cast<int32_t>(std::min(rule.base, rule.top)));
+  const __m256i unknown = _mm256_set1_epi32(detail::kShadeUnknown),
+                ambient = _mm256_set1_epi32(static_cast<int32_t>(std::min(rule.base, rule.top)));
+  auto needed = [&](size_t j) { return used == nullptr || (used[j] != 0 && out[j] == detail::kShadeUnknown); };
   const size_t whole = count - count % 8;
   for (size_t i = 0; i < whole; i += 8) {
+    __mmask8 to_light = 0xff;
+    if (used != nullptr) {  // the lanes marked used and not lit yet
+      const __mmask8 marked = _mm_cmpneq_epi8_mask(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(used + i)),
+                                                   _mm_setzero_si128());
+      to_light = marked & _mm256_cmpeq_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(out + i)), unknown);
+      if (to_light == 0) continue;
+    }
     __m256i px, py, pz, nx, ny, nz;
     load_triples(positions + i, px, py, pz);
     load_triples(normals + i, nx, ny, nz);
@@ -240,15 +245,8 @@ void shade_points_avx512(const PointShadeJob& job) {
                                            _mm256_abs_epi32(nz));
     const __mmask8 dark = _mm512_cmplt_epi64_mask(dark_sum, zero) &
                           _mm256_cmple_epu32_mask(n_max, _mm256_set1_epi32(kQ12One + 1));
-    __mmask8 to_light = static_cast<__mmask8>(~dark);
-    if (eye != nullptr) {  // and those facing away from the eye (|eye - p| < 2^34: within 2^48)
-      const __m512i facing = _mm512_add_epi64(
-          _mm512_add_epi64(times_lanes(nx, _mm512_sub_epi64(ex, qx)), times_lanes(ny, _mm512_sub_epi64(ey, qy))),
-          times_lanes(nz, _mm512_sub_epi64(ez, qz)));
-      to_light &= _mm512_cmpgt_epi64_mask(facing, zero);
-    }
-    if (to_light == 0) {  // none to light: each lane the ambient's shade or unknown
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_mask_blend_epi32(dark, unknown, ambient));
+    if ((to_light & ~dark) == 0) {  // each to light in the dark: the ambient's shade
+      _mm256_mask_storeu_epi32(out + i, to_light, ambient);
       continue;
     }
     // normalize_q12's scale: the largest component brought to 29 bits.
@@ -309,7 +307,8 @@ void shade_points_avx512(const PointShadeJob& job) {
     if (bad != 0)
       for (size_t j = i; j < i + 8; ++j) out[j] = shade(j);
   }
-  for (size_t j = whole; j < count; ++j) out[j] = shade(j);
+  for (size_t j = whole; j < count; ++j)
+    if (needed(j)) out[j] = shade(j);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 //                               vertex stage's rotation and projection in AVX2
 //                 avx512.cpp    the vertex stage and a point light's shades eight
 //                               positions at a time, compiled for AVX-512 (F VL DQ CD BW)
+//                               (a set may leave an entry null: shade_points)
 //   Choice      dispatch.cpp fills the table once, at start, from the processor's
 //               features (DOOM's colfunc = R_DrawColumn): the widest set it runs. Callers
 //               read kernels() and never know which runs; choice.hpp forces a set, for the
@@ -46,16 +47,15 @@ struct VertexJob {
   uint8_t* outside;
 };
 
-// A point light's Gouraud shades at every position of an object (light.cpp): out[i] =
-// shader(i) (the light per position, in object space), except where eye is not null: then a
-// position whose normal faces away from the eye (n . (eye - p) <= 0) may be left at
-// kShadeUnknown, for a group of positions none of which is lit (light.cpp's contract).
+// A point light's Gouraud shades (light.cpp's shade_positions), in object space: out[i] =
+// shader(i) for every position, or, with `used`, for every i with used[i] != 0 and out[i]
+// == kShadeUnknown; any other out[i] is left as it was or set to shader(i).
 struct PointShadeJob {
   const Vec3Pos* positions;
   const Vec3Q12* normals;
   size_t count;
   const detail::PositionShader* shader;
-  const int64_t* eye;  // object space, the mesh's pos_bits; null: every shade known
+  const uint8_t* used;  // null: every position
   int32_t* out;
 };
 
@@ -88,8 +88,8 @@ struct Kernels {
   // out[i] = gouraud_shade(rule, normals[i] . l) for i in [0, count).
   void (*shade_normals)(const Vec3Q12* normals, size_t count, Vec3Q12 l, const detail::ShadeRule& rule,
                         int32_t* out);
-  // A point light's shades at every position (PointShadeJob), or null where this set has
-  // no copy faster than lighting the positions as front faces ask (light.cpp, lazily).
+  // A point light's shades (PointShadeJob), or null where this set has no copy faster than
+  // light.cpp's loop, one position at a time.
   void (*shade_points)(const PointShadeJob& job);
 };
 

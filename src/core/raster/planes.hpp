@@ -3,6 +3,8 @@
 // (kernels/fill.hpp) and the reference fill (reference.cpp) step or evaluate per pixel.
 //
 // CONVENTIONS
+//   Corner       a ScreenVertex as four int32 lanes: the corners' box and the cull's quad
+//                test (front_face) in a few vector operations.
 //   SpanValue    a value at a span's first pixel centre and its truncated step per pixel.
 //   Thresholds   the dither's (2 k + 1) / 32 of a shade per Bayer entry.
 //   DepthPlane   the depth key over a polygon's plane, kept to its corners' range.
@@ -42,6 +44,23 @@ static_assert(sizeof(ScreenVertex) == sizeof(Corner) && offsetof(ScreenVertex, y
 
 [[gnu::always_inline]] inline void store_corner(ScreenVertex& to, const Corner& c) {
   std::memcpy(static_cast<void*>(&to), &c, sizeof c);
+}
+
+// Whether the polygon at index[0..n) of screen is a front face, signed_area2 > 0: the
+// cull's one test (cull.cpp, and the polygon loop's, pipeline.cpp). A quad, the common
+// case, in its diagonal form (c - a) x (d - b) on its corners as loaded: the differences in
+// 32-bit lanes (exact: the corners are inside the guard band, below 2^22 sub-pixels), the
+// two products in 64 bits.
+[[gnu::always_inline]] inline bool quad_is_front(const Corner& a, const Corner& b, const Corner& c, const Corner& d) {
+  const Corner e = c - a, f = d - b;  // (x, y, ...) each
+  return int64_t{e[1]} * f[0] - int64_t{e[0]} * f[1] > 0;
+}
+[[gnu::always_inline]] inline bool front_face(const ScreenVertex* screen, const uint32_t* index, int n) {
+  if (n != 4) return signed_area2(screen, index, n) > 0;
+  Corner a, b, c, d;
+  load_corner(screen[index[0]], a), load_corner(screen[index[1]], b);
+  load_corner(screen[index[2]], c), load_corner(screen[index[3]], d);
+  return quad_is_front(a, b, c, d);
 }
 
 // The least and greatest of each field over corners v[0..count) (locals: the outputs could
