@@ -63,30 +63,25 @@ static_assert(sizeof(ScreenVertex) == sizeof(Corner) && offsetof(ScreenVertex, y
   return quad_is_front(a, b, c, d);
 }
 
-// The least and greatest of each field over corners v[0..count) (locals: the outputs could
-// alias the corners).
+// The least and greatest of each field over corners v[0..count), count >= 1 (locals: the
+// outputs could alias the corners): the first four as a tree (a shorter polygon's corner 0
+// in place of those it lacks), the rest one by one. A triangle or quad, what the box and
+// tiny paths ask of every polygon, takes no loop where the caller says so (choose_box_path):
+// a loop over its corners costs 3 % of the heavy torus's instructions.
 [[gnu::always_inline]] inline void corners_box(const ScreenVertex* v, size_t count, Corner& low, Corner& high) {
-  Corner least, most;
-  load_corner(v[0], least);
-  most = least;
-  for (size_t i = 1; i < count; ++i) {
+  Corner c0, c1, c2, c3;
+  load_corner(v[0], c0), load_corner(v[count > 1 ? 1 : 0], c1);
+  load_corner(v[count > 2 ? 2 : 0], c2), load_corner(v[count > 3 ? 3 : 0], c3);
+  const Corner low01 = c0 < c1 ? c0 : c1, low23 = c2 < c3 ? c2 : c3;
+  const Corner high01 = c0 > c1 ? c0 : c1, high23 = c2 > c3 ? c2 : c3;
+  Corner least = low01 < low23 ? low01 : low23, most = high01 > high23 ? high01 : high23;
+  for (size_t i = 4; i < count; ++i) {
     Corner c;
     load_corner(v[i], c);
     least = c < least ? c : least;
     most = c > most ? c : most;
   }
   low = least, high = most;
-}
-
-// The same for a triangle or quad (count 3 or 4), as a tree of four corners (a triangle's
-// corner 0 twice): what the box and tiny paths ask of every polygon, without a loop.
-[[gnu::always_inline]] inline void corners_box(const ScreenVertex* v, int count, Corner& low, Corner& high) {
-  assert(count == 3 || count == 4);
-  Corner c0, c1, c2, c3;
-  load_corner(v[0], c0), load_corner(v[1], c1), load_corner(v[2], c2), load_corner(v[count == 4 ? 3 : 0], c3);
-  const Corner low01 = c0 < c1 ? c0 : c1, low23 = c2 < c3 ? c2 : c3;
-  const Corner high01 = c0 > c1 ? c0 : c1, high23 = c2 > c3 ? c2 : c3;
-  low = low01 < low23 ? low01 : low23, high = high01 > high23 ? high01 : high23;
 }
 
 // The pixel centres a polygon with corners in [low, high] (x and y of `sub` sub-pixel bits)
@@ -393,8 +388,10 @@ template <bool kDepthTest>
 [[gnu::always_inline]] inline BoxPath choose_box_path(const ScreenVertex* v, int count, const FillStyle& style,
                                                       DepthBuffer* depth, BoxChoice& choice) {
   const int sub = style.subpixel_bits;
+  assert(count == 3 || count == 4);
+  if (count != 3 && count != 4) __builtin_unreachable();  // (corners_box's tree alone)
   Corner low, high;
-  corners_box(v, count, low, high);
+  corners_box(v, static_cast<size_t>(count), low, high);
   const CentreBox box = centre_box(low, high, sub);
   if (box.row_begin >= box.row_end || box.column_begin >= box.column_end) return BoxPath::Empty;
   // (Unsigned: the shade lanes, unused here, may hold any int32.)
