@@ -126,10 +126,21 @@ inline ShadeRule shade_rule(int ambient, int shade_bits) {
   return {shift, int64_t{1} << (shift - 1), int64_t{ambient} << shade_bits, int64_t{kMaxShade} << shade_bits};
 }
 
-// shade = ambient + 15 max(0, n.l) with the rule's shade_bits of fraction, clamped to 15.
+// shade = ambient + 15 max(0, n.l) with the rule's shade_bits of fraction, clamped to 15, for
+// one n.l (V int64_t, U uint64_t) or for each lane of a vector of them (the kernels: __m256i
+// and __m512i are vectors of int64 to the compiler, U their unsigned twin). The sum shifted
+// is not negative, so its shift is taken unsigned (AVX2 has no arithmetic one of 64 bits).
+template <class V, class U>
+inline V gouraud_lanes(const ShadeRule& rule, V n_dot_l) {
+  static_assert(kMaxShade == 15);
+  const V zero = n_dot_l - n_dot_l, top = zero + rule.top;
+  const V lit = n_dot_l > zero ? n_dot_l : zero;
+  const V shade = rule.base + V(U((lit << 4) - lit + rule.half) >> rule.shift);  // shift_round
+  return shade < top ? shade : top;
+}
+
 inline int32_t gouraud_shade(const ShadeRule& rule, int64_t n_dot_l) {
-  const int64_t lit = (kMaxShade * std::max<int64_t>(n_dot_l, 0) + rule.half) >> rule.shift;  // shift_round
-  return static_cast<int32_t>(std::min<int64_t>(rule.base + lit, rule.top));
+  return static_cast<int32_t>(gouraud_lanes<int64_t, uint64_t>(rule, n_dot_l));
 }
 
 inline int32_t gouraud_shade(int64_t n_dot_l, int ambient, int shade_bits) {

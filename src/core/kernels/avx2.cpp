@@ -1,6 +1,12 @@
 // The AVX2 kernels (compiled -mavx2): the fill's sources at eight lanes, and the vertex
 // stage's rotation and projection and the one-vector shades in AVX2 lanes, each with the
 // portable copy's sums, so that every value is the same.
+//
+// Why the vertex stage and the dot products have copies here beside the scalar rules
+// (vertices.hpp's PlainRotation and project, dot_q24): in place of them the plain loops cost,
+// by callgrind on this set, the vertex stage +1.4 % (torus), +2.7 % (heavy torus, sun) and
+// +1.9 % (point light) of a frame's instructions, the shades +2.0 % and +4.0 % (sun). The
+// shade's rule itself is the scalar one over lanes (gouraud_lanes, stages.hpp).
 #include "kernels/table.hpp"
 #include "kernels/vertices.hpp"
 #include "kernels/x86.hpp"
@@ -107,19 +113,6 @@ template <bool kView, bool kShades, int kSub>
   });
 }
 
-// gouraud_shade (stages.hpp) on four 64-bit lanes of n.l: max(0, .) (then 15 x, plus half, shifted: not
-// negative, so the logical shift is the arithmetic one), plus base, at most top.
-inline __m256i gouraud_lanes(__m256i n_dot_l, __m128i shift,
-                                                             __m256i half, __m256i base,
-                                                             __m256i top) {
-  const __m256i negative = _mm256_cmpgt_epi64(_mm256_setzero_si256(), n_dot_l);
-  const __m256i lit = _mm256_andnot_si256(negative, n_dot_l);
-  const __m256i scaled = _mm256_add_epi64(_mm256_sub_epi64(_mm256_slli_epi64(lit, 4), lit), half);
-  static_assert(kMaxShade == 15);
-  const __m256i shade = _mm256_add_epi64(base, _mm256_srl_epi64(scaled, shift));
-  return _mm256_blendv_epi8(shade, top, _mm256_cmpgt_epi64(shade, top));
-}
-
 // out[i] = gouraud_shade(rule, normals[i] . l) for every position, eight
 // at a time in AVX2: three loads of eight components each, sorted into x, y and z lanes
 // (two blends and a permutation each), the products in 64 bits (vpmuldq: the even
@@ -131,9 +124,6 @@ void shade_normals_avx2(const Vec3Q12* normals, size_t count,
                                                           int32_t* out) {
   const __m256i lx = _mm256_set1_epi64x(l.x.raw()), ly = _mm256_set1_epi64x(l.y.raw()),
                 lz = _mm256_set1_epi64x(l.z.raw());
-  const __m128i shift = _mm_cvtsi32_si128(gouraud.shift);
-  const __m256i half = _mm256_set1_epi64x(gouraud.half), base = _mm256_set1_epi64x(gouraud.base),
-                top = _mm256_set1_epi64x(gouraud.top);
   const size_t whole = count - count % 8;
   for (size_t i = 0; i < whole; i += 8) {
     __m256i x, y, z;
@@ -146,9 +136,9 @@ void shade_normals_avx2(const Vec3Q12* normals, size_t count,
                          _mm256_mul_epi32(_mm256_srli_epi64(y, 32), ly)),
         _mm256_mul_epi32(_mm256_srli_epi64(z, 32), lz));
     // Each shade fits 32 bits (at most top): the odd ones into the even ones' high halves.
-    const __m256i shades =
-        _mm256_blend_epi32(gouraud_lanes(even, shift, half, base, top),
-                           _mm256_slli_epi64(gouraud_lanes(odd, shift, half, base, top), 32), 0xaa);
+    const __m256i even_shades = detail::gouraud_lanes<__m256i, __v4du>(gouraud, even);
+    const __m256i odd_shades = detail::gouraud_lanes<__m256i, __v4du>(gouraud, odd);
+    const __m256i shades = _mm256_blend_epi32(even_shades, _mm256_slli_epi64(odd_shades, 32), 0xaa);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), shades);
   }
   shade_normals_from(whole, normals, count, l, gouraud, out);

@@ -2,6 +2,11 @@
 // object inside every plane and a point light's shades, eight positions at a time in 64-bit
 // lanes, with no division; every lane is checked, and a group whose check fails is done by
 // the scalar rule. The fill and the rest are the AVX2 set's (dispatch.cpp builds the table).
+// Why copies beside the scalar rules (project; normalize_q12 and gouraud_lanes' inputs):
+// the scalar ones divide (three 64-bit divisions a position to project, three more to
+// normalise), one after another on the one divider; here there are none. Against the
+// scalar code of the AVX2 set, whole-process A/B times on the heavy torus with its point
+// light: the vertex stage 0.94, the shades 0.81 (docs/performance.md, round three).
 // (GCC 12 warns of its AVX-512 headers' own _mm512_undefined_epi32: -Wmaybe-uninitialized
 // is off for this file, CMakeLists.txt.)
 #include <algorithm>
@@ -209,9 +214,6 @@ void shade_points_avx512(const PointShadeJob& job) {
                 lz = _mm512_set1_epi64(point[2]);
   const __m512i zero = _mm512_setzero_si512(), one = _mm512_set1_epi64(1);
   const detail::ShadeRule& rule = shade.gouraud;
-  const __m512i half = _mm512_set1_epi64(rule.half), base = _mm512_set1_epi64(rule.base),
-                top = _mm512_set1_epi64(rule.top);
-  const __m128i shift = _mm_cvtsi32_si128(rule.shift);
   const __m512i three = _mm512_set1_epi64(int64_t{3} << 61);
   const __m256i unknown = _mm256_set1_epi32(detail::kShadeUnknown),
                 ambient = _mm256_set1_epi32(static_cast<int32_t>(std::min(rule.base, rule.top)));
@@ -294,15 +296,12 @@ void shade_points_avx512(const PointShadeJob& job) {
     const __m512i recip = _mm512_mask_srli_epi64(_mm512_srli_epi64(y, 10), odd, y, 11);
     const __m512i ux = unit_lanes(cx, root, recip, bad), uy = unit_lanes(cy, root, recip, bad),
                   uz = unit_lanes(cz, root, recip, bad);
-    // dot_q24 and gouraud_shade: max(0, .) 15, plus half, shifted, plus base, at most top.
+    // dot_q24, then gouraud_shade's rule.
     const __m512i dot = _mm512_add_epi64(
         _mm512_add_epi64(_mm512_mul_epi32(_mm512_cvtepi32_epi64(nx), ux),
                          _mm512_mul_epi32(_mm512_cvtepi32_epi64(ny), uy)),
         _mm512_mul_epi32(_mm512_cvtepi32_epi64(nz), uz));
-    const __m512i lit = _mm512_max_epi64(dot, zero);
-    static_assert(kMaxShade == 15);
-    const __m512i scaled = _mm512_add_epi64(_mm512_sub_epi64(_mm512_slli_epi64(lit, 4), lit), half);
-    const __m512i shades = _mm512_min_epi64(_mm512_add_epi64(base, _mm512_srl_epi64(scaled, shift)), top);
+    const __m512i shades = detail::gouraud_lanes<__m512i, __v8du>(rule, dot);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm512_cvtepi64_epi32(shades));
     if (bad != 0)
       for (size_t j = i; j < i + 8; ++j) out[j] = shade(j);
