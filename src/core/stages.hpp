@@ -12,7 +12,7 @@
 //   kernels/       the loops over many positions or pixels, one copy per instruction set,
 //                  chosen once (kernels/kernels.hpp); the stages call them through kernels()
 //
-// The rules the kernels apply too (project, gouraud_shade) have internal linkage (an unnamed
+// The rules the kernels apply too (project, gouraud_lanes) have internal linkage (an unnamed
 // namespace): each kernel file is compiled for its own instruction set, and a copy compiled
 // there must never stand in for the one the other stages call (kernels/lanes.hpp).
 #include <algorithm>
@@ -127,9 +127,10 @@ inline ShadeRule shade_rule(int ambient, int shade_bits) {
 }
 
 // shade = ambient + 15 max(0, n.l) with the rule's shade_bits of fraction, clamped to 15, for
-// one n.l (V int64_t, U uint64_t) or for each lane of a vector of them (the kernels: __m256i
-// and __m512i are vectors of int64 to the compiler, U their unsigned twin). The sum shifted
-// is not negative, so its shift is taken unsigned (AVX2 has no arithmetic one of 64 bits).
+// one n.l (V int64_t, U uint64_t) or for each lane of a vector of them (the kernels: their
+// registers are vectors of int64 to the compiler, U the unsigned type of the same size). The
+// sum shifted is not negative, so its shift is taken unsigned (the AVX2 set has no
+// arithmetic one of 64 bits).
 template <class V, class U>
 inline V gouraud_lanes(const ShadeRule& rule, V n_dot_l) {
   static_assert(kMaxShade == 15);

@@ -18,7 +18,7 @@
 //               read kernels() and never know which runs; choice.hpp forces a set, for the
 //               tests and the bench, every stage at once.
 //   Contracts   each entry states its own below; the stages' rules the kernels apply are
-//               in stages.hpp (project, gouraud_shade) and raster/ (the fill's set-up).
+//               in stages.hpp (project, gouraud_lanes) and raster/ (the fill's set-up).
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
