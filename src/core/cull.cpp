@@ -71,15 +71,12 @@ uint32_t* cull_loop(const Mesh& mesh, const ScreenVertex* screen, const uint8_t*
     const int n = static_cast<int>(polygons[p].count);
     uint8_t any_out = 0;
     if constexpr (!kAllInside) {
-      uint8_t all_out = 0xff;
-      for (int k = 0; k < n; ++k) {
-        any_out |= outside[index[k]];
-        all_out &= outside[index[k]];
-      }
-      if (all_out != 0) {  // wholly outside one plane
+      const PolygonOutside o = polygon_outside(outside, index, n);
+      if (o.all != 0) {  // wholly outside one plane
         ++clipped_away;
         continue;
       }
+      any_out = o.any;
     }
     if (any_out == 0 && !raster::front_face(screen, index, n)) {
       ++culled;

@@ -218,15 +218,12 @@ void polygon_loop(const PolygonInputs& in, FillStyle& style, DrawStats& stats) {
     const int n_in = static_cast<int>(polygon.count);
     uint8_t any_out = 0;
     if constexpr (!kAllInside) {
-      uint8_t all_out = 0xff;
-      for (int k = 0; k < n_in; ++k) {
-        any_out |= outside[index[k]];
-        all_out &= outside[index[k]];
-      }
-      if (!kListed && all_out != 0) {  // wholly outside one plane
+      const PolygonOutside o = polygon_outside(outside, index, n_in);
+      if (!kListed && o.all != 0) {  // wholly outside one plane
         ++clipped_away;
         return;
       }
+      any_out = o.any;
     }
     int n = n_in;
     if (any_out == 0) {

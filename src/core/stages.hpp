@@ -52,6 +52,20 @@ inline int64_t to_pos_bits(int64_t v, int pos_bits) {
   return pos_bits == kPosBits ? v : shift_round(v, kPosBits - pos_bits);
 }
 
+// The planes the polygon at index[0..n) has a corner outside of (any), and those it lies
+// wholly outside of (all: not 0, nothing of it is drawn), from the vertex stage's flags.
+struct PolygonOutside {
+  uint8_t any = 0, all = 0xff;
+};
+inline PolygonOutside polygon_outside(const uint8_t* outside, const uint32_t* index, int n) {
+  PolygonOutside o;
+  for (int k = 0; k < n; ++k) {
+    o.any |= outside[index[k]];
+    o.all &= outside[index[k]];
+  }
+  return o;
+}
+
 // --- transform.cpp
 
 // The object's centre in the mesh's format, rounded symmetrically about the camera.
