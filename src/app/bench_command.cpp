@@ -211,13 +211,15 @@ std::vector<std::string> plot_labels(const std::vector<Summary>& s, double Summa
   auto [e_low, e_high] = std::minmax_element(s.begin(), s.end(), [&](const Summary& a, const Summary& b) {
     return a.*error < b.*error;
   });
-  const double t_range = 1.3 * std::max(t_high->time_ns - t_low->time_ns, 1.0);
-  const double e_range = 1.15 * std::max((*e_high).*error - (*e_low).*error, 1e-9);
+  // (Plain copies: a lambda capturing a structured binding is C++20, which Clang has from 16.)
+  const double t_least = t_low->time_ns, e_least = (*e_low).*error;
+  const double t_range = 1.3 * std::max(t_high->time_ns - t_least, 1.0);
+  const double e_range = 1.15 * std::max((*e_high).*error - e_least, 1e-9);
   struct Box {
     double x0, x1, y0, y1;
   };
   auto box_of = [&](size_t i, size_t chars) {
-    const double x = (s[i].time_ns - t_low->time_ns) / t_range, y = (s[i].*error - (*e_low).*error) / e_range;
+    const double x = (s[i].time_ns - t_least) / t_range, y = (s[i].*error - e_least) / e_range;
     return Box{x, x + 0.0095 * (chars + 4), y, y + 0.03};
   };
   std::vector<size_t> order(s.size());

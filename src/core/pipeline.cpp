@@ -154,12 +154,12 @@ struct PolygonInputs {
   const Lighting& lighting;
   const Camera& camera;
   const Workspace& work;
-  const int32_t* shade;   // Carried, Indexed: one per position
+  const int32_t* shade;             // Carried, Indexed: one per position
   std::span<const uint32_t> front;  // Indexed: the cull stage's polygons
-  bool object_space;      // the normals' space (lighting.point, centroids)
-  uint8_t object_base;    // the object's ramp's first index
+  bool object_space;                // the normals' space (lighting.point, centroids)
+  uint8_t object_base;              // the object's ramp's first index
   Frame& frame;
-  DepthBuffer* depth;     // null: no depth test
+  DepthBuffer* depth;               // null: no depth test
 };
 
 // One object's polygons in order: each wholly outside one plane dropped (unless kAllInside:
