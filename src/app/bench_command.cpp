@@ -272,12 +272,13 @@ class ScratchFolder {
   std::string path_;
 };
 
-// Text for a gnuplot string in single quotes: only characters that cannot end it or mean
-// anything to gnuplot; any other becomes '?'.
+// Text for a gnuplot string in single quotes (noenhanced): only characters that cannot end
+// it or mean anything to gnuplot, which the settings' names ("light=object") keep; any other
+// becomes '?'.
 std::string gnuplot_text(const std::string& text) {
   std::string out = text;
   for (char& c : out)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && std::string_view(" _,.:()+-").find(c) == std::string_view::npos)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && std::string_view(" _,.:()+-=").find(c) == std::string_view::npos)
       c = '?';
   return out;
 }
