@@ -1,9 +1,9 @@
 #pragma once
 // mode13/quality.hpp — the engine's quality knobs: run-time settings of the one pipeline
-// (never a copy of it per setting). The defaults are the engine's own rules, and frames
-// drawn with Quality{} are the frames the engine always drew, except that a point light
-// near an object is now taken per position (LightMode::Auto); docs/accuracy.md ("Run time
-// against error") gives the measurements they were chosen from (`mode13 bench`).
+// (never a copy of it per setting). The defaults are the engine's own rules: a point light
+// near an object taken per position (LightMode::Auto), GL's fan for Gouraud (Fan), six
+// sub-pixel bits, sixteen bits of shade fraction; docs/accuracy.md ("Run time against
+// error") gives the measurements they were chosen from (`mode13 bench`).
 //
 // CONVENTIONS
 //   subpixel_bits   fraction bits of the projected screen coordinates, kMinSubpixelBits..
@@ -32,8 +32,7 @@
 //   gouraud_rule    how Gouraud shades a polygon of more than three corners (docs/design.md):
 //                   Fan (default), GL's fan of triangles from the first corner, each shaded by
 //                   the plane through its corners' shades; EdgeAndSpan, the seed's rule, the
-//                   shade stepped along the edges and then across each span (the engine's
-//                   only rule before; every frame exactly as it drew then). Triangles are
+//                   shade stepped along the edges and then across each span. Triangles are
 //                   their own plane either way, to within rounding.
 //   dither          ordered 4x4 Bayer dithering between the two nearest shades, from the
 //                   shade's fraction (flat and Gouraud). Off by default: it raises the
