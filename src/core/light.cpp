@@ -6,7 +6,6 @@
 // has changed. Guarantees: LightMode::Auto's one vector per object is within half a shade of
 // the per-position one (the proof below).
 #include <array>
-#include <cassert>
 #include <vector>
 
 #include "kernels/kernels.hpp"
