@@ -142,7 +142,7 @@ add_executable(mode13 src/app/main.cpp src/app/render_command.cpp src/app/report
   src/app/data_dir.cpp src/app/demo_file.cpp)
 mode13_target_defaults(mode13)
 if(MODE13_BUILD_PLATFORM)
-  target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp src/app/demo_play.cpp
+  target_sources(mode13 PRIVATE src/app/capture_command.cpp src/app/demo_command.cpp src/app/demo_overlay.cpp src/app/demo_play.cpp
     src/app/bench_command.cpp src/app/bench_plot.cpp src/app/palette_command.cpp src/app/music_command.cpp)
   target_link_libraries(mode13 PRIVATE mode13_platform mode13_music mode13_video)
   target_compile_definitions(mode13 PRIVATE MODE13_PLATFORM=1)

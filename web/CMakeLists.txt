@@ -72,7 +72,7 @@ target_link_libraries(mode13_platform PUBLIC mode13_load)
 set(webgl -sUSE_GLFW=3 -sMIN_WEBGL_VERSION=2 -sMAX_WEBGL_VERSION=2)
 add_executable(mode13 ${root}/src/web/main.cpp ${root}/src/app/demo_command.cpp
   ${root}/src/app/render_command.cpp ${root}/src/app/report.cpp ${root}/src/app/demo_file.cpp
-  ${root}/src/app/demo_play.cpp ${root}/src/web/audio_web.cpp ${root}/src/music/clock.cpp)
+  ${root}/src/app/demo_overlay.cpp ${root}/src/app/demo_play.cpp ${root}/src/web/audio_web.cpp ${root}/src/music/clock.cpp)
 target_link_libraries(mode13 PRIVATE mode13_platform)
 # The built-in assets go into the page's file system at /assets (OBJ files, palettes, scenes):
 # ?mesh=assets/l_prism.obj works as --mesh does on the desktop.

@@ -24,6 +24,7 @@
 #include "mode13/platform/overlay.hpp"
 #include "mode13/platform/window.hpp"
 #include "commands.hpp"
+#include "demo_overlay.hpp"
 #include "mode13/files.hpp"
 #include "mode13/image_io.hpp"
 #include "mode13/live_palette.hpp"
@@ -43,12 +44,8 @@ constexpr double kLightStep = 0.25;          // view-space units an arrow key mo
 constexpr double kPaletteCheckSeconds = 0.5;
 constexpr double kMessageSeconds = 6;
 constexpr double kFpsWindowSeconds = 0.5;
-constexpr uint8_t kInk = palette_index(0, kMaxShade);  // the grey ramp's brightest shade
-constexpr int kShadow = palette_index(0, 0);
-constexpr int kTextColumns = kFrameWidth / platform::kGlyphWidth;
 constexpr int kColourStep = 4;         // sRGB steps a ramp editor key moves a channel
 constexpr double kGammaStep = 1.1;     // factor a ramp editor key turns the gamma by
-constexpr int kEditorX = kFrameWidth - 16 * 8 - 2;  // the editor panel: 16 cells of 8
 
 constexpr const char* kHelp =
     "F flat/gouraud  arrows move the light\n"
@@ -68,24 +65,6 @@ constexpr const char* kSceneHelp =
     "P palette  E ramp editor  Esc quit\n"
     "editor: r/R g/G b/B less/more colour\n"
     "D dark/lit end  c/C gamma  W write";
-
-// Breaks a message into lines of the overlay's width, at spaces where it can.
-std::string wrap(const std::string& text) {
-  std::string out, line;
-  std::istringstream words(text);
-  std::string word;
-  while (words >> word) {
-    while (static_cast<int>(word.size()) > kTextColumns) {  // a long path: cut it
-      if (!line.empty()) out += line + '\n', line.clear();
-      out += word.substr(0, kTextColumns) + '\n';
-      word.erase(0, kTextColumns);
-    }
-    if (!line.empty() && static_cast<int>(line.size() + 1 + word.size()) > kTextColumns)
-      out += line + '\n', line.clear();
-    line += (line.empty() ? "" : " ") + word;
-  }
-  return out + line;
-}
 
 long microseconds_since(std::chrono::steady_clock::time_point start) {
   return static_cast<long>(
@@ -353,39 +332,9 @@ struct Demo {
       if (show_chart)
         platform::draw_palette_chart(*frame, 0, 4 * platform::kTextLineHeight,
                                      live->palette().ramp_names, editing ? edit_ramp : -1, kInk, used_bits());
-      if (editing) draw_editor();
+      if (editing) draw_ramp_editor(*frame, *live, edit_ramp, edit_end, 4 * platform::kTextLineHeight);
     }
-    if (now < message_until) {
-      const std::string text = wrap(message);
-      const int lines = 1 + static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-      platform::draw_text(*frame, 0, kFrameHeight - lines * platform::kTextLineHeight, text, kInk, kShadow);
-    }
-  }
-
-  // The ramp editor's panel, right, below the statistics: the ramp, its 16 shades, its
-  // ends (> the one the keys move) and gamma. The palette chart (P) sits on the left.
-  void draw_editor() {
-    auto hex = [](Rgb c) {
-      char s[8];
-      std::snprintf(s, sizeof s, "#%02x%02x%02x", c.r, c.g, c.b);
-      return std::string(s);
-    };
-    const int line = platform::kTextLineHeight;
-    const Rgb lit = live->end_colour(edit_ramp, RampEnd::Lit), dark = live->end_colour(edit_ramp, RampEnd::Dark);
-    char gamma[32];
-    std::snprintf(gamma, sizeof gamma, "gamma %.2f", live->gamma(edit_ramp));
-    const bool on_lit = edit_end == RampEnd::Lit;
-    std::string name = "edit " + std::to_string(edit_ramp) + " " + live->palette().ramp_names[edit_ramp];
-    name.resize(std::min<size_t>(name.size(), 16));
-    const int top = 4 * line;  // below the statistics
-    platform::draw_text(*frame, kEditorX, top, name, kInk, kShadow);
-    for (int s = 0; s < kShadesPerRamp; ++s)
-      for (int y = 0; y < line - 1; ++y)
-        std::fill_n(frame->row(top + line + y) + kEditorX + s * 8, 7, palette_index(edit_ramp, s));
-    platform::draw_text(*frame, kEditorX, top + 2 * line,
-                        std::string(on_lit ? ">" : " ") + "lit  " + hex(lit) + "\n" + (on_lit ? " " : ">") +
-                            "dark " + hex(dark) + "\n " + gamma,
-                        kInk, kShadow);
+    if (now < message_until) draw_message(*frame, message);
   }
 
   // The loop's state between frames: step() is one turn of the loop, called by the

@@ -24,6 +24,7 @@
 #include "mode13/platform/overlay.hpp"
 #include "mode13/platform/window.hpp"
 #include "commands.hpp"
+#include "demo_overlay.hpp"
 #include "mode13/present.hpp"
 
 #ifdef __EMSCRIPTEN__
@@ -38,8 +39,6 @@ namespace {
 
 using platform::Key;
 
-constexpr uint8_t kInk = palette_index(0, kMaxShade);
-constexpr int kShadow = palette_index(0, 0);
 constexpr double kSeekSeconds = 1;
 
 #ifdef __EMSCRIPTEN__
